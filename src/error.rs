@@ -1,0 +1,39 @@
+//! Errors of the model layer: each names the field (or file and line), the value and the rule.
+
+use std::fmt::Display;
+
+/// An error building a model from parameters or data.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// A file that does not parse.
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    /// A value that breaks a rule.
+    #[error("invalid {field} = {value}: {rule}")]
+    Invalid {
+        field: String,
+        value: String,
+        rule: String,
+    },
+    /// A data file with a bad row.
+    #[error("{origin}, line {line}: {message}")]
+    BadRow {
+        origin: String,
+        line: usize,
+        message: String,
+    },
+    /// A file that cannot be read.
+    #[error("cannot read {path}: {message}")]
+    Io { path: String, message: String },
+}
+
+impl ModelError {
+    /// An [`ModelError::Invalid`] with the field's name, its value and the rule it breaks.
+    pub fn invalid(field: impl Into<String>, value: impl Display, rule: impl Into<String>) -> Self {
+        ModelError::Invalid {
+            field: field.into(),
+            value: value.to_string(),
+            rule: rule.into(),
+        }
+    }
+}

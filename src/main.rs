@@ -1,0 +1,5 @@
+//! The `deburr` binary; everything lives in the library's `cli` module.
+
+fn main() -> std::process::ExitCode {
+    deburr::cli::main()
+}

@@ -1,0 +1,86 @@
+//! Rough edges: the burrs that stand on the desired cut (chapter IV, figure 4.2; SPEC.md).
+//!
+//! Position along the edge is s (m): x on the straight edge, arc length from the start on the
+//! ellipse. An [`Edge`] is a layer h_c above the desired contour plus the sum of its components'
+//! burr heights, so the material's surface is n_e(s) = n_contour − h_c − burr(s) and the depth
+//! of cut is d = n − n_e.
+
+mod large_burr;
+mod park_miller;
+mod profile;
+mod random_burrs;
+mod scallops;
+
+pub use large_burr::LargeBurr;
+pub use park_miller::ParkMiller;
+pub use profile::MeasuredProfile;
+pub use random_burrs::RandomBurrs;
+pub use scallops::Scallops;
+
+use crate::error::ModelError;
+use crate::model::scalar::{c, Scalar};
+
+/// One contribution to the burr height along the edge.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EdgeComponent {
+    /// Random half-sine burrs (figure 4.2a, c).
+    Random(RandomBurrs),
+    /// Periodic scallops (figure 4.2b).
+    Scallops(Scallops),
+    /// A large rectangular or trapezoidal burr (simulations 7, 8).
+    Large(LargeBurr),
+    /// A measured profile read from CSV.
+    Measured(MeasuredProfile),
+}
+
+impl EdgeComponent {
+    /// Burr height at s, m (≥ 0 for the generated kinds).
+    pub fn height<T: Scalar>(&self, s: T) -> T {
+        match self {
+            EdgeComponent::Random(e) => e.height(s),
+            EdgeComponent::Scallops(e) => e.height(s),
+            EdgeComponent::Large(e) => e.height(s),
+            EdgeComponent::Measured(e) => e.height(s),
+        }
+    }
+}
+
+/// A rough edge: the cut layer h_c and the burrs on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edge {
+    /// Desired cut h_c below the lowest burr valley (m): the layer between the desired contour
+    /// and the rough edge's valleys.
+    pub cut_layer: f64,
+    /// Burr components, summed.
+    pub components: Vec<EdgeComponent>,
+}
+
+impl Edge {
+    /// An edge with h_c ≥ 0 (m).
+    pub fn new(cut_layer: f64, components: Vec<EdgeComponent>) -> Result<Self, ModelError> {
+        if !(cut_layer.is_finite() && cut_layer >= 0.0) {
+            return Err(ModelError::invalid("cut_layer", cut_layer, "h_c must be finite and ≥ 0"));
+        }
+        Ok(Edge {
+            cut_layer,
+            components,
+        })
+    }
+
+    /// burr(s): the sum of the components' heights at s, m.
+    pub fn burr<T: Scalar>(&self, s: T) -> T {
+        self.components
+            .iter()
+            .fold(T::zero(), |acc, comp| acc + comp.height(s))
+    }
+
+    /// The material's surface n_e(s) = n_contour − h_c − burr(s) in task coordinates, m.
+    pub fn surface<T: Scalar>(&self, n_contour: f64, s: T) -> T {
+        c::<T>(n_contour - self.cut_layer) - self.burr(s)
+    }
+
+    /// Depth of cut d = n − n_e(s), m (positive: the wheel is in the material).
+    pub fn depth_of_cut<T: Scalar>(&self, n_contour: f64, n: T, s: T) -> T {
+        n - self.surface(n_contour, s)
+    }
+}

@@ -1,0 +1,50 @@
+//! The Park–Miller "minimal standard" generator (SPEC.md).
+
+use crate::error::ModelError;
+
+/// Modulus 2³¹ − 1.
+pub const MODULUS: u64 = 2_147_483_647;
+/// Multiplier 16807.
+pub const MULTIPLIER: u64 = 16_807;
+
+/// z ← 16807 z mod (2³¹ − 1), u = z/(2³¹ − 1). The k-th output from a seed is reached directly
+/// by modular exponentiation, so an edge needs no table and any burr can be looked up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParkMiller {
+    seed: u64,
+}
+
+impl ParkMiller {
+    /// A generator with seed 1 ≤ z₀ < 2³¹ − 1.
+    pub fn new(seed: u64) -> Result<Self, ModelError> {
+        if seed == 0 || seed >= MODULUS {
+            return Err(ModelError::invalid("seed", seed, "must satisfy 1 ≤ seed < 2147483647"));
+        }
+        Ok(ParkMiller { seed })
+    }
+
+    /// The seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The k-th output z_k = z₀ · 16807^k mod (2³¹ − 1), k ≥ 1 (k = 0 gives the seed).
+    pub fn output(&self, k: u64) -> u64 {
+        let mut result = self.seed % MODULUS;
+        let mut base = MULTIPLIER;
+        let mut e = k;
+        while e > 0 {
+            if e & 1 == 1 {
+                result = result * base % MODULUS;
+            }
+            base = base * base % MODULUS;
+            e >>= 1;
+        }
+        result
+    }
+
+    /// u_k = z_k/(2³¹ − 1) ∈ (0, 1).
+    pub fn uniform(&self, k: u64) -> f64 {
+        self.output(k) as f64 / MODULUS as f64
+    }
+}

@@ -1,0 +1,63 @@
+//! Random half-sine burrs (figure 4.2a, c; SPEC.md).
+
+use super::ParkMiller;
+use crate::error::ModelError;
+use crate::model::scalar::{c, re, Scalar};
+
+/// Burr k covers [s0 + k w, s0 + (k + 1) w) with w = 1/f_b, height h_k = h_max u_{k+1} and shape
+/// h_k |sin(π (s − s0 − k w)/w)|: one half-sine bump (the printed sin(2π f_b x_t) over a burr's
+/// 0.5 mm would be a full period, half of it below the valley: docs/errata.md E8). No burrs
+/// before s0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RandomBurrs {
+    /// Largest peak height h_max, m.
+    pub max_height: f64,
+    /// Burr frequency f_b, burrs per m.
+    pub frequency: f64,
+    /// Where the first burr starts, m.
+    pub start: f64,
+    rng: ParkMiller,
+}
+
+impl RandomBurrs {
+    /// Burrs with h_max ≥ 0, f_b > 0 and a Park–Miller seed.
+    pub fn new(max_height: f64, frequency: f64, start: f64, seed: u64) -> Result<Self, ModelError> {
+        if !(max_height.is_finite() && max_height >= 0.0) {
+            return Err(ModelError::invalid("max_height", max_height, "must be finite and ≥ 0"));
+        }
+        if !(frequency.is_finite() && frequency > 0.0) {
+            return Err(ModelError::invalid("frequency", frequency, "must be finite and > 0"));
+        }
+        if !start.is_finite() {
+            return Err(ModelError::invalid("start", start, "must be finite"));
+        }
+        Ok(RandomBurrs {
+            max_height,
+            frequency,
+            start,
+            rng: ParkMiller::new(seed)?,
+        })
+    }
+
+    /// The thesis' burrs: h_max = 0.1 mm, f_b = 2000 /m, seed 1, from `start`.
+    pub fn thesis(start: f64) -> Self {
+        Self::new(1.0e-4, 2000.0, start, 1).expect("valid constants")
+    }
+
+    /// Peak height h_k of burr k ≥ 0, m.
+    pub fn peak(&self, k: u64) -> f64 {
+        self.max_height * self.rng.uniform(k + 1)
+    }
+
+    /// Burr height at s, m.
+    pub fn height<T: Scalar>(&self, s: T) -> T {
+        let rel = s - c(self.start);
+        let k = (re(rel) * self.frequency).floor();
+        if k < 0.0 || !k.is_finite() {
+            return T::zero();
+        }
+        let w = 1.0 / self.frequency;
+        let phase = (rel - c(k * w)) * c(std::f64::consts::PI * self.frequency);
+        c::<T>(self.peak(k as u64)) * phase.sin().abs()
+    }
+}

@@ -1,0 +1,16 @@
+//! The grinding-force model of chapter II: the nonlinear law (2.7)–(2.17), its linearisation
+//! (2.18)–(2.21) and the environment's impedance (2.22).
+//!
+//! Task-space vectors are ordered X = [n, t] and F = [F_n, F_t] (SPEC.md).
+
+mod force;
+mod geometry;
+mod impedance;
+mod linear;
+mod params;
+
+pub use force::{force, force_on_branch, Branch};
+pub use geometry::{contact_angle_exact, contact_angle_thesis, plunge_coefficient_exact};
+pub use impedance::impedance;
+pub use linear::{LinearForce, Nominal};
+pub use params::{GrindingParams, KGF, PLUNGE_COEFFICIENT};

@@ -1,0 +1,80 @@
+//! Constants of the grinding process.
+
+use crate::error::ModelError;
+
+/// One kilogram-force in newtons (SPEC.md: the thesis quotes forces in "kg").
+pub const KGF: f64 = 9.80665;
+
+/// The plunge coefficient 0.285 of (2.14)–(2.17), the thesis' rounding of (π/2 − 1)/2.
+pub const PLUNGE_COEFFICIENT: f64 = 0.285;
+
+/// Parameters of the grinding-force law (2.17), SI.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GrindingParams {
+    /// Width of cut b (the plate's thickness), m.
+    pub width: f64,
+    /// Wheel diameter D, m.
+    pub wheel_diameter: f64,
+    /// Grinding friction μ = F_t/F_n, eq. (2.6).
+    pub mu: f64,
+    /// Metal removal parameter Λm, m³/(s·N), eq. (2.3).
+    pub removal_parameter: f64,
+}
+
+impl GrindingParams {
+    /// The thesis' values: b = 10 mm, D = 50.8 mm, μ = 0.7, Λm = 1.0e-8 m³/(s·kgf)
+    /// (per second, not per minute as printed: SPEC.md, docs/errata.md E1).
+    pub fn thesis() -> Self {
+        GrindingParams {
+            width: 0.010,
+            wheel_diameter: 0.0508,
+            mu: 0.7,
+            removal_parameter: 1.0e-8 / KGF,
+        }
+    }
+
+    /// Parameters checked: b, D, Λm finite and > 0, μ finite and ≥ 0.
+    pub fn new(
+        width: f64,
+        wheel_diameter: f64,
+        mu: f64,
+        removal_parameter: f64,
+    ) -> Result<Self, ModelError> {
+        let p = GrindingParams {
+            width,
+            wheel_diameter,
+            mu,
+            removal_parameter,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The rules of [`GrindingParams::new`].
+    pub fn validate(&self) -> Result<(), ModelError> {
+        for (field, v) in [
+            ("width", self.width),
+            ("wheel_diameter", self.wheel_diameter),
+            ("removal_parameter", self.removal_parameter),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ModelError::invalid(field, v, "must be finite and > 0"));
+            }
+        }
+        if !(self.mu.is_finite() && self.mu >= 0.0) {
+            return Err(ModelError::invalid("mu", self.mu, "must be finite and ≥ 0"));
+        }
+        Ok(())
+    }
+
+    /// σ_t = b/Λm of (2.17), N·s/m².
+    pub fn sigma_t(&self) -> f64 {
+        self.width / self.removal_parameter
+    }
+
+    /// σ_n = (0.285 D/d + 1) b/Λm of (2.17) at depth d > 0, N·s/m².
+    pub fn sigma_n(&self, d: f64) -> f64 {
+        (PLUNGE_COEFFICIENT * self.wheel_diameter / d + 1.0) * self.sigma_t()
+    }
+}
