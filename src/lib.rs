@@ -4,6 +4,22 @@
 //! Layout (docs/architecture.md): [`model`] (robot, contours, grinding force, edges,
 //! trajectories; scalar-generic) → control → simulation → analysis → records. The command-line
 //! interface lives in [`cli`].
+//!
+//! The model is written once and runs on `f64` and on dual numbers, so exact derivatives come
+//! from the code that simulates:
+//!
+//! ```
+//! use deburr::model::robot::{Manipulator, Scara};
+//! use nalgebra::Vector2;
+//! use num_dual::DualSVec64;
+//!
+//! let arm = Scara::berkeley();
+//! let q = Vector2::new(0.708, 1.6704);
+//! // J_c (2.34) in closed form, and as the dual-number derivative of the forward kinematics.
+//! let (_, j_dual) =
+//!     num_dual::jacobian(|v: Vector2<DualSVec64<2>>| arm.forward_kinematics(&v), &q);
+//! assert!((arm.jacobian(&q) - j_dual).norm() < 1e-15);
+//! ```
 
 pub mod cli;
 pub mod error;

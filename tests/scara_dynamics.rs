@@ -82,11 +82,30 @@ proptest! {
 #[test]
 fn lumped_inertias_match_spec_and_sympy() {
     let (p1, p2, p3) = Scara::berkeley().p();
-    assert!((p1 - 4.48313).abs() < 5e-6 && (p2 - 0.761238).abs() < 5e-7 && (p3 - 0.544491).abs() < 5e-7, "{p1} {p2} {p3}");
+    assert!(
+        (p1 - 4.48313).abs() < 5e-6 && (p2 - 0.761238).abs() < 5e-7 && (p3 - 0.544491).abs() < 5e-7,
+        "{p1} {p2} {p3}"
+    );
     let r = load("scara_dynamics.json");
-    assert_rel(&[p1, p2, p3], &[r["p1"].as_f64().unwrap(), r["p2"].as_f64().unwrap(), r["p3"].as_f64().unwrap()], 1e-14, 0.0, "p");
+    assert_rel(
+        &[p1, p2, p3],
+        &[
+            r["p1"].as_f64().unwrap(),
+            r["p2"].as_f64().unwrap(),
+            r["p3"].as_f64().unwrap(),
+        ],
+        1e-14,
+        0.0,
+        "p",
+    );
     let printed = ScaraParams::berkeley().p2_printed();
-    assert_rel(&[printed], &[r["p2_printed"].as_f64().unwrap()], 1e-14, 0.0, "p2 printed");
+    assert_rel(
+        &[printed],
+        &[r["p2_printed"].as_f64().unwrap()],
+        1e-14,
+        0.0,
+        "p2 printed",
+    );
 }
 
 /// Erratum E3: the printed p2 = l1 l2c m1 + l1 l2 mp makes M(q) indefinite (at q2 = 0:
@@ -99,7 +118,7 @@ fn printed_p2_makes_mass_matrix_indefinite() {
     let m = Scara::mass_matrix_with(&Vector2::new(0.0, 0.0), p1, p2, p3);
     let ev = SymmetricEigen::new(m).eigenvalues;
     assert!(ev.min() < -0.6, "eigenvalues {ev}"); // −0.665 kg·m²
-    // The corrected p2 satisfies the condition.
+                                                  // The corrected p2 satisfies the condition.
     assert!(p.p2() * p.p2() < p3 * (p1 - p3));
 }
 
@@ -123,12 +142,42 @@ fn model_matches_sympy_reference() {
         let qd = flat(&s["qd"]);
         let (q, qd) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
         let c = arm.coriolis(&q, &qd);
-        assert_rel(&v2(&arm.forward_kinematics(&q)), &flat(&s["position"]), 1e-12, 0.0, "position");
-        assert_rel(&m2(&arm.jacobian(&q)), &flat(&s["jacobian"]), 1e-12, 0.0, "jacobian");
-        assert_rel(&v2(&arm.jacobian_dot_qd(&q, &qd)), &flat(&s["jdot_qd"]), 1e-12, 1e-12, "jdot_qd");
-        assert_rel(&m2(&arm.mass_matrix(&q)), &flat(&s["mass_matrix"]), 1e-12, 0.0, "M");
+        assert_rel(
+            &v2(&arm.forward_kinematics(&q)),
+            &flat(&s["position"]),
+            1e-12,
+            0.0,
+            "position",
+        );
+        assert_rel(
+            &m2(&arm.jacobian(&q)),
+            &flat(&s["jacobian"]),
+            1e-12,
+            0.0,
+            "jacobian",
+        );
+        assert_rel(
+            &v2(&arm.jacobian_dot_qd(&q, &qd)),
+            &flat(&s["jdot_qd"]),
+            1e-12,
+            1e-12,
+            "jdot_qd",
+        );
+        assert_rel(
+            &m2(&arm.mass_matrix(&q)),
+            &flat(&s["mass_matrix"]),
+            1e-12,
+            0.0,
+            "M",
+        );
         assert_rel(&m2(&c), &flat(&s["coriolis"]), 1e-12, 1e-12, "C");
-        assert_rel(&v2(&(c * qd)), &flat(&s["coriolis_qd"]), 1e-12, 1e-12, "C q̇");
+        assert_rel(
+            &v2(&(c * qd)),
+            &flat(&s["coriolis_qd"]),
+            1e-12,
+            1e-12,
+            "C q̇",
+        );
     }
 }
 
@@ -144,21 +193,27 @@ fn free_motion_energy_balance() {
         let f = |t: f64, s: &[f64; 5]| -> [f64; 5] {
             let (q, qd) = (Vector2::new(s[0], s[1]), Vector2::new(s[2], s[3]));
             let u = tau(t);
-            let qdd = arm.mass_matrix(&q).try_inverse().unwrap() * (u - arm.coriolis(&q, &qd) * qd * sign);
+            let qdd = arm.mass_matrix(&q).try_inverse().unwrap()
+                * (u - arm.coriolis(&q, &qd) * qd * sign);
             [qd[0], qd[1], qdd[0], qdd[1], u.dot(&qd)]
         };
         let (h, n) = (1e-4, 20_000);
         let mut s = [0.2, 1.4, 0.5, -0.3, 0.0];
-        let ke = |s: &[f64; 5]| arm.kinetic_energy(&Vector2::new(s[0], s[1]), &Vector2::new(s[2], s[3]));
+        let ke =
+            |s: &[f64; 5]| arm.kinetic_energy(&Vector2::new(s[0], s[1]), &Vector2::new(s[2], s[3]));
         let ke0 = ke(&s);
         for i in 0..n {
             let t = i as f64 * h;
-            let add = |a: &[f64; 5], b: &[f64; 5], k: f64| std::array::from_fn::<f64, 5, _>(|j| a[j] + k * b[j]);
+            let add = |a: &[f64; 5], b: &[f64; 5], k: f64| {
+                std::array::from_fn::<f64, 5, _>(|j| a[j] + k * b[j])
+            };
             let k1 = f(t, &s);
             let k2 = f(t + h / 2.0, &add(&s, &k1, h / 2.0));
             let k3 = f(t + h / 2.0, &add(&s, &k2, h / 2.0));
             let k4 = f(t + h, &add(&s, &k3, h));
-            s = std::array::from_fn(|j| s[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
+            s = std::array::from_fn(|j| {
+                s[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            });
         }
         (ke(&s) - ke0, s[4])
     };
@@ -166,7 +221,10 @@ fn free_motion_energy_balance() {
     assert!(dke.abs() > 0.01, "the run must exchange energy: ΔT = {dke}");
     assert!((dke - work).abs() < 1e-9, "ΔT = {dke} J, W = {work} J");
     let (dke_wrong, work_wrong) = run(-1.0);
-    assert!((dke_wrong - work_wrong).abs() > 1e-4, "a wrong C q̇ must break the balance");
+    assert!(
+        (dke_wrong - work_wrong).abs() > 1e-4,
+        "a wrong C q̇ must break the balance"
+    );
 }
 
 /// Coulomb friction with stiction (erratum E6: at rest the cases test the applied torque):
@@ -185,17 +243,31 @@ fn coulomb_friction_with_stiction() {
 #[test]
 fn torque_saturation_at_limits() {
     let arm = Scara::berkeley();
-    assert_eq!(arm.saturate(&Vector2::new(300.0, -50.0)), Vector2::new(245.0, -39.2));
-    assert_eq!(arm.saturate(&Vector2::new(-100.0, 10.0)), Vector2::new(-100.0, 10.0));
+    assert_eq!(
+        arm.saturate(&Vector2::new(300.0, -50.0)),
+        Vector2::new(245.0, -39.2)
+    );
+    assert_eq!(
+        arm.saturate(&Vector2::new(-100.0, 10.0)),
+        Vector2::new(-100.0, 10.0)
+    );
 }
 
 /// A parameter file with a negative mass is rejected, naming the field and the value.
 #[test]
 fn bad_parameter_file_names_field() {
     let bad = deburr::model::robot::BERKELEY_SCARA_TOML.replace("m4 = 4.85", "m4 = -4.85");
-    let err = ScaraParams::from_toml_str(&bad, "bad.toml").unwrap_err().to_string();
-    assert!(err.contains("mass.m4") && err.contains("-4.85") && err.contains("≥ 0"), "{err}");
-    let unknown = deburr::model::robot::BERKELEY_SCARA_TOML.replace("m4 = 4.85", "m4 = 4.85\nm5 = 1.0");
-    let err = ScaraParams::from_toml_str(&unknown, "bad.toml").unwrap_err().to_string();
+    let err = ScaraParams::from_toml_str(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("mass.m4") && err.contains("-4.85") && err.contains("≥ 0"),
+        "{err}"
+    );
+    let unknown =
+        deburr::model::robot::BERKELEY_SCARA_TOML.replace("m4 = 4.85", "m4 = 4.85\nm5 = 1.0");
+    let err = ScaraParams::from_toml_str(&unknown, "bad.toml")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("m5"), "{err}");
 }

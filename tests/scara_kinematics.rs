@@ -57,9 +57,19 @@ proptest! {
 #[test]
 fn start_point_joint_angles() {
     let arm = Scara::berkeley();
-    let q = arm.inverse_kinematics(&Vector2::new(0.1, 0.4), ElbowBranch::Positive).unwrap();
-    assert!((q[0].to_degrees() - 40.57).abs() < 0.005, "q1 = {}°", q[0].to_degrees());
-    assert!((q[1].to_degrees() - 95.71).abs() < 0.005, "q2 = {}°", q[1].to_degrees());
+    let q = arm
+        .inverse_kinematics(&Vector2::new(0.1, 0.4), ElbowBranch::Positive)
+        .unwrap();
+    assert!(
+        (q[0].to_degrees() - 40.57).abs() < 0.005,
+        "q1 = {}°",
+        q[0].to_degrees()
+    );
+    assert!(
+        (q[1].to_degrees() - 95.71).abs() < 0.005,
+        "q2 = {}°",
+        q[1].to_degrees()
+    );
     let y = arm.forward_kinematics(&q);
     assert!((y - Vector2::new(0.1, 0.4)).norm() < 1e-15);
 }
@@ -68,7 +78,9 @@ fn start_point_joint_angles() {
 #[test]
 fn inverse_kinematics_out_of_reach() {
     let arm = Scara::berkeley();
-    assert!(arm.inverse_kinematics(&Vector2::new(0.5, 0.4), ElbowBranch::Positive).is_none());
+    assert!(arm
+        .inverse_kinematics(&Vector2::new(0.5, 0.4), ElbowBranch::Positive)
+        .is_none());
 }
 
 /// Erratum E5: (2.33) as printed, a matrix L_c times q, is not the forward kinematics; its

@@ -15,7 +15,9 @@ use num_dual::{Dual64, DualSVec64};
 use proptest::prelude::*;
 
 fn thesis_map() -> EllipseThesisMap {
-    EllipseThesisMap { ellipse: Ellipse::THESIS }
+    EllipseThesisMap {
+        ellipse: Ellipse::THESIS,
+    }
 }
 
 fn normal_map() -> EllipseNormalMap {
@@ -133,10 +135,34 @@ fn thesis_map_matches_sympy_reference() {
         let (y, yd) = (flat(&s["y"]), flat(&s["yd"]));
         let (y, yd) = (Vector2::new(y[0], y[1]), Vector2::new(yd[0], yd[1]));
         let (n0, t0) = map.printed_unit_vectors(&y);
-        assert_rel(&v2(&map.task_coords(&y)), &flat(&s["l_ct"]), 1e-12, 0.0, "L_ct");
-        assert_rel(&v2(&map.literal_coords(&y)), &flat(&s["l_ct_literal"]), 1e-12, 0.0, "literal");
-        assert_rel(&m2(&map.jacobian(&y)), &flat(&s["j_ct"]), 1e-12, 0.0, "J_ct");
-        assert_rel(&m2(&map.jacobian_dot(&y, &yd)), &flat(&s["jdot_ct"]), 1e-12, 1e-15, "J̇_ct");
+        assert_rel(
+            &v2(&map.task_coords(&y)),
+            &flat(&s["l_ct"]),
+            1e-12,
+            0.0,
+            "L_ct",
+        );
+        assert_rel(
+            &v2(&map.literal_coords(&y)),
+            &flat(&s["l_ct_literal"]),
+            1e-12,
+            0.0,
+            "literal",
+        );
+        assert_rel(
+            &m2(&map.jacobian(&y)),
+            &flat(&s["j_ct"]),
+            1e-12,
+            0.0,
+            "J_ct",
+        );
+        assert_rel(
+            &m2(&map.jacobian_dot(&y, &yd)),
+            &flat(&s["jdot_ct"]),
+            1e-12,
+            1e-15,
+            "J̇_ct",
+        );
         assert_rel(&v2(&n0), &flat(&s["n0"]), 1e-12, 0.0, "n0");
         assert_rel(&v2(&t0), &flat(&s["t0"]), 1e-12, 0.0, "t0");
     }
@@ -154,9 +180,20 @@ fn normal_map_matches_reference() {
         let x = map.task_coords(&y);
         let th = Ellipse::THESIS.foot_parameter(&y);
         assert_rel(&[th], &[s["theta"].as_f64().unwrap()], 1e-12, 0.0, "θ");
-        assert!((x[0] - s["n"].as_f64().unwrap()).abs() < 1e-15, "n = {} vs {}", x[0], s["n"]);
+        assert!(
+            (x[0] - s["n"].as_f64().unwrap()).abs() < 1e-15,
+            "n = {} vs {}",
+            x[0],
+            s["n"]
+        );
         assert_rel(&[x[1]], &[s["t"].as_f64().unwrap()], 1e-12, 1e-3, "t");
-        assert_rel(&m2(&map.jacobian(&y)), &flat(&s["j_ct"]), 1e-12, 0.0, "J_ct");
+        assert_rel(
+            &m2(&map.jacobian(&y)),
+            &flat(&s["j_ct"]),
+            1e-12,
+            0.0,
+            "J_ct",
+        );
     }
 }
 
@@ -168,7 +205,10 @@ fn arc_length_inverse() {
     assert!(map.arc_length(map.theta_start).abs() < 1e-18);
     let th_end = e.theta_at_x(0.2).unwrap();
     let s_end = map.arc_length(th_end);
-    assert!(s_end > 0.1 && s_end < 0.11, "arc 0.1…0.2 m is {s_end} m long");
+    assert!(
+        s_end > 0.1 && s_end < 0.11,
+        "arc 0.1…0.2 m is {s_end} m long"
+    );
     assert!((map.theta_at_arc_length(s_end) - th_end).abs() < 1e-14);
 }
 
@@ -181,7 +221,9 @@ fn printed_mapping_drops_the_centre() {
     let y = Vector2::new(0.15, 0.4354);
     let diff = (map.literal_coords(&y) - map.task_coords(&y)).norm();
     assert!(diff > 0.05, "h = 0.25 m moves the literal L_ct by {diff} m");
-    let centred = EllipseThesisMap { ellipse: Ellipse::new(0.4, 0.2, 0.0, 0.0).unwrap() };
+    let centred = EllipseThesisMap {
+        ellipse: Ellipse::new(0.4, 0.2, 0.0, 0.0).unwrap(),
+    };
     let yc = Vector2::new(0.15, 0.18);
     assert!((centred.literal_coords(&yc) - centred.task_coords(&yc)).norm() < 1e-15);
 }
@@ -197,9 +239,20 @@ fn printed_tangent_points_against_travel() {
         let th = e.theta_at_x(x).unwrap();
         let y = e.point(th);
         let (n0, t0) = map.frame(&y);
-        let travel = Vector2::new(1.0, -(e.b / e.a) * (x / e.a) / (1.0 - (x / e.a).powi(2)).sqrt()).normalize();
-        assert!(t0.dot(&travel) < -0.99, "t0·travel = {} at x = {x}", t0.dot(&travel));
-        assert!(n0.dot(&e.normal(th)) > 0.999_999, "n0 is the outward normal for x > g");
+        let travel = Vector2::new(
+            1.0,
+            -(e.b / e.a) * (x / e.a) / (1.0 - (x / e.a).powi(2)).sqrt(),
+        )
+        .normalize();
+        assert!(
+            t0.dot(&travel) < -0.99,
+            "t0·travel = {} at x = {x}",
+            t0.dot(&travel)
+        );
+        assert!(
+            n0.dot(&e.normal(th)) > 0.999_999,
+            "n0 is the outward normal for x > g"
+        );
     }
 }
 

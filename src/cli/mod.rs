@@ -10,7 +10,11 @@ use clap::{Parser, Subcommand};
 pub const EXIT_BAD_INPUT: u8 = 2;
 
 #[derive(Debug, Parser)]
-#[command(name = "deburr", version, about = "Robotic deburring and edge grinding, after the thesis, checked")]
+#[command(
+    name = "deburr",
+    version,
+    about = "Robotic deburring and edge grinding, after the thesis, checked"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

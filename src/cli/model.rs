@@ -12,10 +12,20 @@ use crate::model::robot::{Manipulator, Scara, ScaraParams};
 #[derive(Debug, clap::Args)]
 pub struct ModelArgs {
     /// Joint angles q1,q2 in rad (negative values as --q=-0.3,1.2).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
     q: Vec<f64>,
     /// Joint velocities q̇1,q̇2 in rad/s.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_value = "0,0")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        default_value = "0,0"
+    )]
     qd: Vec<f64>,
     /// Print one JSON object instead of a table.
     #[arg(long)]

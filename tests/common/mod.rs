@@ -15,7 +15,11 @@ pub const FD_STEP: f64 = 1e-6;
 pub const FD_TOL: f64 = 1e-7;
 
 /// Jacobian of f: R² → R² by central differences with step h.
-pub fn fd_jacobian(f: impl Fn(&Vector2<f64>) -> Vector2<f64>, x: &Vector2<f64>, h: f64) -> Matrix2<f64> {
+pub fn fd_jacobian(
+    f: impl Fn(&Vector2<f64>) -> Vector2<f64>,
+    x: &Vector2<f64>,
+    h: f64,
+) -> Matrix2<f64> {
     let mut j = Matrix2::zeros();
     for k in 0..2 {
         let mut dx = Vector2::zeros();

@@ -22,12 +22,48 @@ struct Body {
 fn bodies(p: &ScaraParams) -> Vec<Body> {
     let (i, m, l) = (&p.inertia, &p.mass, &p.length);
     vec![
-        Body { mass: m.m1, inertia: i.i1, link: 1, r: 0.0, turns_with_link2: false },
-        Body { mass: m.m2, inertia: i.i2, link: 1, r: l.l1c, turns_with_link2: false },
-        Body { mass: m.m3, inertia: i.i3c, link: 1, r: l.l1, turns_with_link2: false },
-        Body { mass: 0.0, inertia: i.i3, link: 1, r: l.l1, turns_with_link2: true },
-        Body { mass: m.m4, inertia: i.i4, link: 2, r: l.l2c, turns_with_link2: true },
-        Body { mass: m.mp, inertia: i.ip, link: 2, r: l.l2, turns_with_link2: true },
+        Body {
+            mass: m.m1,
+            inertia: i.i1,
+            link: 1,
+            r: 0.0,
+            turns_with_link2: false,
+        },
+        Body {
+            mass: m.m2,
+            inertia: i.i2,
+            link: 1,
+            r: l.l1c,
+            turns_with_link2: false,
+        },
+        Body {
+            mass: m.m3,
+            inertia: i.i3c,
+            link: 1,
+            r: l.l1,
+            turns_with_link2: false,
+        },
+        Body {
+            mass: 0.0,
+            inertia: i.i3,
+            link: 1,
+            r: l.l1,
+            turns_with_link2: true,
+        },
+        Body {
+            mass: m.m4,
+            inertia: i.i4,
+            link: 2,
+            r: l.l2c,
+            turns_with_link2: true,
+        },
+        Body {
+            mass: m.mp,
+            inertia: i.ip,
+            link: 2,
+            r: l.l2,
+            turns_with_link2: true,
+        },
     ]
 }
 

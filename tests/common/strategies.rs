@@ -8,7 +8,10 @@ use deburr::model::contour::Ellipse;
 /// q in the reachable workspace away from singularities: q1 ∈ [−π, π], q2 ∈ [0.15, π − 0.15]
 /// rad (elbow branch q2 > 0, |sin q2| ≥ 0.149 so det J_c = l1 l2 sin q2 stays away from 0).
 pub fn joint_angles() -> impl Strategy<Value = Vector2<f64>> {
-    (-std::f64::consts::PI..std::f64::consts::PI, 0.15..(std::f64::consts::PI - 0.15))
+    (
+        -std::f64::consts::PI..std::f64::consts::PI,
+        0.15..(std::f64::consts::PI - 0.15),
+    )
         .prop_map(|(a, b)| Vector2::new(a, b))
 }
 

@@ -32,7 +32,11 @@ impl Ellipse {
     pub fn new(a: f64, b: f64, g: f64, h: f64) -> Result<Self, ModelError> {
         for (field, v) in [("a", a), ("b", b)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(ModelError::invalid(field, v, "semi-axis must be finite and > 0"));
+                return Err(ModelError::invalid(
+                    field,
+                    v,
+                    "semi-axis must be finite and > 0",
+                ));
             }
         }
         for (field, v) in [("g", g), ("h", h)] {
@@ -60,10 +64,7 @@ impl Ellipse {
 
     /// P′(θ) = dP/dθ, m/rad.
     pub fn point_d<T: Scalar>(&self, theta: T) -> Vector2<T> {
-        Vector2::new(
-            -c::<T>(self.a) * theta.sin(),
-            c::<T>(self.b) * theta.cos(),
-        )
+        Vector2::new(-c::<T>(self.a) * theta.sin(), c::<T>(self.b) * theta.cos())
     }
 
     /// σ(θ) = |P′(θ)| = √(a² sin²θ + b² cos²θ), m/rad.
@@ -92,7 +93,8 @@ impl Ellipse {
     pub fn curvature_d<T: Scalar>(&self, theta: T) -> T {
         let sigma = self.speed(theta);
         let s2 = sigma * sigma;
-        c::<T>(-3.0 * self.a * self.b * (self.a * self.a - self.b * self.b)) * theta.sin()
+        c::<T>(-3.0 * self.a * self.b * (self.a * self.a - self.b * self.b))
+            * theta.sin()
             * theta.cos()
             / (s2 * s2 * sigma)
     }
@@ -119,10 +121,7 @@ impl Ellipse {
         for _ in 0..50 {
             let p = self.point(theta);
             let pd = self.point_d(theta);
-            let pdd = Vector2::new(
-                -c::<T>(self.a) * theta.cos(),
-                -c::<T>(self.b) * theta.sin(),
-            );
+            let pdd = Vector2::new(-c::<T>(self.a) * theta.cos(), -c::<T>(self.b) * theta.sin());
             let r = y - p;
             let g = r.dot(&pd);
             let gd = r.dot(&pdd) - pd.dot(&pd);

@@ -30,7 +30,11 @@ impl EllipseNormalMap {
     /// Coordinates with t = 0 at the point of the upper arc with abscissa `x_start` (m).
     pub fn new(ellipse: Ellipse, x_start: f64) -> Result<Self, ModelError> {
         let theta_start = ellipse.theta_at_x(x_start).ok_or_else(|| {
-            ModelError::invalid("x_start", x_start, "must satisfy |x − g| < a on the ellipse")
+            ModelError::invalid(
+                "x_start",
+                x_start,
+                "must satisfy |x − g| < a on the ellipse",
+            )
         })?;
         Ok(EllipseNormalMap {
             ellipse,
@@ -44,7 +48,9 @@ impl EllipseNormalMap {
         let span = (self.theta_start - re(theta)).abs();
         let panels = (span / PANEL).ceil() as usize;
         self.rule
-            .integrate(theta, c(self.theta_start), panels, |phi| self.ellipse.speed(phi))
+            .integrate(theta, c(self.theta_start), panels, |phi| {
+                self.ellipse.speed(phi)
+            })
     }
 
     /// θ at arc length s (m) from the start, by Newton's method on t(θ) − s (dt/dθ = −σ).

@@ -44,7 +44,11 @@ impl LargeBurr {
             }
         }
         if !(height.is_finite() && height >= 0.0) {
-            return Err(ModelError::invalid("height", height, "must be finite and ≥ 0"));
+            return Err(ModelError::invalid(
+                "height",
+                height,
+                "must be finite and ≥ 0",
+            ));
         }
         Ok(LargeBurr {
             start,

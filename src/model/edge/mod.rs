@@ -59,7 +59,11 @@ impl Edge {
     /// An edge with h_c ≥ 0 (m).
     pub fn new(cut_layer: f64, components: Vec<EdgeComponent>) -> Result<Self, ModelError> {
         if !(cut_layer.is_finite() && cut_layer >= 0.0) {
-            return Err(ModelError::invalid("cut_layer", cut_layer, "h_c must be finite and ≥ 0"));
+            return Err(ModelError::invalid(
+                "cut_layer",
+                cut_layer,
+                "h_c must be finite and ≥ 0",
+            ));
         }
         Ok(Edge {
             cut_layer,

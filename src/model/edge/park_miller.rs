@@ -18,7 +18,11 @@ impl ParkMiller {
     /// A generator with seed 1 ≤ z₀ < 2³¹ − 1.
     pub fn new(seed: u64) -> Result<Self, ModelError> {
         if seed == 0 || seed >= MODULUS {
-            return Err(ModelError::invalid("seed", seed, "must satisfy 1 ≤ seed < 2147483647"));
+            return Err(ModelError::invalid(
+                "seed",
+                seed,
+                "must satisfy 1 ≤ seed < 2147483647",
+            ));
         }
         Ok(ParkMiller { seed })
     }

@@ -46,24 +46,36 @@ impl MeasuredProfile {
             })?;
             let line = rec.position().map(|p| p.line() as usize).unwrap_or(i + 1);
             if rec.len() != 2 {
-                return Err(bad(line, format!("expected 2 columns (s, height), found {}", rec.len())));
+                return Err(bad(
+                    line,
+                    format!("expected 2 columns (s, height), found {}", rec.len()),
+                ));
             }
             let parsed: Result<Vec<f64>, _> = rec.iter().map(str::parse::<f64>).collect();
             let vals = match parsed {
                 Ok(v) => v,
                 Err(_) if s.is_empty() && i == 0 => continue, // a header row
                 Err(_) => {
-                    return Err(bad(line, format!("not two numbers: {:?}", rec.iter().collect::<Vec<_>>())))
+                    return Err(bad(
+                        line,
+                        format!("not two numbers: {:?}", rec.iter().collect::<Vec<_>>()),
+                    ))
                 }
             };
             if !vals.iter().all(|v| v.is_finite()) {
-                return Err(bad(line, format!("values must be finite, found {:?}", vals)));
+                return Err(bad(
+                    line,
+                    format!("values must be finite, found {:?}", vals),
+                ));
             }
             if let Some(&last) = s.last() {
                 if vals[0] <= last {
                     return Err(bad(
                         line,
-                        format!("s = {} must be greater than the previous s = {}", vals[0], last),
+                        format!(
+                            "s = {} must be greater than the previous s = {}",
+                            vals[0], last
+                        ),
                     ));
                 }
             }

@@ -23,10 +23,18 @@ impl RandomBurrs {
     /// Burrs with h_max ≥ 0, f_b > 0 and a Park–Miller seed.
     pub fn new(max_height: f64, frequency: f64, start: f64, seed: u64) -> Result<Self, ModelError> {
         if !(max_height.is_finite() && max_height >= 0.0) {
-            return Err(ModelError::invalid("max_height", max_height, "must be finite and ≥ 0"));
+            return Err(ModelError::invalid(
+                "max_height",
+                max_height,
+                "must be finite and ≥ 0",
+            ));
         }
         if !(frequency.is_finite() && frequency > 0.0) {
-            return Err(ModelError::invalid("frequency", frequency, "must be finite and > 0"));
+            return Err(ModelError::invalid(
+                "frequency",
+                frequency,
+                "must be finite and > 0",
+            ));
         }
         if !start.is_finite() {
             return Err(ModelError::invalid("start", start, "must be finite"));

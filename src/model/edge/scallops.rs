@@ -20,7 +20,11 @@ impl Scallops {
     /// Scallops with p > 0 and 0 < h_s ≤ p/2 (an arc no larger than a half circle).
     pub fn new(period: f64, cusp_height: f64, start: f64) -> Result<Self, ModelError> {
         if !(period.is_finite() && period > 0.0) {
-            return Err(ModelError::invalid("period", period, "must be finite and > 0"));
+            return Err(ModelError::invalid(
+                "period",
+                period,
+                "must be finite and > 0",
+            ));
         }
         if !(cusp_height.is_finite() && cusp_height > 0.0 && cusp_height <= period / 2.0) {
             return Err(ModelError::invalid(

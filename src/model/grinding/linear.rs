@@ -22,13 +22,25 @@ impl Nominal {
     /// A nominal with v_t > 0, v_n ≥ 0, d0 > 0, all finite (the conditions of (2.19)).
     pub fn new(v_t: f64, v_n: f64, d0: f64) -> Result<Self, ModelError> {
         if !(v_t.is_finite() && v_t > 0.0) {
-            return Err(ModelError::invalid("v_t", v_t, "nominal tangential speed must be > 0"));
+            return Err(ModelError::invalid(
+                "v_t",
+                v_t,
+                "nominal tangential speed must be > 0",
+            ));
         }
         if !(v_n.is_finite() && v_n >= 0.0) {
-            return Err(ModelError::invalid("v_n", v_n, "nominal normal speed must be ≥ 0"));
+            return Err(ModelError::invalid(
+                "v_n",
+                v_n,
+                "nominal normal speed must be ≥ 0",
+            ));
         }
         if !(d0.is_finite() && d0 > 0.0) {
-            return Err(ModelError::invalid("d0", d0, "nominal depth of cut must be > 0"));
+            return Err(ModelError::invalid(
+                "d0",
+                d0,
+                "nominal depth of cut must be > 0",
+            ));
         }
         Ok(Nominal { v_t, v_n, d0 })
     }
@@ -89,7 +101,12 @@ impl LinearForce {
     /// The exact remainder F(2.17) − F_linear of the plunging branch: (2.17) is bilinear there,
     /// F_n = (b/Λm)[v_t d + (0.285 D + d) v_n], so the remainder is the second-order term
     /// R_n = (b/Λm)(Δv_t + Δv_n) Δd, R_t = μ R_n (proofs/grinding_linearisation.md).
-    pub fn remainder(p: &GrindingParams, delta_d: f64, delta_vn: f64, delta_vt: f64) -> Vector2<f64> {
+    pub fn remainder(
+        p: &GrindingParams,
+        delta_d: f64,
+        delta_vn: f64,
+        delta_vt: f64,
+    ) -> Vector2<f64> {
         let r_n = p.width / p.removal_parameter * (delta_vt + delta_vn) * delta_d;
         Vector2::new(r_n, p.mu * r_n)
     }

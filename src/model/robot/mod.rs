@@ -53,10 +53,7 @@ pub trait Manipulator {
     /// τ saturated component-wise at the torque limits.
     fn saturate<T: Scalar>(&self, tau: &Vector2<T>) -> Vector2<T> {
         let lim = self.torque_limits();
-        Vector2::new(
-            clamp(tau[0], lim[0]),
-            clamp(tau[1], lim[1]),
-        )
+        Vector2::new(clamp(tau[0], lim[0]), clamp(tau[1], lim[1]))
     }
 
     /// Joint angles that put the tool at `y` on the given elbow branch, or `None` if `y` is out

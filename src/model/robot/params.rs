@@ -126,10 +126,18 @@ impl ScaraParams {
             }
         }
         if l.l1c > l.l1 {
-            return Err(ModelError::invalid("length.l1c", l.l1c, "must not exceed length.l1"));
+            return Err(ModelError::invalid(
+                "length.l1c",
+                l.l1c,
+                "must not exceed length.l1",
+            ));
         }
         if l.l2c > l.l2 {
-            return Err(ModelError::invalid("length.l2c", l.l2c, "must not exceed length.l2"));
+            return Err(ModelError::invalid(
+                "length.l2c",
+                l.l2c,
+                "must not exceed length.l2",
+            ));
         }
         Ok(())
     }

@@ -64,7 +64,12 @@ impl Scara {
         let l = &self.params.length;
         let (l1, l2): (T, T) = (c(l.l1), c(l.l2));
         let q12 = q[0] + q[1];
-        Matrix2::new(l1 * q[0].cos(), l2 * q12.cos(), l1 * q[0].sin(), l2 * q12.sin()) * q
+        Matrix2::new(
+            l1 * q[0].cos(),
+            l2 * q12.cos(),
+            l1 * q[0].sin(),
+            l2 * q12.sin(),
+        ) * q
     }
 }
 
@@ -95,12 +100,7 @@ impl Manipulator for Scara {
         let (l1, l2): (T, T) = (c(l.l1), c(l.l2));
         let q12 = q[0] + q[1];
         let (s1, c1, s12, c12) = (q[0].sin(), q[0].cos(), q12.sin(), q12.cos());
-        Matrix2::new(
-            -l1 * s1 - l2 * s12,
-            -l2 * s12,
-            l1 * c1 + l2 * c12,
-            l2 * c12,
-        )
+        Matrix2::new(-l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12)
     }
 
     /// J̇_c = d/dt of (2.34): [[−l1 c1 q̇1 − l2 c12 q̇12, −l2 c12 q̇12],
