@@ -37,3 +37,30 @@ impl ModelError {
         }
     }
 }
+
+/// `value` if it is finite and > 0, else an error naming `field`.
+pub fn require_positive(field: &str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(field, value, "must be finite and > 0"))
+    }
+}
+
+/// `value` if it is finite and ≥ 0, else an error naming `field`.
+pub fn require_non_negative(field: &str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(field, value, "must be finite and ≥ 0"))
+    }
+}
+
+/// `value` if it is finite, else an error naming `field`.
+pub fn require_finite(field: &str, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::invalid(field, value, "must be finite"))
+    }
+}

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use crate::error::ModelError;
+use crate::error::{require_finite, require_positive, ModelError};
 use crate::model::scalar::{c, Scalar};
 
 /// The ellipse (x − g)²/a² + (y − h)²/b² = 1 of (2.35), axes along x and y; all in m.
@@ -31,18 +31,10 @@ impl Ellipse {
     /// An ellipse with a, b > 0 and finite centre.
     pub fn new(a: f64, b: f64, g: f64, h: f64) -> Result<Self, ModelError> {
         for (field, v) in [("a", a), ("b", b)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ModelError::invalid(
-                    field,
-                    v,
-                    "semi-axis must be finite and > 0",
-                ));
-            }
+            require_positive(field, v)?;
         }
         for (field, v) in [("g", g), ("h", h)] {
-            if !v.is_finite() {
-                return Err(ModelError::invalid(field, v, "centre must be finite"));
-            }
+            require_finite(field, v)?;
         }
         Ok(Ellipse { a, b, g, h })
     }

@@ -1,6 +1,6 @@
 //! The large burrs of simulations 7 and 8 (SPEC.md).
 
-use crate::error::ModelError;
+use crate::error::{require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};
 
 /// A large burr: a trapezoid from `start` to `end` with linear ramps up to `plateau_start` and
@@ -43,13 +43,7 @@ impl LargeBurr {
                 ));
             }
         }
-        if !(height.is_finite() && height >= 0.0) {
-            return Err(ModelError::invalid(
-                "height",
-                height,
-                "must be finite and ≥ 0",
-            ));
-        }
+        require_non_negative("height", height)?;
         Ok(LargeBurr {
             start,
             plateau_start,

@@ -17,7 +17,7 @@ pub use profile::MeasuredProfile;
 pub use random_burrs::RandomBurrs;
 pub use scallops::Scallops;
 
-use crate::error::ModelError;
+use crate::error::{require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};
 
 /// One contribution to the burr height along the edge.
@@ -58,13 +58,7 @@ pub struct Edge {
 impl Edge {
     /// An edge with h_c ≥ 0 (m).
     pub fn new(cut_layer: f64, components: Vec<EdgeComponent>) -> Result<Self, ModelError> {
-        if !(cut_layer.is_finite() && cut_layer >= 0.0) {
-            return Err(ModelError::invalid(
-                "cut_layer",
-                cut_layer,
-                "h_c must be finite and ≥ 0",
-            ));
-        }
+        require_non_negative("cut_layer", cut_layer)?;
         Ok(Edge {
             cut_layer,
             components,

@@ -1,7 +1,7 @@
 //! Random half-sine burrs (figure 4.2a, c; SPEC.md).
 
 use super::ParkMiller;
-use crate::error::ModelError;
+use crate::error::{require_finite, require_non_negative, require_positive, ModelError};
 use crate::model::scalar::{c, re, Scalar};
 
 /// Burr k covers [s0 + k w, s0 + (k + 1) w) with w = 1/f_b, height h_k = h_max u_{k+1} and shape
@@ -22,23 +22,9 @@ pub struct RandomBurrs {
 impl RandomBurrs {
     /// Burrs with h_max ≥ 0, f_b > 0 and a Park–Miller seed.
     pub fn new(max_height: f64, frequency: f64, start: f64, seed: u64) -> Result<Self, ModelError> {
-        if !(max_height.is_finite() && max_height >= 0.0) {
-            return Err(ModelError::invalid(
-                "max_height",
-                max_height,
-                "must be finite and ≥ 0",
-            ));
-        }
-        if !(frequency.is_finite() && frequency > 0.0) {
-            return Err(ModelError::invalid(
-                "frequency",
-                frequency,
-                "must be finite and > 0",
-            ));
-        }
-        if !start.is_finite() {
-            return Err(ModelError::invalid("start", start, "must be finite"));
-        }
+        require_non_negative("max_height", max_height)?;
+        require_positive("frequency", frequency)?;
+        require_finite("start", start)?;
         Ok(RandomBurrs {
             max_height,
             frequency,

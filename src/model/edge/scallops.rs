@@ -1,6 +1,6 @@
 //! Periodic scallops (figure 4.2b, simulation 9; SPEC.md).
 
-use crate::error::ModelError;
+use crate::error::{require_finite, require_positive, ModelError};
 use crate::model::scalar::{c, re, Scalar};
 
 /// Circular arcs of period p and cusp height h_s: burr(s) = R − √(R² − u²) with
@@ -19,13 +19,7 @@ pub struct Scallops {
 impl Scallops {
     /// Scallops with p > 0 and 0 < h_s ≤ p/2 (an arc no larger than a half circle).
     pub fn new(period: f64, cusp_height: f64, start: f64) -> Result<Self, ModelError> {
-        if !(period.is_finite() && period > 0.0) {
-            return Err(ModelError::invalid(
-                "period",
-                period,
-                "must be finite and > 0",
-            ));
-        }
+        require_positive("period", period)?;
         if !(cusp_height.is_finite() && cusp_height > 0.0 && cusp_height <= period / 2.0) {
             return Err(ModelError::invalid(
                 "cusp_height",
@@ -33,9 +27,7 @@ impl Scallops {
                 "must satisfy 0 < h_s ≤ period/2",
             ));
         }
-        if !start.is_finite() {
-            return Err(ModelError::invalid("start", start, "must be finite"));
-        }
+        require_finite("start", start)?;
         Ok(Scallops {
             period,
             cusp_height,

@@ -4,7 +4,7 @@ use nalgebra::{Matrix2, Vector2, Vector3};
 use num_dual::DualSVec64;
 
 use super::{force_on_branch, Branch, GrindingParams};
-use crate::error::ModelError;
+use crate::error::{require_non_negative, require_positive, ModelError};
 
 /// A nominal operating point of (2.18): desired tangential speed ẋ_td > 0 and normal speed
 /// ẋ_nd ≥ 0 (m/s), desired depth of cut d0 = x_nd − x_e > 0 (m).
@@ -21,27 +21,9 @@ pub struct Nominal {
 impl Nominal {
     /// A nominal with v_t > 0, v_n ≥ 0, d0 > 0, all finite (the conditions of (2.19)).
     pub fn new(v_t: f64, v_n: f64, d0: f64) -> Result<Self, ModelError> {
-        if !(v_t.is_finite() && v_t > 0.0) {
-            return Err(ModelError::invalid(
-                "v_t",
-                v_t,
-                "nominal tangential speed must be > 0",
-            ));
-        }
-        if !(v_n.is_finite() && v_n >= 0.0) {
-            return Err(ModelError::invalid(
-                "v_n",
-                v_n,
-                "nominal normal speed must be ≥ 0",
-            ));
-        }
-        if !(d0.is_finite() && d0 > 0.0) {
-            return Err(ModelError::invalid(
-                "d0",
-                d0,
-                "nominal depth of cut must be > 0",
-            ));
-        }
+        require_positive("v_t", v_t)?;
+        require_non_negative("v_n", v_n)?;
+        require_positive("d0", d0)?;
         Ok(Nominal { v_t, v_n, d0 })
     }
 }

@@ -1,6 +1,6 @@
 //! Constants of the grinding process.
 
-use crate::error::ModelError;
+use crate::error::{require_non_negative, require_positive, ModelError};
 
 /// One kilogram-force in newtons (SPEC.md: the thesis quotes forces in "kg").
 pub const KGF: f64 = 9.80665;
@@ -58,13 +58,9 @@ impl GrindingParams {
             ("wheel_diameter", self.wheel_diameter),
             ("removal_parameter", self.removal_parameter),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ModelError::invalid(field, v, "must be finite and > 0"));
-            }
+            require_positive(field, v)?;
         }
-        if !(self.mu.is_finite() && self.mu >= 0.0) {
-            return Err(ModelError::invalid("mu", self.mu, "must be finite and ≥ 0"));
-        }
+        require_non_negative("mu", self.mu)?;
         Ok(())
     }
 

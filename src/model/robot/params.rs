@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use crate::error::ModelError;
+use crate::error::{require_non_negative, require_positive, ModelError};
 
 /// The Berkeley SCARA parameter file shipped in `reference-data/berkeley_scara.toml`.
 pub const BERKELEY_SCARA_TOML: &str = include_str!("../../../reference-data/berkeley_scara.toml");
@@ -110,9 +110,7 @@ impl ScaraParams {
             ("length.l2c", l.l2c),
         ];
         for (field, v) in nonneg {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(ModelError::invalid(field, v, "must be finite and ≥ 0"));
-            }
+            require_non_negative(field, v)?;
         }
         let pos = [
             ("length.l1", l.l1),
@@ -121,9 +119,7 @@ impl ScaraParams {
             ("torque_limit.tau2", self.torque_limit.tau2),
         ];
         for (field, v) in pos {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ModelError::invalid(field, v, "must be finite and > 0"));
-            }
+            require_positive(field, v)?;
         }
         if l.l1c > l.l1 {
             return Err(ModelError::invalid(

@@ -3,7 +3,7 @@
 use nalgebra::Vector2;
 
 use super::{Setpoint, Trajectory};
-use crate::error::ModelError;
+use crate::error::{require_finite, ModelError};
 use crate::model::contour::{tangent_of_normal, Ellipse, EllipseNormalMap};
 
 /// Constant speed V_x along x in the reference frame, as the thesis commanded (SPEC.md):
@@ -22,9 +22,7 @@ pub struct EllipseConstantVx {
 impl EllipseConstantVx {
     /// Checked: the path x_0 … x_0 + V_x·duration stays inside |x − g| < a.
     pub fn new(ellipse: Ellipse, x0: f64, vx: f64, duration: f64) -> Result<Self, ModelError> {
-        if !vx.is_finite() {
-            return Err(ModelError::invalid("vx", vx, "must be finite"));
-        }
+        require_finite("vx", vx)?;
         for x in [x0, x0 + vx * duration] {
             if ellipse.theta_at_x(x).is_none() {
                 return Err(ModelError::invalid(

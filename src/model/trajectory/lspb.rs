@@ -3,7 +3,7 @@
 use nalgebra::Vector2;
 
 use super::{Setpoint, Trajectory};
-use crate::error::ModelError;
+use crate::error::{require_finite, ModelError};
 
 /// The tangential LSPB profile of (4.1) from x_t0 at t = 0 to x_f at t_f with cruise speed V_t:
 /// t_b = (x_t0 − x_f + V_t t_f)/V_t, a_t = V_t/t_b;
@@ -29,9 +29,7 @@ impl Lspb {
     /// overlap and the cruise reaches x_f in time).
     pub fn new(x0: f64, xf: f64, v: f64, tf: f64) -> Result<Self, ModelError> {
         for (field, val) in [("x0", x0), ("xf", xf), ("v", v), ("tf", tf)] {
-            if !val.is_finite() {
-                return Err(ModelError::invalid(field, val, "must be finite"));
-            }
+            require_finite(field, val)?;
         }
         if tf <= 0.0 {
             return Err(ModelError::invalid("tf", tf, "must be > 0"));
