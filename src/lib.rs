@@ -22,7 +22,9 @@
 //! ```
 
 pub mod cli;
+pub mod control;
 pub mod error;
 pub mod model;
+pub mod sim;
 
 pub use error::ModelError;

@@ -82,3 +82,24 @@ impl Edge {
         n - self.surface(n_contour, s)
     }
 }
+
+impl Edge {
+    /// Positions s (m) where burr(s) jumps (the ends of rectangular burrs): the simulator locates
+    /// them as events instead of stepping across.
+    pub fn discontinuities(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for comp in &self.components {
+            if let EdgeComponent::Large(b) = comp {
+                if b.height > 0.0 {
+                    if b.plateau_start == b.start {
+                        out.push(b.start);
+                    }
+                    if b.plateau_end == b.end {
+                        out.push(b.end);
+                    }
+                }
+            }
+        }
+        out
+    }
+}

@@ -29,3 +29,27 @@ pub trait Trajectory {
     /// The set-point at time t ≥ 0 (s).
     fn sample(&self, t: f64) -> Setpoint;
 }
+
+/// The trajectories a scenario can choose, dispatched without dynamic calls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Path {
+    /// Constant velocity along a line.
+    Constant(ConstantSpeed),
+    /// LSPB (4.1) along the straight edge.
+    Lspb(LspbLine),
+    /// The ellipse arc at constant V_x (as the thesis commanded).
+    EllipseVx(EllipseConstantVx),
+    /// The ellipse arc at constant speed along the arc.
+    EllipseSpeed(EllipseConstantSpeed),
+}
+
+impl Trajectory for Path {
+    fn sample(&self, t: f64) -> Setpoint {
+        match self {
+            Path::Constant(p) => p.sample(t),
+            Path::Lspb(p) => p.sample(t),
+            Path::EllipseVx(p) => p.sample(t),
+            Path::EllipseSpeed(p) => p.sample(t),
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! The closed loop as an ODE: arm (2.31), contact force (2.17), inner loop (3.4), outer loop.
+//!
+//! State x = [q1, q2, q̇1, q̇2, z1, z2, z3, z4] (rad, rad/s, controller integrators). The
+//! discrete state (the controller's mode) is an argument. One evaluation allocates nothing.
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::control::{computed_torque, Controller, Measurement, Reference, INTEGRATORS};
+use crate::model::contour::{task_state, Contour, TaskMap};
+use crate::model::edge::Edge;
+use crate::model::grinding::{force, GrindingParams};
+use crate::model::robot::{Manipulator, Scara};
+use crate::model::scalar::{c, sign, Scalar};
+use crate::model::trajectory::{Path, Trajectory};
+
+/// Number of continuous states.
+pub const STATES: usize = 4 + INTEGRATORS;
+
+/// Everything that defines one closed-loop simulation (constants only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedLoop {
+    /// The arm.
+    pub arm: Scara,
+    /// The task coordinates the controller works in.
+    pub control_map: Contour,
+    /// The true contact geometry (straight edge or normal-distance/arc-length coordinates).
+    pub physics_map: Contour,
+    /// The desired contour's n in `physics_map` coordinates, m (0.4 on the straight edge).
+    pub n_contour: f64,
+    /// The rough edge.
+    pub edge: Edge,
+    /// The grinding process.
+    pub grinding: GrindingParams,
+    /// The desired motion.
+    pub path: Path,
+    /// The outer loop.
+    pub controller: Controller,
+    /// Compensate kinetic friction th·sign(q̇) in the inner loop (ideal model).
+    pub friction_compensation: bool,
+}
+
+/// What one evaluation computes besides ẋ, for outputs, events and summaries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aux<T: Scalar> {
+    /// Tool point Y, m.
+    pub y: Vector2<T>,
+    /// X in the controller's coordinates, m.
+    pub x: Vector2<T>,
+    /// e = X_d − X, m.
+    pub e: Vector2<T>,
+    /// Grinding force [F_n, F_t] (2.17), N.
+    pub f: Vector2<T>,
+    /// Position along the edge s, m.
+    pub s: T,
+    /// Depth of cut d, m.
+    pub depth: T,
+    /// Speed into the material v_n and along the edge v_t, m/s.
+    pub v_n: T,
+    pub v_t: T,
+    /// Commanded τ before saturation and applied τ after, N·m.
+    pub tau_cmd: Vector2<T>,
+    pub tau: Vector2<T>,
+    /// Task acceleration command v, m/s².
+    pub v: Vector2<T>,
+}
+
+impl<T: Scalar> Aux<T> {
+    /// Whether either joint torque is at its limit.
+    pub fn saturated(&self) -> bool {
+        self.tau_cmd != self.tau
+    }
+}
+
+/// Why the right-hand side cannot be evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum RhsError {
+    /// det J = 0.
+    #[error("the task Jacobian is singular")]
+    SingularJacobian,
+}
+
+impl ClosedLoop {
+    /// The reference in the controller's coordinates at time t:
+    /// X_d = L_ct(Y_d), Ẋ_d = J_ct Ẏ_d, Ẍ_d = J_ct Ÿ_d + J̇_ct Ẏ_d.
+    pub fn reference<T: Scalar>(&self, t: f64) -> Reference<T> {
+        let sp = self.path.sample(t);
+        let (yd, yv, ya) = (sp.pos.map(c::<T>), sp.vel.map(c::<T>), sp.acc.map(c::<T>));
+        let j = self.control_map.jacobian(&yd);
+        Reference {
+            x: self.control_map.task_coords(&yd),
+            xd: j * yv,
+            xdd: j * ya + self.control_map.jacobian_dot(&yd, &yv) * yv,
+        }
+    }
+
+    /// The contact: the controller's task state, the true geometry, depth of cut, the force
+    /// (2.17), its joint torque Jᵀ F and the force as measured in the controller's frame.
+    fn contact<T: Scalar>(&self, q: &Vector2<T>, qd: &Vector2<T>) -> Contact<T> {
+        let ctl = task_state(&self.arm, &self.control_map, q, qd);
+        let same = self.physics_map == self.control_map;
+        let (n, s, v_n, v_t) = if same {
+            (ctl.x[0], ctl.x[1], ctl.xd[0], ctl.xd[1])
+        } else {
+            let ph = task_state(&self.arm, &self.physics_map, q, qd);
+            (ph.x[0], ph.x[1], ph.xd[0], ph.xd[1])
+        };
+        let (n_hat, t_hat) = self.physics_map.frame(&ctl.y);
+        let depth = self.edge.depth_of_cut(self.n_contour, n, s);
+        let f = force(&self.grinding, depth, v_n, v_t);
+        let f_vec = n_hat * f[0] + t_hat * f[1];
+        let torque = ctl.j_c.transpose() * f_vec;
+        let (nc, tc) = if same {
+            (n_hat, t_hat)
+        } else {
+            self.control_map.frame(&ctl.y)
+        };
+        Contact {
+            measured: Vector2::new(f_vec.dot(&nc), f_vec.dot(&tc)),
+            ctl,
+            s,
+            v_n,
+            v_t,
+            depth,
+            f,
+            torque,
+        }
+    }
+
+    /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ.
+    fn plant<T: Scalar>(
+        &self,
+        q: &Vector2<T>,
+        qd: &Vector2<T>,
+        m: &Matrix2<T>,
+        cor: &Matrix2<T>,
+        tau: &Vector2<T>,
+        contact_torque: &Vector2<T>,
+    ) -> Vector2<T> {
+        let _ = q;
+        let tau_net = tau - cor * qd - contact_torque;
+        let f_s = self.arm.friction(qd, &tau_net);
+        solve2(m, &(tau_net - f_s))
+    }
+
+    /// [q̇, q̈] of the plant under a held torque τ (N·m): the zero-order hold of sampled control.
+    pub fn plant_with_torque<T: Scalar>(&self, state: &[T; STATES], tau: [f64; 2]) -> [T; 4] {
+        let q = Vector2::new(state[0], state[1]);
+        let qd = Vector2::new(state[2], state[3]);
+        let contact = self.contact(&q, &qd);
+        let m = self.arm.mass_matrix(&q);
+        let cor = self.arm.coriolis(&q, &qd);
+        let tau = Vector2::new(c::<T>(tau[0]), c::<T>(tau[1]));
+        let qdd = self.plant(&q, &qd, &m, &cor, &tau, &contact.torque);
+        [qd[0], qd[1], qdd[0], qdd[1]]
+    }
+
+    /// ẋ = f(t, x) in the given controller mode, and the auxiliary quantities.
+    pub fn rhs<T: Scalar>(
+        &self,
+        t: f64,
+        state: &[T; STATES],
+        mode: usize,
+    ) -> Result<([T; STATES], Aux<T>), RhsError> {
+        let q = Vector2::new(state[0], state[1]);
+        let qd = Vector2::new(state[2], state[3]);
+        let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
+        let arm = &self.arm;
+        let k = self.contact(&q, &qd);
+
+        // Outer loop, inner loop (3.4), saturation.
+        let r = self.reference::<T>(t);
+        let meas = Measurement {
+            x: k.ctl.x,
+            xd: k.ctl.xd,
+            f: k.measured,
+        };
+        let (v, zdot) = self.controller.command(mode, &r, &meas, &z);
+        let m = arm.mass_matrix(&q);
+        let cor = arm.coriolis(&q, &qd);
+        let th = arm.params().friction;
+        let f_hat = if self.friction_compensation {
+            Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
+        } else {
+            Vector2::zeros()
+        };
+        let tau_cmd = computed_torque(&m, &cor, &k.ctl.j, &k.ctl.jdot, &qd, &v, &f_hat, &k.torque)
+            .ok_or(RhsError::SingularJacobian)?;
+        let tau = arm.saturate(&tau_cmd);
+        let qdd = self.plant(&q, &qd, &m, &cor, &tau, &k.torque);
+
+        let mut dx = [T::zero(); STATES];
+        dx[0] = qd[0];
+        dx[1] = qd[1];
+        dx[2] = qdd[0];
+        dx[3] = qdd[1];
+        dx[4..].copy_from_slice(&zdot);
+        Ok((
+            dx,
+            Aux {
+                y: k.ctl.y,
+                x: k.ctl.x,
+                e: r.x - k.ctl.x,
+                f: k.f,
+                s: k.s,
+                depth: k.depth,
+                v_n: k.v_n,
+                v_t: k.v_t,
+                tau_cmd,
+                tau,
+                v,
+            },
+        ))
+    }
+
+    /// The state at rest at joint angles q with integrators at zero.
+    pub fn rest_state(q: Vector2<f64>) -> [f64; STATES] {
+        let mut x = [0.0; STATES];
+        x[0] = q[0];
+        x[1] = q[1];
+        x
+    }
+}
+
+/// The contact at one state.
+struct Contact<T: Scalar> {
+    ctl: crate::model::contour::TaskState<T>,
+    s: T,
+    v_n: T,
+    v_t: T,
+    depth: T,
+    f: Vector2<T>,
+    torque: Vector2<T>,
+    measured: Vector2<T>,
+}
+
+/// M⁻¹ b for a symmetric positive definite 2×2 M (Cramer's rule).
+fn solve2<T: Scalar>(m: &Matrix2<T>, b: &Vector2<T>) -> Vector2<T> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Vector2::new(
+        (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det,
+        (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det,
+    )
+}

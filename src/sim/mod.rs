@@ -1,0 +1,12 @@
+//! Simulation of the closed loop: the ODE, its integration with event location, and the
+//! sampled trace.
+
+mod closed_loop;
+mod dopri5;
+mod solver;
+mod trace;
+
+pub use closed_loop::{Aux, ClosedLoop, RhsError, STATES};
+pub use dopri5::dopri5_tableau;
+pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats};
+pub use trace::{Sample, Trace};

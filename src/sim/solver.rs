@@ -1,0 +1,501 @@
+//! Integration of the closed loop with diffsol: Dormand–Prince 5(4) and stiff methods, the force
+//! law's switching surfaces and the controller's mode switches located as events.
+
+use std::cell::Cell;
+use std::time::Instant;
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
+    OdeSolverStopReason, Vector,
+};
+use num_dual::Dual64;
+
+use super::closed_loop::{Aux, ClosedLoop, STATES};
+use super::dopri5::dopri5_tableau;
+use super::trace::{Sample, Trace};
+use crate::control::{Controller, GainSchedule};
+
+/// Integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Explicit Dormand–Prince 5(4) (ode45's class).
+    Dopri5,
+    /// Explicit Tsitouras 5(4).
+    Tsit45,
+    /// ESDIRK3(4), L-stable, for stiff problems (Jacobian by dual numbers).
+    Esdirk34,
+    /// TR-BDF2, L-stable, for stiff problems.
+    TrBdf2,
+    /// Variable-order BDF, for stiff problems.
+    Bdf,
+}
+
+impl Method {
+    /// The name used in scenario files and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Tsit45 => "tsit45",
+            Method::Esdirk34 => "esdirk34",
+            Method::TrBdf2 => "tr_bdf2",
+            Method::Bdf => "bdf",
+        }
+    }
+}
+
+/// How to integrate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    pub method: Method,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerances per state are rtol × these scales: q 1e-3 rad, q̇ 1e-3 rad/s,
+    /// ∫e_p 1e-4 m·s, ∫e_f 1e-1 N·s.
+    pub atol_scale: [f64; STATES],
+    /// End time, s.
+    pub t_end: f64,
+    /// Output interval, s.
+    pub output_interval: f64,
+    /// Zero-order hold of the controller's output at this period (s), or continuous control.
+    pub sample_period: Option<f64>,
+    /// Give up after this many accepted steps.
+    pub max_steps: usize,
+    /// Give up after this many events (a chattering surface the run cannot resolve).
+    pub max_events: usize,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            method: Method::Dopri5,
+            rtol: 1e-6,
+            atol_scale: [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-1, 1e-1],
+            t_end: 10.0,
+            output_interval: 1e-3,
+            sample_period: None,
+            max_steps: 5_000_000,
+            max_events: 200_000,
+        }
+    }
+}
+
+/// Solver statistics of one run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct SolverStats {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub rhs_evaluations: usize,
+    pub jacobian_vector_products: usize,
+    pub events: usize,
+    pub mode_switches: usize,
+    pub wall_time_s: f64,
+}
+
+/// A run that could not be completed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("the ODE solver failed at t = {t} s: {message}")]
+    Solver { t: f64, message: String },
+    #[error("the task Jacobian is singular at t = {t} s (a path through a singularity)")]
+    Singular { t: f64 },
+    #[error("more than {max} events by t = {t} s: the motion chatters on a switching surface")]
+    EventStorm { t: f64, max: usize },
+}
+
+/// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.
+const BASE_ROOTS: usize = 4;
+
+/// Integrates the closed loop from `x0` at t = 0 and samples it every output interval.
+/// `progress` is called with the simulated time now and then.
+pub fn simulate(
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Trace, SolverStats), SimError> {
+    let started = Instant::now();
+    let ctx = Ctx {
+        cl,
+        mode: Cell::new(0),
+        mode_since: Cell::new(0.0),
+        reset_integrators: Cell::new(false),
+        rhs_evals: Cell::new(0),
+        jvp_evals: Cell::new(0),
+        singular_at: Cell::new(None),
+        breaks: cl.edge.discontinuities(),
+        held: Cell::new(None),
+    };
+    let nroots = BASE_ROOTS + ctx.breaks.len();
+    let atol: Vec<f64> = opts.atol_scale.iter().map(|s| s * opts.rtol).collect();
+    let build = OdeBuilder::<NalgebraMat<f64>>::new()
+        .rtol(opts.rtol)
+        .atol(atol)
+        .rhs_implicit(
+            |x, _p, t, y| ctx.rhs(t, x, y),
+            |x, _p, t, v, y| ctx.jvp(t, x, v, y),
+        )
+        .init(move |_p, _t, y| y.copy_from_slice(&x0), STATES)
+        .root(|x, _p, t, g| ctx.roots(t, x, g), nroots)
+        .reset(|x, _p, _t, y| {
+            y.copy_from_slice(x);
+            if ctx.reset_integrators.get() {
+                y[4..].iter_mut().for_each(|z| *z = 0.0);
+            }
+        })
+        .build();
+    let mut problem = build.map_err(|e| SimError::Solver {
+        t: 0.0,
+        message: e.to_string(),
+    })?;
+    problem.ode_options.max_number_timesteps = opts.max_steps;
+    problem.ode_options.max_error_test_failures = 100;
+    let err = |e: diffsol::DiffsolError| SimError::Solver {
+        t: 0.0,
+        message: e.to_string(),
+    };
+    let (trace, mut stats) = match opts.method {
+        Method::Dopri5 => {
+            let tab = dopri5_tableau();
+            let state = problem.rk_state(&tab).map_err(err)?;
+            drive(
+                problem.explicit_rk_solver(state, tab).map_err(err)?,
+                &ctx,
+                opts,
+                progress,
+            )?
+        }
+        Method::Tsit45 => drive(problem.tsit45().map_err(err)?, &ctx, opts, progress)?,
+        Method::Esdirk34 => drive(
+            problem.esdirk34::<NalgebraLU<f64>>().map_err(err)?,
+            &ctx,
+            opts,
+            progress,
+        )?,
+        Method::TrBdf2 => drive(
+            problem.tr_bdf2::<NalgebraLU<f64>>().map_err(err)?,
+            &ctx,
+            opts,
+            progress,
+        )?,
+        Method::Bdf => drive(
+            problem.bdf::<NalgebraLU<f64>>().map_err(err)?,
+            &ctx,
+            opts,
+            progress,
+        )?,
+    };
+    stats.rhs_evaluations = ctx.rhs_evals.get();
+    stats.jacobian_vector_products = ctx.jvp_evals.get();
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    Ok((trace, stats))
+}
+
+/// The shared, interior-mutable context of the closures: the discrete state and counters.
+struct Ctx<'a> {
+    cl: &'a ClosedLoop,
+    mode: Cell<usize>,
+    mode_since: Cell<f64>,
+    reset_integrators: Cell<bool>,
+    rhs_evals: Cell<usize>,
+    jvp_evals: Cell<usize>,
+    singular_at: Cell<Option<f64>>,
+    breaks: Vec<f64>,
+    /// Zero-order hold: the controller's output (τ, ż) held until the next sample.
+    held: Cell<Option<Held>>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Held {
+    tau: [f64; 2],
+    zdot: [f64; 4],
+}
+
+impl Ctx<'_> {
+    fn eval(&self, t: f64, x: &[f64]) -> Option<([f64; STATES], Aux<f64>)> {
+        let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
+        match self.cl.rhs(t, &s, self.mode.get()) {
+            Ok(r) => Some(r),
+            Err(_) => {
+                if self.singular_at.get().is_none() {
+                    self.singular_at.set(Some(t));
+                }
+                None
+            }
+        }
+    }
+
+    fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
+        self.rhs_evals.set(self.rhs_evals.get() + 1);
+        if let Some(h) = self.held.get() {
+            let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
+            let (tau, zdot) = (h.tau, h.zdot);
+            let dx = self.cl.plant_with_torque(&s, tau);
+            y[..4].copy_from_slice(&dx);
+            y[4..].copy_from_slice(&zdot);
+            return;
+        }
+        match self.eval(t, x) {
+            Some((dx, _)) => y.copy_from_slice(&dx),
+            None => y.iter_mut().for_each(|v| *v = f64::NAN),
+        }
+    }
+
+    /// J·v as the directional derivative of the right-hand side with a dual number.
+    fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
+        self.jvp_evals.set(self.jvp_evals.get() + 1);
+        let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
+        if let Some(h) = self.held.get() {
+            let dx = self.cl.plant_with_torque(&s, h.tau);
+            for i in 0..4 {
+                y[i] = dx[i].eps;
+            }
+            y[4..].iter_mut().for_each(|v| *v = 0.0);
+            return;
+        }
+        match self.cl.rhs(t, &s, self.mode.get()) {
+            Ok((dx, _)) => {
+                for i in 0..STATES {
+                    y[i] = dx[i].eps;
+                }
+            }
+            Err(_) => y.iter_mut().for_each(|v| *v = f64::NAN),
+        }
+    }
+
+    /// Root functions: d, v_n, v_t, the schedule's switching function, s − s_k at the edge's
+    /// discontinuities.
+    fn roots(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        let Some((_, aux)) = self.eval(t, x) else {
+            g.iter_mut().for_each(|v| *v = 1.0);
+            return;
+        };
+        g[0] = aux.depth;
+        g[1] = aux.v_n;
+        g[2] = aux.v_t;
+        g[3] = self.switch_function(t, &aux);
+        for (k, b) in self.breaks.iter().enumerate() {
+            g[BASE_ROOTS + k] = aux.s - b;
+        }
+    }
+
+    /// Position mode: F_n − threshold; force mode after the dwell: e_n − return_error; else 1.
+    fn switch_function(&self, t: f64, aux: &Aux<f64>) -> f64 {
+        match &self.cl.controller {
+            Controller::Scheduled(s) => match self.mode.get() {
+                GainSchedule::POSITION => aux.f[0] - s.rule.threshold(),
+                _ if t - self.mode_since.get() >= s.rule.min_dwell => {
+                    aux.e[0] - s.rule.return_error
+                }
+                _ => 1.0,
+            },
+            _ => 1.0,
+        }
+    }
+
+    fn sample(&self, t: f64, x: &[f64]) -> Option<Sample> {
+        let (_, aux) = self.eval(t, x)?;
+        let tau = match self.held.get() {
+            Some(h) => h.tau,
+            None => [aux.tau[0], aux.tau[1]],
+        };
+        Some(Sample {
+            t,
+            x: aux.y[0],
+            y: aux.y[1],
+            e_n: aux.e[0],
+            e_t: aux.e[1],
+            f_n: aux.f[0],
+            f_t: aux.f[1],
+            tau1: tau[0],
+            tau2: tau[1],
+            mode: self.mode.get(),
+            depth: aux.depth,
+            v_n: aux.v_n,
+            v_t: aux.v_t,
+            saturated: aux.saturated(),
+        })
+    }
+
+    /// A mode switch due now, if the schedule asks for one.
+    fn due_switch(&self, t: f64, x: &[f64]) -> Option<usize> {
+        let Controller::Scheduled(s) = &self.cl.controller else {
+            return None;
+        };
+        let (_, aux) = self.eval(t, x)?;
+        s.next_mode(
+            self.mode.get(),
+            t - self.mode_since.get(),
+            aux.f[0],
+            aux.e[0],
+        )
+    }
+
+    /// Latches the controller's output for a zero-order hold.
+    fn latch(&self, t: f64, x: &[f64]) {
+        self.held.set(None);
+        if let Some((dx, aux)) = self.eval(t, x) {
+            self.held.set(Some(Held {
+                tau: [aux.tau[0], aux.tau[1]],
+                zdot: std::array::from_fn(|i| dx[4 + i]),
+            }));
+        }
+    }
+}
+
+/// The event loop around one diffsol solver.
+fn drive<'a, Eqn, S>(
+    mut solver: S,
+    ctx: &Ctx<'_>,
+    opts: &SolverOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Trace, SolverStats), SimError>
+where
+    Eqn: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let mut stats = SolverStats::default();
+    let n_out = (opts.t_end / opts.output_interval).round() as usize;
+    let mut samples = Vec::with_capacity(n_out + 1);
+    let mut next_out = 0usize;
+    let mut buf = NalgebraVec::zeros(STATES, Default::default());
+    let fail = |t: f64, e: diffsol::DiffsolError| match ctx.singular_at.get() {
+        Some(ts) => SimError::Singular { t: ts },
+        None => SimError::Solver {
+            t,
+            message: e.to_string(),
+        },
+    };
+
+    // Initial mode from the initial state (a run may start above a switching threshold).
+    let x0: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+    if let Some(m) = ctx.due_switch(0.0, &x0) {
+        ctx.mode.set(m);
+    }
+    let sample_period = opts.sample_period;
+    let mut next_tick = 0usize;
+    if sample_period.is_some() {
+        ctx.latch(0.0, &x0);
+        next_tick = 1;
+    }
+
+    let next_stop = |ctx: &Ctx<'_>, next_tick: usize| -> f64 {
+        let mut stop = opts.t_end;
+        if let Some(h) = sample_period {
+            stop = stop.min(next_tick as f64 * h);
+        }
+        if let Controller::Scheduled(s) = &ctx.cl.controller {
+            if ctx.mode.get() == GainSchedule::FORCE {
+                let expiry = ctx.mode_since.get() + s.rule.min_dwell;
+                if expiry > 0.0 && expiry < stop {
+                    stop = expiry;
+                }
+            }
+        }
+        stop
+    };
+    let mut stop = next_stop(ctx, next_tick);
+    let t0 = solver.state().t;
+    if stop > t0 {
+        solver.set_stop_time(stop).map_err(|e| fail(t0, e))?;
+    }
+    let mut last_progress = 0.0;
+
+    loop {
+        let t_prev = solver.state().t;
+        let reason = solver.step().map_err(|e| fail(t_prev, e))?;
+        let (t_now, at_event) = match reason {
+            OdeSolverStopReason::InternalTimestep => (solver.state().t, None),
+            OdeSolverStopReason::RootFound(t_root, idx) => (t_root, Some(idx)),
+            OdeSolverStopReason::TstopReached => (solver.state().t, None),
+        };
+        stats.steps += 1;
+        // Outputs up to t_now, from the step's dense output.
+        while next_out <= n_out {
+            let t_out = next_out as f64 * opts.output_interval;
+            if t_out > t_now + 1e-12 * opts.t_end.max(1.0) {
+                break;
+            }
+            let t_eval = t_out.min(solver.state().t).max(t_prev.min(t_out));
+            if t_out <= solver.state().t {
+                solver
+                    .interpolate_inplace(t_eval, &mut buf)
+                    .map_err(|e| fail(t_eval, e))?;
+            } else {
+                buf.copy_from(&solver.state().y.clone());
+            }
+            if let Some(s) = ctx.sample(t_out, buf.batch_as_slice(0)) {
+                samples.push(s);
+            }
+            next_out += 1;
+        }
+        if let Some(idx) = at_event {
+            stats.events += 1;
+            if stats.events > opts.max_events {
+                return Err(SimError::EventStorm {
+                    t: t_now,
+                    max: opts.max_events,
+                });
+            }
+            solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
+            let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+            ctx.reset_integrators.set(false);
+            if idx == 3 {
+                if let Some(m) = ctx.due_switch(t_now, &y) {
+                    switch_mode(ctx, m, t_now, &mut stats);
+                }
+            }
+            solver.apply_reset().map_err(|e| fail(t_now, e))?;
+            ctx.reset_integrators.set(false);
+            stop = next_stop(ctx, next_tick);
+            if stop > t_now {
+                solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
+            }
+        } else if matches!(reason, OdeSolverStopReason::TstopReached) {
+            if t_now >= opts.t_end * (1.0 - 1e-14) {
+                break;
+            }
+            let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+            if let Some(m) = ctx.due_switch(t_now, &y) {
+                switch_mode(ctx, m, t_now, &mut stats);
+            }
+            if let Some(h) = sample_period {
+                if (t_now - next_tick as f64 * h).abs() <= 1e-12 {
+                    ctx.latch(t_now, &y);
+                    next_tick += 1;
+                }
+            }
+            solver.apply_reset().map_err(|e| fail(t_now, e))?;
+            ctx.reset_integrators.set(false);
+            stop = next_stop(ctx, next_tick);
+            solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
+        }
+        if t_now - last_progress >= 0.1 {
+            progress(t_now);
+            last_progress = t_now;
+        }
+    }
+    let st = solver.get_statistics();
+    stats.steps = st.number_of_steps;
+    stats.rejected_steps = st.number_of_error_test_failures;
+    let trace = Trace {
+        mode_names: ctx
+            .cl
+            .controller
+            .mode_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        samples,
+    };
+    Ok((trace, stats))
+}
+
+fn switch_mode(ctx: &Ctx<'_>, mode: usize, t: f64, stats: &mut SolverStats) {
+    ctx.mode.set(mode);
+    ctx.mode_since.set(t);
+    if let Controller::Scheduled(s) = &ctx.cl.controller {
+        ctx.reset_integrators.set(s.rule.reset_integrators);
+    }
+    stats.mode_switches += 1;
+}

@@ -1,0 +1,72 @@
+//! The sampled output of a run.
+
+/// One output sample, SI, on a fixed output interval.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Tool point, m.
+    pub x: f64,
+    pub y: f64,
+    /// Errors e = desired − actual in the controller's task coordinates, m.
+    pub e_n: f64,
+    pub e_t: f64,
+    /// Grinding force, N.
+    pub f_n: f64,
+    pub f_t: f64,
+    /// Applied (saturated) joint torques, N·m.
+    pub tau1: f64,
+    pub tau2: f64,
+    /// Controller mode index (see the trace's mode names).
+    pub mode: usize,
+    /// Depth of cut, m.
+    pub depth: f64,
+    /// Speed into the material and along the edge, m/s.
+    pub v_n: f64,
+    pub v_t: f64,
+    /// Whether a torque is at its limit.
+    pub saturated: bool,
+}
+
+/// The samples of one run and the names of its controller's modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    pub mode_names: Vec<String>,
+    pub samples: Vec<Sample>,
+}
+
+impl Trace {
+    /// The CSV header (SPEC.md's columns first).
+    pub const CSV_HEADER: &'static str =
+        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated";
+
+    /// The trace as CSV text, one row per sample, full precision (`{:e}` round-trips f64).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::with_capacity(self.samples.len() * 200 + 100);
+        s.push_str(Self::CSV_HEADER);
+        s.push('\n');
+        for p in &self.samples {
+            use std::fmt::Write;
+            let _ = writeln!(
+                s,
+                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{}",
+                p.t,
+                p.x,
+                p.y,
+                p.e_n,
+                p.e_t,
+                p.f_n,
+                p.f_t,
+                p.tau1,
+                p.tau2,
+                self.mode_names[p.mode],
+                p.depth,
+                p.v_n,
+                p.v_t,
+                u8::from(p.depth > 0.0),
+                u8::from(p.saturated),
+            );
+        }
+        s
+    }
+}
