@@ -21,10 +21,13 @@
 //! assert!((arm.jacobian(&q) - j_dual).norm() < 1e-15);
 //! ```
 
+pub mod analysis;
 pub mod cli;
 pub mod control;
 pub mod error;
 pub mod model;
+pub mod record;
+pub mod scenario;
 pub mod sim;
 
 pub use error::ModelError;

@@ -1,6 +1,8 @@
 //! The `deburr` command line.
 
 mod model;
+mod reproduce;
+mod run;
 
 use std::process::ExitCode;
 
@@ -24,6 +26,12 @@ struct Cli {
 enum Command {
     /// Evaluate the arm's kinematics and dynamics at one state (SI units).
     Model(model::ModelArgs),
+    /// List the built-in scenarios.
+    List,
+    /// Run one scenario and print its summary.
+    Run(run::RunArgs),
+    /// Run the ten simulations of chapter IV and print the thesis' claims beside our numbers.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// An error the CLI reports on stderr before exiting with [`EXIT_BAD_INPUT`].
@@ -32,6 +40,19 @@ pub enum CliError {
     /// A model-layer error (bad parameter file, bad value).
     #[error(transparent)]
     Model(#[from] crate::error::ModelError),
+    /// A bad scenario.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// A run that failed.
+    #[error("{scenario}: {source}")]
+    Simulation {
+        scenario: String,
+        #[source]
+        source: crate::sim::SimError,
+    },
+    /// An output file that cannot be written.
+    #[error("cannot write {path}: {message}")]
+    Write { path: String, message: String },
     /// A bad command-line value.
     #[error("invalid {field} = {value}: {rule}")]
     Argument {
@@ -46,6 +67,9 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Model(args) => model::run(&args),
+        Command::List => run::list(),
+        Command::Run(args) => run::run(&args),
+        Command::Reproduce(args) => reproduce::run(&args),
     };
     match result {
         Ok(text) => {
@@ -54,7 +78,10 @@ pub fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
+            match e {
+                CliError::Simulation { .. } | CliError::Write { .. } => ExitCode::FAILURE,
+                _ => ExitCode::from(EXIT_BAD_INPUT),
+            }
         }
     }
 }

@@ -70,7 +70,7 @@ impl Default for SolverOptions {
         SolverOptions {
             method: Method::Dopri5,
             rtol: 1e-6,
-            atol_scale: [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-1, 1e-1],
+            atol_scale: [1e-4, 1e-4, 1e-5, 1e-5, 1e-5, 1e-5, 1e-2, 1e-2],
             t_end: 10.0,
             output_interval: 1e-3,
             sample_period: None,
@@ -314,6 +314,8 @@ impl Ctx<'_> {
             v_n: aux.v_n,
             v_t: aux.v_t,
             saturated: aux.saturated(),
+            q: [x[0], x[1]],
+            qd: [x[2], x[3]],
         })
     }
 
@@ -379,7 +381,7 @@ where
         next_tick = 1;
     }
 
-    let next_stop = |ctx: &Ctx<'_>, next_tick: usize| -> f64 {
+    let next_stop = |ctx: &Ctx<'_>, next_tick: usize, now: f64| -> f64 {
         let mut stop = opts.t_end;
         if let Some(h) = sample_period {
             stop = stop.min(next_tick as f64 * h);
@@ -387,14 +389,14 @@ where
         if let Controller::Scheduled(s) = &ctx.cl.controller {
             if ctx.mode.get() == GainSchedule::FORCE {
                 let expiry = ctx.mode_since.get() + s.rule.min_dwell;
-                if expiry > 0.0 && expiry < stop {
+                if expiry > now + 1e-12 && expiry < stop {
                     stop = expiry;
                 }
             }
         }
         stop
     };
-    let mut stop = next_stop(ctx, next_tick);
+    let mut stop = next_stop(ctx, next_tick, 0.0);
     let t0 = solver.state().t;
     if stop > t0 {
         solver.set_stop_time(stop).map_err(|e| fail(t0, e))?;
@@ -429,46 +431,41 @@ where
             }
             next_out += 1;
         }
-        if let Some(idx) = at_event {
-            stats.events += 1;
-            if stats.events > opts.max_events {
-                return Err(SimError::EventStorm {
-                    t: t_now,
-                    max: opts.max_events,
-                });
-            }
-            solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
-            let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
-            ctx.reset_integrators.set(false);
-            if idx == 3 {
-                if let Some(m) = ctx.due_switch(t_now, &y) {
-                    switch_mode(ctx, m, t_now, &mut stats);
+        let at_stop = matches!(reason, OdeSolverStopReason::TstopReached)
+            || (at_event.is_some() && (t_now - stop).abs() <= 1e-12 * opts.t_end.max(1.0));
+        if at_event.is_some() || at_stop {
+            if let Some(idx) = at_event {
+                stats.events += 1;
+                if stats.events > opts.max_events {
+                    return Err(SimError::EventStorm {
+                        t: t_now,
+                        max: opts.max_events,
+                    });
                 }
+                solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
+                let _ = idx;
             }
-            solver.apply_reset().map_err(|e| fail(t_now, e))?;
-            ctx.reset_integrators.set(false);
-            stop = next_stop(ctx, next_tick);
-            if stop > t_now {
-                solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
-            }
-        } else if matches!(reason, OdeSolverStopReason::TstopReached) {
             if t_now >= opts.t_end * (1.0 - 1e-14) {
                 break;
             }
             let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+            ctx.reset_integrators.set(false);
+            // A mode switch due now: at the schedule's root, or when the dwell has expired.
             if let Some(m) = ctx.due_switch(t_now, &y) {
                 switch_mode(ctx, m, t_now, &mut stats);
             }
             if let Some(h) = sample_period {
-                if (t_now - next_tick as f64 * h).abs() <= 1e-12 {
+                if (t_now - next_tick as f64 * h).abs() <= 1e-12 * opts.t_end.max(1.0) {
                     ctx.latch(t_now, &y);
                     next_tick += 1;
                 }
             }
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
-            stop = next_stop(ctx, next_tick);
-            solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
+            stop = next_stop(ctx, next_tick, t_now);
+            if stop > t_now {
+                solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
+            }
         }
         if t_now - last_progress >= 0.1 {
             progress(t_now);

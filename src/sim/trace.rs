@@ -26,6 +26,9 @@ pub struct Sample {
     pub v_t: f64,
     /// Whether a torque is at its limit.
     pub saturated: bool,
+    /// Joint angles (rad) and velocities (rad/s).
+    pub q: [f64; 2],
+    pub qd: [f64; 2],
 }
 
 /// The samples of one run and the names of its controller's modes.
@@ -38,7 +41,7 @@ pub struct Trace {
 impl Trace {
     /// The CSV header (SPEC.md's columns first).
     pub const CSV_HEADER: &'static str =
-        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated";
+        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2";
 
     /// The trace as CSV text, one row per sample, full precision (`{:e}` round-trips f64).
     pub fn to_csv(&self) -> String {
@@ -49,7 +52,7 @@ impl Trace {
             use std::fmt::Write;
             let _ = writeln!(
                 s,
-                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{}",
+                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e}",
                 p.t,
                 p.x,
                 p.y,
@@ -65,6 +68,10 @@ impl Trace {
                 p.v_t,
                 u8::from(p.depth > 0.0),
                 u8::from(p.saturated),
+                p.q[0],
+                p.q[1],
+                p.qd[0],
+                p.qd[1],
             );
         }
         s

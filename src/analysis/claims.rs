@@ -1,0 +1,227 @@
+//! The thesis' claims about simulations 1–10 as data (reference-data/thesis_claims.toml), each
+//! with the machine check that decides it.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::metric;
+use crate::sim::{SolverStats, Trace};
+
+/// The claims file shipped with the crate.
+pub const CLAIMS_TOML: &str = include_str!("../../reference-data/thesis_claims.toml");
+
+/// All claims.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimSet {
+    pub claim: Vec<Claim>,
+}
+
+impl ClaimSet {
+    /// The shipped claims.
+    pub fn thesis() -> Self {
+        toml::from_str(CLAIMS_TOML).expect("reference-data/thesis_claims.toml parses")
+    }
+}
+
+/// One claim of chapter IV.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    pub id: String,
+    /// The scenario it is about.
+    pub scenario: String,
+    /// Where the thesis says it.
+    pub source: String,
+    /// What the thesis says.
+    pub text: String,
+    /// The verdict we stand behind (tests assert it).
+    pub expected: Verdict,
+    pub check: Check,
+}
+
+/// How a claim is decided.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum Check {
+    /// A metric of the scenario over a window lies in [min, max].
+    Range {
+        metric: String,
+        window: [f64; 2],
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    /// metric(scenario, window) relation factor × other_metric(other_scenario, other_window).
+    Compare {
+        metric: String,
+        window: [f64; 2],
+        other_scenario: Option<String>,
+        other_metric: Option<String>,
+        other_window: [f64; 2],
+        relation: Relation,
+        #[serde(default = "one")]
+        factor: f64,
+    },
+    /// The thesis reports that the scenario produced no result: contradicted if it completes.
+    NoResult,
+    /// Not decidable by simulation (yet).
+    NotCheckable { reason: String },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Relation {
+    Less,
+    Greater,
+}
+
+/// A claim's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    Confirmed,
+    Contradicted,
+    NotCheckable,
+}
+
+impl Verdict {
+    /// As printed in the claims table.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Verdict::Confirmed => "confirmed",
+            Verdict::Contradicted => "contradicted",
+            Verdict::NotCheckable => "not checkable",
+        }
+    }
+}
+
+/// A run as the claims see it: its trace and force limit, or why it failed.
+pub type RunResult = Result<(Trace, SolverStats, Option<f64>), String>;
+
+/// The verdict on one claim, with the numbers that decided it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Outcome {
+    pub id: String,
+    pub scenario: String,
+    pub text: String,
+    pub verdict: Verdict,
+    pub expected: Verdict,
+    pub measured: String,
+}
+
+/// Decides every claim from the runs by scenario name.
+pub fn evaluate_claims(set: &ClaimSet, runs: &BTreeMap<String, RunResult>) -> Vec<Outcome> {
+    set.claim
+        .iter()
+        .map(|c| {
+            let (verdict, measured) = decide(c, runs);
+            Outcome {
+                id: c.id.clone(),
+                scenario: c.scenario.clone(),
+                text: c.text.clone(),
+                verdict,
+                expected: c.expected,
+                measured,
+            }
+        })
+        .collect()
+}
+
+fn decide(c: &Claim, runs: &BTreeMap<String, RunResult>) -> (Verdict, String) {
+    let get = |name: &str| -> Result<&(Trace, SolverStats, Option<f64>), String> {
+        match runs.get(name) {
+            Some(Ok(r)) => Ok(r),
+            Some(Err(e)) => Err(format!("{name} failed: {e}")),
+            None => Err(format!("{name} was not run")),
+        }
+    };
+    let value = |name: &str, m: &str, w: [f64; 2]| -> Result<f64, String> {
+        let (trace, _, limit) = get(name)?;
+        metric(trace, m, (w[0], w[1]), *limit).map_err(|e| e.to_string())
+    };
+    let yes = |b: bool| {
+        if b {
+            Verdict::Confirmed
+        } else {
+            Verdict::Contradicted
+        }
+    };
+    match &c.check {
+        Check::NotCheckable { reason } => (Verdict::NotCheckable, reason.clone()),
+        Check::NoResult => match get(&c.scenario) {
+            Ok((_, stats, _)) => (
+                Verdict::Contradicted,
+                format!(
+                    "completes: {} steps in {:.3} s wall time",
+                    stats.steps, stats.wall_time_s
+                ),
+            ),
+            Err(e) => (Verdict::Confirmed, e),
+        },
+        Check::Range {
+            metric: m,
+            window,
+            min,
+            max,
+        } => match value(&c.scenario, m, *window) {
+            Ok(v) => {
+                let ok = min.is_none_or(|lo| v >= lo) && max.is_none_or(|hi| v <= hi);
+                let bounds = match (min, max) {
+                    (Some(lo), Some(hi)) => format!("in [{lo:.4e}, {hi:.4e}]"),
+                    (Some(lo), None) => format!("≥ {lo:.4e}"),
+                    (None, Some(hi)) => format!("≤ {hi:.4e}"),
+                    (None, None) => "any".to_string(),
+                };
+                (
+                    yes(ok),
+                    format!(
+                        "{m} over [{}, {}] s = {v:.4e} (check: {bounds})",
+                        window[0], window[1]
+                    ),
+                )
+            }
+            Err(e) => (Verdict::NotCheckable, e),
+        },
+        Check::Compare {
+            metric: m,
+            window,
+            other_scenario,
+            other_metric,
+            other_window,
+            relation,
+            factor,
+        } => {
+            let other = other_scenario.as_deref().unwrap_or(&c.scenario);
+            let om = other_metric.as_deref().unwrap_or(m);
+            match (
+                value(&c.scenario, m, *window),
+                value(other, om, *other_window),
+            ) {
+                (Ok(a), Ok(b)) => {
+                    let ok = match relation {
+                        Relation::Less => a < factor * b,
+                        Relation::Greater => a > factor * b,
+                    };
+                    let rel = match relation {
+                        Relation::Less => "<",
+                        Relation::Greater => ">",
+                    };
+                    (
+                        yes(ok),
+                        format!(
+                            "{} {m}[{}, {}] = {a:.4e} vs {} {om}[{}, {}] = {b:.4e} (check: {rel} {factor} ×)",
+                            c.scenario, window[0], window[1], other, other_window[0], other_window[1]
+                        ),
+                    )
+                }
+                (Err(e), _) | (_, Err(e)) => (Verdict::NotCheckable, e),
+            }
+        }
+    }
+}

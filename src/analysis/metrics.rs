@@ -1,0 +1,102 @@
+//! Scalar metrics of a trace over a time window, by name: `{stat}_{column}` with stat one of
+//! mean, max, min, rms, std, max_abs, and column one of e_n, e_t, f_n, f_t, depth, v_n, v_t,
+//! tau1, tau2 (SI), or f_n_kgf, f_t_kgf (kilogram-force); and `fraction_out_of_contact`,
+//! `fraction_saturated`, `time_out_of_contact` (s), `time_saturated` (s),
+//! `time_above_limit` (s, needs a limit), `mode_switches` (count).
+
+use crate::model::grinding::KGF;
+use crate::sim::{Sample, Trace};
+
+/// A metric that cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MetricError {
+    #[error("unknown metric {0:?}")]
+    Unknown(String),
+    #[error("no samples in the window [{0}, {1}] s")]
+    EmptyWindow(f64, f64),
+    #[error("metric {0:?} needs a force limit")]
+    NoLimit(String),
+}
+
+/// The value of a named column of a sample.
+pub fn column(s: &Sample, name: &str) -> Option<f64> {
+    Some(match name {
+        "e_n" => s.e_n,
+        "e_t" => s.e_t,
+        "f_n" => s.f_n,
+        "f_t" => s.f_t,
+        "f_n_kgf" => s.f_n / KGF,
+        "f_t_kgf" => s.f_t / KGF,
+        "depth" => s.depth,
+        "v_n" => s.v_n,
+        "v_t" => s.v_t,
+        "tau1" => s.tau1,
+        "tau2" => s.tau2,
+        _ => return None,
+    })
+}
+
+/// The metric `name` over samples with t0 ≤ t ≤ t1; `limit` is the normal force limit in N.
+pub fn metric(
+    trace: &Trace,
+    name: &str,
+    window: (f64, f64),
+    limit: Option<f64>,
+) -> Result<f64, MetricError> {
+    let (t0, t1) = window;
+    let w: Vec<&Sample> = trace
+        .samples
+        .iter()
+        .filter(|s| s.t >= t0 - 1e-12 && s.t <= t1 + 1e-12)
+        .collect();
+    if w.is_empty() {
+        return Err(MetricError::EmptyWindow(t0, t1));
+    }
+    let dt = if trace.samples.len() > 1 {
+        trace.samples[1].t - trace.samples[0].t
+    } else {
+        0.0
+    };
+    let n = w.len() as f64;
+    match name {
+        "fraction_out_of_contact" => {
+            return Ok(w.iter().filter(|s| s.depth <= 0.0).count() as f64 / n)
+        }
+        "fraction_saturated" => return Ok(w.iter().filter(|s| s.saturated).count() as f64 / n),
+        "time_out_of_contact" => return Ok(w.iter().filter(|s| s.depth <= 0.0).count() as f64 * dt),
+        "time_saturated" => return Ok(w.iter().filter(|s| s.saturated).count() as f64 * dt),
+        "time_above_limit" => {
+            let l = limit.ok_or_else(|| MetricError::NoLimit(name.to_string()))?;
+            return Ok(w.iter().filter(|s| s.f_n > l).count() as f64 * dt);
+        }
+        "mode_switches" => {
+            return Ok(w.windows(2).filter(|p| p[0].mode != p[1].mode).count() as f64)
+        }
+        _ => {}
+    }
+    let (stat, col) = name
+        .split_once('_')
+        .map(|(a, b)| {
+            if a == "max" && b.starts_with("abs_") {
+                ("max_abs", &b[4..])
+            } else {
+                (a, b)
+            }
+        })
+        .ok_or_else(|| MetricError::Unknown(name.to_string()))?;
+    let vals: Vec<f64> = w
+        .iter()
+        .map(|s| column(s, col))
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(|| MetricError::Unknown(name.to_string()))?;
+    let mean = vals.iter().sum::<f64>() / n;
+    Ok(match stat {
+        "mean" => mean,
+        "max" => vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        "min" => vals.iter().cloned().fold(f64::INFINITY, f64::min),
+        "max_abs" => vals.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+        "rms" => (vals.iter().map(|v| v * v).sum::<f64>() / n).sqrt(),
+        "std" => (vals.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt(),
+        _ => return Err(MetricError::Unknown(name.to_string())),
+    })
+}

@@ -1,0 +1,11 @@
+//! Analysis of runs: summaries, window metrics, convergence, the thesis' claims.
+
+mod claims;
+mod convergence;
+mod metrics;
+mod summary;
+
+pub use claims::{evaluate_claims, Check, Claim, ClaimSet, Outcome, Verdict, CLAIMS_TOML};
+pub use convergence::{compare_traces, ColumnDifference};
+pub use metrics::{column, metric, MetricError};
+pub use summary::{ErrorStats, ForceStats, Summary};

@@ -1,0 +1,148 @@
+//! `deburr reproduce`: all ten simulations of chapter IV (and the variants the claims need),
+//! and the thesis' claims beside what we measure.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::run::run_scenario;
+use super::CliError;
+use crate::analysis::{evaluate_claims, ClaimSet, Summary, Verdict};
+use crate::scenario;
+
+/// Arguments of `deburr reproduce`.
+#[derive(Debug, clap::Args)]
+pub struct ReproduceArgs {
+    /// Write the claims table and summaries as JSON.
+    #[arg(long)]
+    json: Option<std::path::PathBuf>,
+}
+
+/// `deburr reproduce`.
+pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
+    let claims = ClaimSet::thesis();
+    let mut names: Vec<String> = scenario::THESIS_SCENARIOS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    for c in &claims.claim {
+        if !names.contains(&c.scenario) {
+            names.push(c.scenario.clone());
+        }
+        if let crate::analysis::Check::Compare {
+            other_scenario: Some(o),
+            ..
+        } = &c.check
+        {
+            if !names.contains(o) {
+                names.push(o.clone());
+            }
+        }
+    }
+    let scenarios = names
+        .iter()
+        .map(|n| scenario::load(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let bar = ProgressBar::new(scenarios.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let results = Mutex::new(BTreeMap::new());
+    let next = Mutex::new(0usize);
+    let workers = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(4);
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let i = {
+                    let mut n = next.lock().unwrap();
+                    let i = *n;
+                    *n += 1;
+                    i
+                };
+                let Some(sc) = scenarios.get(i) else { break };
+                let r = run_scenario(sc, true).map(|(t, st)| (t, st, sc.force_limit));
+                bar.set_message(sc.name().to_string());
+                bar.inc(1);
+                results
+                    .lock()
+                    .unwrap()
+                    .insert(sc.name().to_string(), r.map_err(|e| e.to_string()));
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let runs = results.into_inner().unwrap();
+
+    let mut out = String::from(
+        "scenario          F_n mean   F_n max   max|e_n| (after 1 s)   steps   wall\n",
+    );
+    let mut summaries = Vec::new();
+    for sc in &scenarios {
+        match &runs[sc.name()] {
+            Ok((trace, stats, limit)) => {
+                let s = Summary::of(sc.name(), trace, sc.transient, *limit, *stats);
+                out += &format!(
+                    "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12.3} µm {:>10} {:>7.1} ms\n",
+                    sc.name(),
+                    s.f_n.mean / crate::model::grinding::KGF,
+                    s.f_n.max / crate::model::grinding::KGF,
+                    s.e_n.max_abs * 1e6,
+                    s.solver.steps,
+                    s.solver.wall_time_s * 1e3
+                );
+                summaries.push(s);
+            }
+            Err(e) => out += &format!("{:<16} FAILED: {e}\n", sc.name()),
+        }
+    }
+    let outcomes = evaluate_claims(
+        &claims,
+        &runs.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+    );
+    out += "\nclaims of chapter IV: what the thesis says, what we measure\n";
+    let (mut conf, mut contra, mut nc, mut unexpected) = (0, 0, 0, 0);
+    for o in &outcomes {
+        match o.verdict {
+            Verdict::Confirmed => conf += 1,
+            Verdict::Contradicted => contra += 1,
+            Verdict::NotCheckable => nc += 1,
+        }
+        let flag = if o.verdict != o.expected {
+            unexpected += 1;
+            format!("  [expected {}]", o.expected.label())
+        } else {
+            String::new()
+        };
+        out += &format!(
+            "\n[{}] {} ({})\n  thesis:   {}\n  measured: {}{}\n",
+            o.verdict.label().to_uppercase(),
+            o.id,
+            o.scenario,
+            o.text,
+            o.measured,
+            flag
+        );
+    }
+    out += &format!(
+        "\n{} claims: {conf} confirmed, {contra} contradicted, {nc} not checkable; {unexpected} differ from the verdicts we stand behind\n",
+        outcomes.len()
+    );
+    if let Some(path) = &args.json {
+        let v = serde_json::json!({ "summaries": summaries, "claims": outcomes });
+        let text = serde_json::to_string_pretty(&v).expect("serialisable") + "\n";
+        crate::record::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        out += &format!("wrote {}\n", path.display());
+    }
+    Ok(out)
+}

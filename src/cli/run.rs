@@ -1,0 +1,200 @@
+//! `deburr run` and `deburr list`.
+
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::CliError;
+use crate::analysis::{compare_traces, ColumnDifference, Summary};
+use crate::record::write_atomic;
+use crate::scenario::{self, Scenario, BUILTIN};
+use crate::sim::{simulate, Method, SolverStats, Trace};
+
+/// Arguments of `deburr run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// A built-in scenario (see `deburr list`) or a scenario file.
+    scenario: String,
+    /// Write the sampled run as CSV (SPEC.md's columns first).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the summary (and convergence report) as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Relative tolerance (overrides the scenario's).
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Integration method (overrides the scenario's): dopri5, tsit45, esdirk34, tr_bdf2, bdf.
+    #[arg(long)]
+    method: Option<String>,
+    /// Re-run at a 100× tighter tolerance and report the largest difference of each output.
+    #[arg(long)]
+    convergence: bool,
+}
+
+/// The stated convergence tolerance, relative to each output's range, as a multiple of rtol:
+/// an adaptive method's global error is typically 10–1000 times its local tolerance, and the
+/// forces differentiate the state (the plunge term multiplies v_n by 1.5e5 N·s/m).
+pub const CONVERGENCE_FACTOR: f64 = 1000.0;
+
+/// The convergence report: differences to a run at rtol/100, and the stated tolerance.
+#[derive(Debug, Clone, Serialize)]
+pub struct Convergence {
+    pub rtol: f64,
+    pub reference_rtol: f64,
+    /// A column passes when its relative difference is at most this (1000 × rtol).
+    pub tolerance: f64,
+    pub columns: Vec<ColumnDifference>,
+    pub passed: bool,
+}
+
+#[derive(Serialize)]
+struct RunReport<'a> {
+    summary: &'a Summary,
+    method: &'static str,
+    rtol: f64,
+    convergence: Option<&'a Convergence>,
+}
+
+/// Parses a method name.
+pub fn parse_method(s: &str) -> Result<Method, CliError> {
+    Ok(match s {
+        "dopri5" => Method::Dopri5,
+        "tsit45" => Method::Tsit45,
+        "esdirk34" => Method::Esdirk34,
+        "tr_bdf2" => Method::TrBdf2,
+        "bdf" => Method::Bdf,
+        other => {
+            return Err(CliError::Argument {
+                field: "--method".into(),
+                value: other.into(),
+                rule: "must be one of dopri5, tsit45, esdirk34, tr_bdf2, bdf".into(),
+            })
+        }
+    })
+}
+
+/// Runs a scenario with a progress bar on stderr.
+pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), CliError> {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new((sc.options.t_end * 1000.0) as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{prefix} [{bar:30}] {pos}/{len} ms simulated ({elapsed})",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        b.set_prefix(sc.name().to_string());
+        b
+    };
+    let r = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |t| {
+        bar.set_position((t * 1000.0) as u64)
+    });
+    bar.finish_and_clear();
+    r.map_err(|e| CliError::Simulation {
+        scenario: sc.name().to_string(),
+        source: e,
+    })
+}
+
+/// `deburr run`.
+pub fn run(args: &RunArgs) -> Result<String, CliError> {
+    let mut sc = scenario::load(&args.scenario)?;
+    if let Some(r) = args.rtol {
+        if !(r > 1e-14 && r < 0.1) {
+            return Err(CliError::Argument {
+                field: "--rtol".into(),
+                value: r.to_string(),
+                rule: "must lie in (1e-14, 0.1)".into(),
+            });
+        }
+        sc.options.rtol = r;
+    }
+    if let Some(m) = &args.method {
+        sc.options.method = parse_method(m)?;
+    }
+    let (trace, stats) = run_scenario(&sc, false)?;
+    let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
+    let mut out = summary.to_text();
+    let convergence = if args.convergence {
+        let mut fine = sc.clone();
+        fine.options.rtol = sc.options.rtol / 100.0;
+        let (reference, _) = run_scenario(&fine, false)?;
+        let columns = compare_traces(&trace, &reference);
+        let tolerance = CONVERGENCE_FACTOR * sc.options.rtol;
+        let passed = columns.iter().all(|c| c.relative <= tolerance);
+        out += &format!(
+            "convergence: against rtol = {:.1e}; a column passes when max|diff|/max|value| ≤ {tolerance:.1e}\n",
+            fine.options.rtol
+        );
+        for c in &columns {
+            out += &format!(
+                "  {:<5} max|diff| = {:.3e}  (scale {:.3e}, relative {:.3e}) {}\n",
+                c.column,
+                c.max_abs,
+                c.scale,
+                c.relative,
+                if c.relative <= tolerance {
+                    "ok"
+                } else {
+                    "ABOVE TOLERANCE"
+                }
+            );
+        }
+        out += if passed {
+            "  all outputs converged within the stated tolerance\n"
+        } else {
+            "  some outputs differ by more than the stated tolerance\n"
+        };
+        Some(Convergence {
+            rtol: sc.options.rtol,
+            reference_rtol: fine.options.rtol,
+            tolerance,
+            columns,
+            passed,
+        })
+    } else {
+        None
+    };
+    if let Some(path) = &args.csv {
+        write_atomic(path, trace.to_csv().as_bytes()).map_err(|e| CliError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        out += &format!("wrote {} ({} rows)\n", path.display(), trace.samples.len());
+    }
+    if let Some(path) = &args.json {
+        let report = RunReport {
+            summary: &summary,
+            method: sc.options.method.name(),
+            rtol: sc.options.rtol,
+            convergence: convergence.as_ref(),
+        };
+        let text = serde_json::to_string_pretty(&report).expect("serialisable") + "\n";
+        write_atomic(path, text.as_bytes()).map_err(|e| CliError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        out += &format!("wrote {}\n", path.display());
+    }
+    Ok(out)
+}
+
+/// `deburr list`.
+pub fn list() -> Result<String, CliError> {
+    let mut out = String::new();
+    for (name, _) in BUILTIN {
+        let sc = scenario::load(name)?;
+        out += &format!(
+            "{:<17} {:<9} {}\n",
+            name,
+            sc.options.method.name(),
+            sc.file.title
+        );
+    }
+    Ok(out)
+}

@@ -1,0 +1,540 @@
+//! From a parsed scenario file to a validated closed loop, solver options and initial state.
+
+use std::path::Path;
+
+use nalgebra::Vector2;
+
+use super::schema::*;
+use super::ScenarioError;
+use crate::control::{
+    Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
+};
+use crate::error::ModelError;
+use crate::model::contour::{
+    Contour, Ellipse, EllipseNormalMap, EllipseThesisMap, StraightEdge, TaskMap,
+};
+use crate::model::edge::{Edge, EdgeComponent, LargeBurr, MeasuredProfile, RandomBurrs, Scallops};
+use crate::model::grinding::{GrindingParams, KGF};
+use crate::model::robot::{ElbowBranch, Manipulator, Scara, ScaraParams};
+use crate::model::trajectory::{
+    ConstantSpeed, EllipseConstantSpeed, EllipseConstantVx, Lspb, LspbLine, Path as PathKind,
+    Trajectory,
+};
+use crate::sim::{ClosedLoop, SolverOptions, STATES};
+
+/// A validated scenario, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file as read.
+    pub file: ScenarioFile,
+    /// Where it came from.
+    pub origin: String,
+    /// The closed loop.
+    pub closed_loop: ClosedLoop,
+    /// How to integrate it.
+    pub options: SolverOptions,
+    /// Initial state.
+    pub x0: [f64; STATES],
+    /// Statistics window start, s.
+    pub transient: f64,
+    /// Normal force limit for "time above limit", N.
+    pub force_limit: Option<f64>,
+}
+
+/// |sin q2| below this counts as a singular configuration (det J_c = l1 l2 sin q2).
+const MIN_SIN_Q2: f64 = 0.05;
+
+impl Scenario {
+    /// Parses and validates a scenario; relative paths are resolved against `dir`.
+    pub fn from_toml(text: &str, origin: &str, dir: &Path) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        Builder { origin, dir }.build(file)
+    }
+
+    /// The scenario's name.
+    pub fn name(&self) -> &str {
+        &self.file.name
+    }
+}
+
+struct Builder<'a> {
+    origin: &'a str,
+    dir: &'a Path,
+}
+
+impl Builder<'_> {
+    fn invalid(&self, field: &str, value: impl std::fmt::Display, rule: &str) -> ScenarioError {
+        ScenarioError::Invalid {
+            origin: self.origin.to_string(),
+            field: field.to_string(),
+            value: value.to_string(),
+            rule: rule.to_string(),
+        }
+    }
+
+    fn section(&self, section: &str) -> impl Fn(ModelError) -> ScenarioError + '_ {
+        let section = section.to_string();
+        move |e| ScenarioError::in_section(self.origin, &section, e)
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64, ScenarioError> {
+        crate::error::require_positive(field, v).map_err(self.section(""))
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64, ScenarioError> {
+        crate::error::require_non_negative(field, v).map_err(self.section(""))
+    }
+
+    fn build(&self, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
+        let duration = self.positive("duration", f.duration)?;
+        let arm = self.robot(&f.robot)?;
+        let (control_map, physics_map, n_contour, ellipse) = self.contour(&f)?;
+        let (path, s0) = self.trajectory(&f.trajectory, ellipse, duration, &physics_map)?;
+        let edge = self.edge(&f.edge, s0)?;
+        let grinding = self.grinding(&f.grinding)?;
+        let controller = self.controller(&f.controller)?;
+        let options = self.solver(&f.solver, duration)?;
+        let closed_loop = ClosedLoop {
+            arm,
+            control_map,
+            physics_map,
+            n_contour,
+            edge,
+            grinding,
+            path,
+            controller,
+            friction_compensation: f.robot.friction_compensation,
+        };
+        self.check_workspace(&closed_loop, duration)?;
+        let x0 = self.initial_state(&closed_loop, &f.initial)?;
+        let transient = f.outputs.transient;
+        if !(transient.is_finite() && (0.0..duration).contains(&transient)) {
+            return Err(self.invalid("outputs.transient", transient, "must lie in [0, duration)"));
+        }
+        let force_limit = match f.outputs.force_limit_kgf {
+            Some(v) => Some(self.positive("outputs.force_limit_kgf", v)? * KGF),
+            None => match &closed_loop.controller {
+                Controller::Scheduled(s) => Some(s.rule.force_limit),
+                _ => None,
+            },
+        };
+        Ok(Scenario {
+            origin: self.origin.to_string(),
+            file: f,
+            closed_loop,
+            options,
+            x0,
+            transient,
+            force_limit,
+        })
+    }
+
+    fn robot(&self, r: &RobotSpec) -> Result<Scara, ScenarioError> {
+        let params = if r.parameters == "berkeley" {
+            ScaraParams::berkeley()
+        } else {
+            let path = self.dir.join(&r.parameters);
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                self.invalid(
+                    "robot.parameters",
+                    &r.parameters,
+                    &format!("cannot read: {e}"),
+                )
+            })?;
+            ScaraParams::from_toml_str(&text, &path.display().to_string())
+                .map_err(self.section("robot"))?
+        };
+        Ok(Scara::new(params))
+    }
+
+    fn contour(
+        &self,
+        f: &ScenarioFile,
+    ) -> Result<(Contour, Contour, f64, Option<Ellipse>), ScenarioError> {
+        match &f.contour {
+            ContourSpec::Straight { y0 } => {
+                crate::error::require_finite("y0", *y0).map_err(self.section("contour"))?;
+                let m = Contour::Straight(StraightEdge { y0: *y0 });
+                Ok((m.clone(), m, *y0, None))
+            }
+            ContourSpec::Ellipse {
+                a,
+                b,
+                g,
+                h,
+                coordinates,
+            } => {
+                let e = Ellipse::new(*a, *b, *g, *h).map_err(self.section("contour"))?;
+                let x_start =
+                    match &f.trajectory {
+                        TrajectorySpec::EllipseVx { start, .. }
+                        | TrajectorySpec::EllipseSpeed { start, .. } => *start,
+                        _ => return Err(self.invalid(
+                            "trajectory.kind",
+                            "a straight-edge trajectory",
+                            "an ellipse contour needs kind = \"ellipse_vx\" or \"ellipse_speed\"",
+                        )),
+                    };
+                let normal =
+                    EllipseNormalMap::new(e, x_start).map_err(self.section("trajectory"))?;
+                let control = match coordinates {
+                    EllipseCoordinates::Normal => Contour::EllipseNormal(normal),
+                    EllipseCoordinates::Thesis => {
+                        Contour::EllipseThesis(EllipseThesisMap { ellipse: e })
+                    }
+                };
+                Ok((control, Contour::EllipseNormal(normal), 0.0, Some(e)))
+            }
+        }
+    }
+
+    fn trajectory(
+        &self,
+        t: &TrajectorySpec,
+        ellipse: Option<Ellipse>,
+        duration: f64,
+        physics: &Contour,
+    ) -> Result<(PathKind, f64), ScenarioError> {
+        let y0 = match physics {
+            Contour::Straight(s) => s.y0,
+            _ => 0.0,
+        };
+        let need_straight = |kind: &str| {
+            if ellipse.is_some() {
+                Err(self.invalid(
+                    "trajectory.kind",
+                    kind,
+                    "a straight-edge trajectory needs contour kind = \"straight\"",
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        match t {
+            TrajectorySpec::Constant { start, speed } => {
+                need_straight("constant")?;
+                crate::error::require_finite("start", *start)
+                    .map_err(self.section("trajectory"))?;
+                self.positive("trajectory.speed", *speed)?;
+                Ok((
+                    PathKind::Constant(ConstantSpeed {
+                        start: Vector2::new(*start, y0),
+                        velocity: Vector2::new(*speed, 0.0),
+                    }),
+                    *start,
+                ))
+            }
+            TrajectorySpec::Lspb {
+                start,
+                end,
+                speed,
+                final_time,
+            } => {
+                need_straight("lspb")?;
+                let profile = Lspb::new(*start, *end, *speed, *final_time)
+                    .map_err(self.section("trajectory"))?;
+                Ok((PathKind::Lspb(LspbLine { profile, y0 }), *start))
+            }
+            TrajectorySpec::EllipseVx { start, vx } => {
+                let e = ellipse.ok_or_else(|| {
+                    self.invalid(
+                        "trajectory.kind",
+                        "ellipse_vx",
+                        "needs contour kind = \"ellipse\"",
+                    )
+                })?;
+                let p = EllipseConstantVx::new(e, *start, *vx, duration)
+                    .map_err(self.section("trajectory"))?;
+                Ok((PathKind::EllipseVx(p), 0.0))
+            }
+            TrajectorySpec::EllipseSpeed { start, speed } => {
+                let e = ellipse.ok_or_else(|| {
+                    self.invalid(
+                        "trajectory.kind",
+                        "ellipse_speed",
+                        "needs contour kind = \"ellipse\"",
+                    )
+                })?;
+                self.positive("trajectory.speed", *speed)?;
+                let map = EllipseNormalMap::new(e, *start).map_err(self.section("trajectory"))?;
+                let end = map.theta_at_arc_length(speed * duration);
+                if !(end > 0.0 && end < std::f64::consts::PI) {
+                    return Err(self.invalid(
+                        "trajectory.speed",
+                        speed,
+                        "the path leaves the ellipse's upper arc within the duration",
+                    ));
+                }
+                Ok((
+                    PathKind::EllipseSpeed(EllipseConstantSpeed { map, speed: *speed }),
+                    0.0,
+                ))
+            }
+        }
+    }
+
+    fn edge(&self, e: &EdgeSpec, s0: f64) -> Result<Edge, ScenarioError> {
+        let mut comps = Vec::new();
+        for (i, b) in e.burrs.iter().enumerate() {
+            let sec = format!("edge.burrs[{i}]");
+            let comp = match b {
+                BurrSpec::Random {
+                    max_height,
+                    frequency,
+                    seed,
+                    start,
+                } => EdgeComponent::Random(
+                    RandomBurrs::new(*max_height, *frequency, start.unwrap_or(s0), *seed)
+                        .map_err(self.section(&sec))?,
+                ),
+                BurrSpec::Scallops {
+                    period,
+                    cusp_height,
+                    start,
+                } => EdgeComponent::Scallops(
+                    Scallops::new(*period, *cusp_height, start.unwrap_or(s0))
+                        .map_err(self.section(&sec))?,
+                ),
+                BurrSpec::Rectangle { start, end, height } => EdgeComponent::Large(
+                    LargeBurr::rectangle(*start, *end, *height).map_err(self.section(&sec))?,
+                ),
+                BurrSpec::Trapezoid {
+                    start,
+                    plateau_start,
+                    plateau_end,
+                    end,
+                    height,
+                } => EdgeComponent::Large(
+                    LargeBurr::trapezoid(*start, *plateau_start, *plateau_end, *end, *height)
+                        .map_err(self.section(&sec))?,
+                ),
+                BurrSpec::Profile { file } => EdgeComponent::Measured(
+                    MeasuredProfile::from_csv_file(&self.dir.join(file))
+                        .map_err(self.section(&sec))?,
+                ),
+            };
+            comps.push(comp);
+        }
+        Edge::new(e.cut_layer, comps).map_err(self.section("edge"))
+    }
+
+    fn grinding(&self, g: &GrindingSpec) -> Result<GrindingParams, ScenarioError> {
+        let lambda = match (g.removal_parameter_kgf, g.removal_parameter) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "grinding.removal_parameter",
+                    "both removal_parameter and removal_parameter_kgf",
+                    "give one of them",
+                ))
+            }
+            (Some(k), None) => self.positive("grinding.removal_parameter_kgf", k)? / KGF,
+            (None, Some(n)) => n,
+            (None, None) => GrindingParams::thesis().removal_parameter,
+        };
+        GrindingParams::new(g.width, g.wheel_diameter, g.mu, lambda)
+            .map_err(self.section("grinding"))
+    }
+
+    fn force_pair(
+        &self,
+        field: &str,
+        kgf: Option<[f64; 2]>,
+        newton: Option<[f64; 2]>,
+    ) -> Result<Vector2<f64>, ScenarioError> {
+        let v = match (kgf, newton) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(field, "both _kgf and N values", "give one of them"))
+            }
+            (Some(k), None) => Vector2::new(k[0] * KGF, k[1] * KGF),
+            (None, Some(n)) => Vector2::from(n),
+            (None, None) => Vector2::zeros(),
+        };
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(self.invalid(field, format!("{v:?}"), "must be finite"));
+        }
+        Ok(v)
+    }
+
+    fn pair(
+        &self,
+        field: &str,
+        v: [f64; 2],
+        positive: bool,
+    ) -> Result<Vector2<f64>, ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            let f = format!("{field}[{i}]");
+            if positive {
+                self.positive(&f, *x)?;
+            } else {
+                self.non_negative(&f, *x)?;
+            }
+        }
+        Ok(Vector2::from(v))
+    }
+
+    fn gains(&self, sec: &str, g: &GainsSpec) -> Result<SimultaneousPF, ScenarioError> {
+        Ok(SimultaneousPF {
+            kp: self.pair(&format!("{sec}.kp"), g.kp, false)?,
+            kd: self.pair(&format!("{sec}.kd"), g.kd, false)?,
+            ki: self.pair(&format!("{sec}.ki"), g.ki, false)?,
+            kf: self.pair(&format!("{sec}.kf"), g.kf, false)?,
+            kfi: self.pair(&format!("{sec}.kfi"), g.kfi, false)?,
+            desired_force: self.force_pair(
+                &format!("{sec}.desired_force"),
+                g.desired_force_kgf,
+                g.desired_force,
+            )?,
+        })
+    }
+
+    fn controller(&self, c: &ControllerSpec) -> Result<Controller, ScenarioError> {
+        Ok(match c {
+            ControllerSpec::Impedance {
+                mass,
+                damping,
+                stiffness,
+                desired_force_kgf,
+                desired_force,
+            } => Controller::Impedance(Impedance {
+                mass: self.pair("controller.mass", *mass, true)?,
+                damping: self.pair("controller.damping", *damping, false)?,
+                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
+                desired_force: self.force_pair(
+                    "controller.desired_force",
+                    *desired_force_kgf,
+                    *desired_force,
+                )?,
+            }),
+            ControllerSpec::HybridImpedance {
+                mass,
+                damping,
+                stiffness,
+                position_controlled,
+                desired_force_kgf,
+                desired_force,
+            } => Controller::HybridImpedance(HybridImpedance {
+                mass: self.pair("controller.mass", *mass, true)?,
+                damping: self.pair("controller.damping", *damping, false)?,
+                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
+                position_controlled: *position_controlled,
+                desired_force: self.force_pair(
+                    "controller.desired_force",
+                    *desired_force_kgf,
+                    *desired_force,
+                )?,
+            }),
+            ControllerSpec::Simultaneous(g) => {
+                Controller::Simultaneous(self.gains("controller", g)?)
+            }
+            ControllerSpec::Scheduled {
+                position,
+                force,
+                schedule,
+            } => {
+                let limit = match (schedule.force_limit_kgf, schedule.force_limit) {
+                    (Some(k), None) => k * KGF,
+                    (None, Some(n)) => n,
+                    _ => {
+                        return Err(self.invalid(
+                            "controller.schedule.force_limit",
+                            "none or both of force_limit and force_limit_kgf",
+                            "give exactly one of them",
+                        ))
+                    }
+                };
+                let rule = ScheduleRule {
+                    force_limit: limit,
+                    switch_fraction: schedule.switch_fraction,
+                    setpoint_fraction: schedule.setpoint_fraction,
+                    min_dwell: schedule.min_dwell,
+                    return_error: schedule.return_error,
+                    reset_integrators: schedule.reset_integrators,
+                };
+                Controller::Scheduled(
+                    GainSchedule::new(
+                        self.gains("controller.position", position)?,
+                        self.gains("controller.force", force)?,
+                        rule,
+                    )
+                    .map_err(self.section("controller.schedule"))?,
+                )
+            }
+        })
+    }
+
+    fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {
+        if !(s.rtol > 1e-14 && s.rtol < 0.1) {
+            return Err(self.invalid("solver.rtol", s.rtol, "must lie in (1e-14, 0.1)"));
+        }
+        let dt = self.positive("solver.output_interval", s.output_interval)?;
+        if dt > duration {
+            return Err(self.invalid("solver.output_interval", dt, "must not exceed duration"));
+        }
+        if let Some(h) = s.sample_period {
+            self.positive("solver.sample_period", h)?;
+        }
+        Ok(SolverOptions {
+            method: s.method,
+            rtol: s.rtol,
+            t_end: duration,
+            output_interval: dt,
+            sample_period: s.sample_period,
+            ..SolverOptions::default()
+        })
+    }
+
+    /// Every point of the desired path must be reachable on the q2 > 0 branch and away from the
+    /// singularity sin q2 = 0.
+    fn check_workspace(&self, cl: &ClosedLoop, duration: f64) -> Result<(), ScenarioError> {
+        let n = 200;
+        for i in 0..=n {
+            let t = duration * i as f64 / n as f64;
+            let y = cl.path.sample(t).pos;
+            let where_ = format!("t = {t:.3} s, (x, y) = ({:.4}, {:.4}) m", y[0], y[1]);
+            let q = cl
+                .arm
+                .inverse_kinematics(&y, ElbowBranch::Positive)
+                .ok_or_else(|| {
+                    self.invalid("trajectory", &where_, "the path leaves the arm's workspace")
+                })?;
+            if q[1].sin().abs() < MIN_SIN_Q2 {
+                return Err(self.invalid(
+                    "trajectory",
+                    &where_,
+                    &format!("the path passes within |sin q2| < {MIN_SIN_Q2} of a singularity"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// At rest at the path's start on the desired contour, or `clearance` outside the edge.
+    fn initial_state(
+        &self,
+        cl: &ClosedLoop,
+        init: &InitialSpec,
+    ) -> Result<[f64; STATES], ScenarioError> {
+        let mut y = cl.path.sample(0.0).pos;
+        if let Some(c) = init.clearance_from_edge {
+            let c = self.positive("initial.clearance_from_edge", c)?;
+            let x = cl.physics_map.task_coords(&y);
+            let surface = cl.edge.surface(cl.n_contour, x[1]);
+            let (n_hat, _) = cl.physics_map.frame(&y);
+            y += n_hat * (surface - c - x[0]);
+        }
+        let q = cl
+            .arm
+            .inverse_kinematics(&y, ElbowBranch::Positive)
+            .ok_or_else(|| {
+                self.invalid(
+                    "initial",
+                    format!("{y:?}"),
+                    "the start point is out of reach",
+                )
+            })?;
+        Ok(ClosedLoop::rest_state(q))
+    }
+}

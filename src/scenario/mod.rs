@@ -1,0 +1,61 @@
+//! Scenario files: the TOML schema, its validation, and the ten simulations of chapter IV built
+//! in (`scenarios/sim1.toml` … `scenarios/sim10.toml` and variants).
+
+mod build;
+mod error;
+pub mod schema;
+
+pub use build::Scenario;
+pub use error::ScenarioError;
+
+/// The scenarios shipped in `scenarios/`, by name, with their text.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("sim1", include_str!("../../scenarios/sim1.toml")),
+    ("sim2", include_str!("../../scenarios/sim2.toml")),
+    ("sim3", include_str!("../../scenarios/sim3.toml")),
+    ("sim4", include_str!("../../scenarios/sim4.toml")),
+    (
+        "sim4-approach",
+        include_str!("../../scenarios/sim4-approach.toml"),
+    ),
+    ("sim5", include_str!("../../scenarios/sim5.toml")),
+    ("sim6", include_str!("../../scenarios/sim6.toml")),
+    ("sim7", include_str!("../../scenarios/sim7.toml")),
+    ("sim8", include_str!("../../scenarios/sim8.toml")),
+    (
+        "sim8-impedance",
+        include_str!("../../scenarios/sim8-impedance.toml"),
+    ),
+    ("sim9", include_str!("../../scenarios/sim9.toml")),
+    ("sim10", include_str!("../../scenarios/sim10.toml")),
+    (
+        "sim10-thesis-map",
+        include_str!("../../scenarios/sim10-thesis-map.toml"),
+    ),
+];
+
+/// The ten simulations of chapter IV, in order.
+pub const THESIS_SCENARIOS: [&str; 10] = [
+    "sim1", "sim2", "sim3", "sim4", "sim5", "sim6", "sim7", "sim8", "sim9", "sim10",
+];
+
+/// A built-in scenario by name, or a scenario file by path.
+pub fn load(name_or_path: &str) -> Result<Scenario, ScenarioError> {
+    if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        return Scenario::from_toml(text, &format!("scenarios/{name}.toml"), &dir);
+    }
+    let path = std::path::Path::new(name_or_path);
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::NotFound {
+        message: format!(
+            "{name_or_path}: neither a built-in scenario ({}) nor a readable file: {e}",
+            BUILTIN
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    })?;
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    Scenario::from_toml(&text, &path.display().to_string(), dir)
+}

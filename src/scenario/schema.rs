@@ -1,0 +1,340 @@
+//! The scenario file's TOML schema, read with serde. Every table rejects unknown keys.
+//! Units are SI unless a field's name says otherwise (`_kgf`: kilogram-force, SPEC.md).
+
+use serde::Deserialize;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Short name, e.g. "sim5".
+    pub name: String,
+    /// One-line description.
+    pub title: String,
+    /// Total simulated time, s.
+    pub duration: f64,
+    #[serde(default)]
+    pub robot: RobotSpec,
+    pub contour: ContourSpec,
+    pub edge: EdgeSpec,
+    #[serde(default)]
+    pub grinding: GrindingSpec,
+    pub trajectory: TrajectorySpec,
+    #[serde(default)]
+    pub initial: InitialSpec,
+    pub controller: ControllerSpec,
+    #[serde(default)]
+    pub solver: SolverSpec,
+    #[serde(default)]
+    pub outputs: OutputSpec,
+}
+
+/// The arm.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// "berkeley" or a parameter file's path (relative to the scenario file).
+    #[serde(default = "berkeley")]
+    pub parameters: String,
+    /// Compensate kinetic friction in the inner loop.
+    #[serde(default = "yes")]
+    pub friction_compensation: bool,
+}
+
+impl Default for RobotSpec {
+    fn default() -> Self {
+        RobotSpec {
+            parameters: berkeley(),
+            friction_compensation: true,
+        }
+    }
+}
+
+fn berkeley() -> String {
+    "berkeley".to_string()
+}
+fn yes() -> bool {
+    true
+}
+
+/// The desired contour and the controller's task coordinates.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum ContourSpec {
+    /// y = y0, material at larger y.
+    Straight { y0: f64 },
+    /// The ellipse (2.35), upper arc, material outside.
+    Ellipse {
+        a: f64,
+        b: f64,
+        g: f64,
+        h: f64,
+        /// "normal" (distance along the normal, arc length; default) or "thesis" ((2.36)–(2.42)).
+        #[serde(default)]
+        coordinates: EllipseCoordinates,
+    },
+}
+
+/// Which task coordinates the controller uses on the ellipse.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EllipseCoordinates {
+    #[default]
+    Normal,
+    Thesis,
+}
+
+/// The rough edge.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeSpec {
+    /// Desired cut h_c, m.
+    pub cut_layer: f64,
+    #[serde(default)]
+    pub burrs: Vec<BurrSpec>,
+}
+
+/// One burr component.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum BurrSpec {
+    /// Random half-sine burrs; `start` defaults to the trajectory's start.
+    Random {
+        max_height: f64,
+        frequency: f64,
+        #[serde(default = "one")]
+        seed: u64,
+        start: Option<f64>,
+    },
+    /// Circular scallops; `start` (a valley) defaults to the trajectory's start.
+    Scallops {
+        period: f64,
+        cusp_height: f64,
+        start: Option<f64>,
+    },
+    /// A rectangular burr.
+    Rectangle { start: f64, end: f64, height: f64 },
+    /// A trapezoidal burr.
+    Trapezoid {
+        start: f64,
+        plateau_start: f64,
+        plateau_end: f64,
+        end: f64,
+        height: f64,
+    },
+    /// A measured profile (CSV of s, height), path relative to the scenario file.
+    Profile { file: String },
+}
+
+fn one() -> u64 {
+    1
+}
+
+/// The grinding process; defaults are the thesis' values.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GrindingSpec {
+    /// b, m.
+    #[serde(default = "width")]
+    pub width: f64,
+    /// D, m.
+    #[serde(default = "diameter")]
+    pub wheel_diameter: f64,
+    /// μ.
+    #[serde(default = "mu")]
+    pub mu: f64,
+    /// Λm in m³/(s·kgf) (the thesis' unit, per second: SPEC.md).
+    pub removal_parameter_kgf: Option<f64>,
+    /// Λm in m³/(s·N).
+    pub removal_parameter: Option<f64>,
+}
+
+impl Default for GrindingSpec {
+    fn default() -> Self {
+        GrindingSpec {
+            width: width(),
+            wheel_diameter: diameter(),
+            mu: mu(),
+            removal_parameter_kgf: None,
+            removal_parameter: None,
+        }
+    }
+}
+
+fn width() -> f64 {
+    0.010
+}
+fn diameter() -> f64 {
+    0.0508
+}
+fn mu() -> f64 {
+    0.7
+}
+
+/// The desired motion.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum TrajectorySpec {
+    /// Constant speed along +x on the straight edge from (start, y0).
+    Constant { start: f64, speed: f64 },
+    /// LSPB (4.1) from `start` to `end` in `final_time` at cruise `speed`.
+    Lspb {
+        start: f64,
+        end: f64,
+        speed: f64,
+        final_time: f64,
+    },
+    /// The ellipse's upper arc from x = `start` at constant V_x = `vx` (the thesis' choice).
+    EllipseVx { start: f64, vx: f64 },
+    /// The ellipse's upper arc from x = `start` at constant speed along the arc.
+    EllipseSpeed { start: f64, speed: f64 },
+}
+
+/// The initial state: at rest, on the desired contour unless offset.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Start this far outside the rough edge's surface at the start point (m, > 0), instead of
+    /// on the desired contour (`sim4-approach`: 1 mm).
+    pub clearance_from_edge: Option<f64>,
+}
+
+/// The outer loop.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum ControllerSpec {
+    /// (3.7) or, with a desired force, (3.14).
+    Impedance {
+        mass: [f64; 2],
+        damping: [f64; 2],
+        stiffness: [f64; 2],
+        desired_force_kgf: Option<[f64; 2]>,
+        desired_force: Option<[f64; 2]>,
+    },
+    /// (3.17)–(3.19); `position_controlled` is the diagonal of S.
+    HybridImpedance {
+        mass: [f64; 2],
+        damping: [f64; 2],
+        stiffness: [f64; 2],
+        position_controlled: [bool; 2],
+        desired_force_kgf: Option<[f64; 2]>,
+        desired_force: Option<[f64; 2]>,
+    },
+    /// (3.20)–(3.21).
+    Simultaneous(GainsSpec),
+    /// (3.21) with gain switching between `position` and `force` gains.
+    Scheduled {
+        position: GainsSpec,
+        force: GainsSpec,
+        schedule: ScheduleSpec,
+    },
+}
+
+/// Gains of (3.21), diagonal (normal, tangential), the thesis' units.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainsSpec {
+    /// 1/s².
+    pub kp: [f64; 2],
+    /// 1/s.
+    pub kd: [f64; 2],
+    /// 1/s³.
+    #[serde(default)]
+    pub ki: [f64; 2],
+    /// m/(s²·N).
+    #[serde(default)]
+    pub kf: [f64; 2],
+    /// m/(s³·N).
+    #[serde(default)]
+    pub kfi: [f64; 2],
+    pub desired_force_kgf: Option<[f64; 2]>,
+    pub desired_force: Option<[f64; 2]>,
+}
+
+/// The switching rule (SPEC.md defaults).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleSpec {
+    pub force_limit_kgf: Option<f64>,
+    pub force_limit: Option<f64>,
+    #[serde(default = "switch_fraction")]
+    pub switch_fraction: f64,
+    #[serde(default = "setpoint_fraction")]
+    pub setpoint_fraction: f64,
+    #[serde(default = "min_dwell")]
+    pub min_dwell: f64,
+    #[serde(default)]
+    pub return_error: f64,
+    #[serde(default = "yes")]
+    pub reset_integrators: bool,
+}
+
+fn switch_fraction() -> f64 {
+    0.9
+}
+fn setpoint_fraction() -> f64 {
+    0.8
+}
+fn min_dwell() -> f64 {
+    0.1
+}
+
+/// Integration.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    #[serde(default = "method")]
+    pub method: crate::sim::Method,
+    #[serde(default = "rtol")]
+    pub rtol: f64,
+    /// Output interval, s.
+    #[serde(default = "interval")]
+    pub output_interval: f64,
+    /// Zero-order hold period of the controller, s (continuous control if absent).
+    pub sample_period: Option<f64>,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            method: method(),
+            rtol: rtol(),
+            output_interval: interval(),
+            sample_period: None,
+        }
+    }
+}
+
+fn method() -> crate::sim::Method {
+    crate::sim::Method::Dopri5
+}
+fn rtol() -> f64 {
+    1e-6
+}
+fn interval() -> f64 {
+    1e-3
+}
+
+/// What the summary reports.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Statistics are taken after this time, s.
+    #[serde(default = "transient")]
+    pub transient: f64,
+    /// The normal force limit the summary measures time above, kgf.
+    pub force_limit_kgf: Option<f64>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            transient: transient(),
+            force_limit_kgf: None,
+        }
+    }
+}
+
+fn transient() -> f64 {
+    1.0
+}

@@ -1,0 +1,199 @@
+//! Scenario files: every built-in scenario loads; bad files are errors naming the field, the
+//! value and the rule; the CLI exits with status 2 and writes nothing.
+
+use std::process::Command;
+
+use deburr::scenario::{self, Scenario, BUILTIN};
+
+const SIM5: &str = include_str!("../scenarios/sim5.toml");
+
+fn parse(text: &str) -> Result<Scenario, String> {
+    Scenario::from_toml(text, "test.toml", std::path::Path::new(".")).map_err(|e| e.to_string())
+}
+
+#[test]
+fn builtin_scenarios_load() {
+    for (name, _) in BUILTIN {
+        let sc = scenario::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(sc.name(), *name);
+    }
+}
+
+/// Each rule broken gives an error that names the field, the value and the rule.
+#[test]
+fn invalid_scenarios_are_rejected() {
+    let cases: Vec<(String, &[&str])> = vec![
+        (
+            SIM5.replace("duration = 10.0", "duration = 10.0\ncolour = \"red\""),
+            &["unknown field", "colour"],
+        ),
+        (
+            SIM5.replace("speed = 0.01\n", ""),
+            &["missing field", "speed"],
+        ),
+        (
+            SIM5.replace(
+                "removal_parameter_kgf = 1.0e-8",
+                "removal_parameter_kgf = 0.0",
+            ),
+            &["grinding.removal_parameter_kgf", "0", "> 0"],
+        ),
+        (
+            SIM5.replace("kp = [400.0, 400.0]", "kp = [-400.0, 400.0]"),
+            &["controller.kp[0]", "-400", "≥ 0"],
+        ),
+        (
+            SIM5.replace("y0 = 0.4", "y0 = 0.7"),
+            &["trajectory", "workspace"],
+        ),
+        (
+            SIM5.replace("y0 = 0.4", "y0 = 0.1205")
+                .replace("start = 0.1", "start = -0.05"),
+            &["trajectory", "singularity"],
+        ),
+        (
+            SIM5.replace("cut_layer = 0.5e-3", "cut_layer = -0.5e-3"),
+            &["edge.cut_layer", "-0.0005", "≥ 0"],
+        ),
+        (
+            SIM5.replace("frequency = 2000.0", "frequency = 0.0"),
+            &["edge.burrs[0].frequency", "0", "> 0"],
+        ),
+        (
+            SIM5.replace("rtol = 1e-6", "rtol = 2.0"),
+            &["solver.rtol", "2", "(1e-14, 0.1)"],
+        ),
+    ];
+    for (text, wants) in &cases {
+        let e = parse(text).unwrap_err();
+        for w in *wants {
+            assert!(e.contains(w), "error {e:?} lacks {w:?}");
+        }
+        assert!(e.starts_with("test.toml"), "{e}");
+    }
+}
+
+/// An LSPB that cannot reach its end, a negative mass.
+#[test]
+fn invalid_lspb_and_mass() {
+    let sim3 = include_str!("../scenarios/sim3.toml");
+    let e = parse(&sim3.replace("speed = 0.015", "speed = 0.009")).unwrap_err();
+    assert!(
+        e.contains("trajectory.v") && e.contains("0.009") && e.contains("< |v| ≤"),
+        "{e}"
+    );
+    let e = parse(&sim3.replace("mass = [2.5, 2.5]", "mass = [-2.5, 2.5]")).unwrap_err();
+    assert!(
+        e.contains("controller.mass[0]") && e.contains("-2.5") && e.contains("> 0"),
+        "{e}"
+    );
+}
+
+/// The CLI exits with status 2 on a bad scenario and leaves no output file behind.
+#[test]
+fn cli_rejects_bad_scenario_without_writing() {
+    let dir = std::env::temp_dir().join(format!("deburr-scn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        SIM5.replace(
+            "removal_parameter_kgf = 1.0e-8",
+            "removal_parameter_kgf = 0.0",
+        ),
+    )
+    .unwrap();
+    let csv = dir.join("out.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(["run", bad.to_str().unwrap(), "--csv", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        e.contains("removal_parameter_kgf") && e.contains("> 0"),
+        "{e}"
+    );
+    assert!(!csv.exists());
+    assert!(
+        std::fs::read_dir(&dir).unwrap().count() == 1,
+        "nothing but the bad file"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(["run", "sim99"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `deburr run sim5 --csv` writes SPEC.md's columns, one row per millisecond.
+#[test]
+fn cli_run_writes_csv() {
+    let dir = std::env::temp_dir().join(format!("deburr-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("sim5.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(["run", "sim5", "--csv", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode"));
+    assert_eq!(lines.count(), 10_001);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    for want in [
+        "max|e|",
+        "µm",
+        "kgf",
+        "time out of contact",
+        "RHS evaluations",
+        "wall time",
+    ] {
+        assert!(stdout.contains(want), "summary lacks {want:?}:\n{stdout}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `deburr run sim6 --convergence` reports every output's difference to a run at rtol/100
+/// below the stated tolerance (1000 × rtol of its range), in the JSON report too.
+#[test]
+fn cli_convergence_report_for_sim6() {
+    let dir = std::env::temp_dir().join(format!("deburr-conv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("sim6.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args([
+            "run",
+            "sim6",
+            "--convergence",
+            "--json",
+            json.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        stdout.contains("all outputs converged within the stated tolerance"),
+        "{stdout}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let conv = &v["convergence"];
+    assert_eq!(conv["passed"], true);
+    let tol = conv["tolerance"].as_f64().unwrap();
+    assert!((tol - 1e-3).abs() < 1e-15);
+    for c in conv["columns"].as_array().unwrap() {
+        assert!(c["relative"].as_f64().unwrap() <= tol, "{c}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

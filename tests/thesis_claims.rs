@@ -1,0 +1,50 @@
+//! The claims of chapter IV (reference-data/thesis_claims.toml): every verdict we stand behind,
+//! re-decided from fresh runs, so a regression fails CI.
+
+use std::collections::BTreeMap;
+
+use deburr::analysis::{evaluate_claims, Check, ClaimSet, Verdict};
+use deburr::scenario;
+use deburr::sim::simulate;
+
+#[test]
+fn claims_verdicts_hold() {
+    let claims = ClaimSet::thesis();
+    let mut names: Vec<String> = claims.claim.iter().map(|c| c.scenario.clone()).collect();
+    for c in &claims.claim {
+        if let Check::Compare {
+            other_scenario: Some(o),
+            ..
+        } = &c.check
+        {
+            names.push(o.clone());
+        }
+    }
+    names.sort();
+    names.dedup();
+    let mut runs = BTreeMap::new();
+    for n in &names {
+        let sc = scenario::load(n).unwrap();
+        let r = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+            .map(|(t, s)| (t, s, sc.force_limit))
+            .map_err(|e| e.to_string());
+        runs.insert(n.clone(), r);
+    }
+    let outcomes = evaluate_claims(&claims, &runs);
+    assert!(outcomes.len() >= 20);
+    for o in &outcomes {
+        assert_eq!(
+            o.verdict, o.expected,
+            "{}: {} — {}",
+            o.id, o.text, o.measured
+        );
+    }
+    assert!(outcomes.iter().any(|o| o.verdict == Verdict::Contradicted));
+    // every thesis simulation has at least one claim
+    for s in scenario::THESIS_SCENARIOS {
+        assert!(
+            outcomes.iter().any(|o| o.scenario == s),
+            "no claim about {s}"
+        );
+    }
+}
