@@ -206,3 +206,32 @@ fn sampled_data_control() {
     }
     assert!(sc.closed_loop.arm.torque_limits()[0] > 0.0);
 }
+
+/// The time-averaged forces (exact, from the impulse states) do not depend on the integrator,
+/// although simulation 1's force has sub-millisecond spikes each time the wheel re-enters the
+/// material while plunging (the jump of (2.17) at d = 0): all four methods agree to 1e-4.
+#[test]
+fn time_averaged_forces_do_not_depend_on_integrator() {
+    use deburr::analysis::metric;
+    for name in ["sim1", "sim4"] {
+        let mut values = Vec::new();
+        for m in [
+            Method::Dopri5,
+            Method::Esdirk34,
+            Method::TrBdf2,
+            Method::Bdf,
+        ] {
+            let mut sc = scenario::load(name).unwrap();
+            sc.options.method = m;
+            let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+            values.push((m, metric(&tr, "avg_f_n", (1.0, 10.0), None).unwrap()));
+        }
+        let reference = values[0].1;
+        for (m, v) in &values {
+            assert!(
+                (v - reference).abs() <= 1e-4 * reference,
+                "{name} {m:?}: {v} vs {reference}"
+            );
+        }
+    }
+}

@@ -2,7 +2,9 @@
 //! mean, max, min, rms, std, max_abs, and column one of e_n, e_t, f_n, f_t, depth, v_n, v_t,
 //! tau1, tau2 (SI), or f_n_kgf, f_t_kgf (kilogram-force); and `fraction_out_of_contact`,
 //! `fraction_saturated`, `time_out_of_contact` (s), `time_saturated` (s),
-//! `time_above_limit` (s, needs a limit), `mode_switches` (count).
+//! `time_above_limit` (s, needs a limit), `mode_switches` (count), and the exact time averages
+//! `avg_f_n`, `avg_f_t` (N) and `avg_f_n_kgf`, `avg_f_t_kgf` from the impulse states, which a
+//! sample mean misses when the force has spikes shorter than the output interval.
 
 use crate::model::grinding::KGF;
 use crate::sim::{Sample, Trace};
@@ -68,6 +70,19 @@ pub fn metric(
         "time_above_limit" => {
             let l = limit.ok_or_else(|| MetricError::NoLimit(name.to_string()))?;
             return Ok(w.iter().filter(|s| s.f_n > l).count() as f64 * dt);
+        }
+        "avg_f_n" | "avg_f_t" | "avg_f_n_kgf" | "avg_f_t_kgf" => {
+            let i = usize::from(name.starts_with("avg_f_t"));
+            let (a, b) = (w[0], w[w.len() - 1]);
+            if b.t <= a.t {
+                return Err(MetricError::EmptyWindow(t0, t1));
+            }
+            let avg = (b.impulse[i] - a.impulse[i]) / (b.t - a.t);
+            return Ok(if name.ends_with("_kgf") {
+                avg / KGF
+            } else {
+                avg
+            });
         }
         "mode_switches" => {
             return Ok(w.windows(2).filter(|p| p[0].mode != p[1].mode).count() as f64)

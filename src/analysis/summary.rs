@@ -18,6 +18,7 @@ pub struct ErrorStats {
 /// Force statistics over the window, N.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ForceStats {
+    /// Time average, exact from the impulse ∫F dt.
     pub mean: f64,
     pub max: f64,
     pub min: f64,
@@ -62,7 +63,7 @@ impl Summary {
             rms: m(&format!("rms_{c}"), w),
         };
         let frc = |c: &str| ForceStats {
-            mean: m(&format!("mean_{c}"), w),
+            mean: m(&format!("avg_{c}"), w),
             max: m(&format!("max_{c}"), w),
             min: m(&format!("min_{c}"), w),
         };
@@ -91,7 +92,7 @@ impl Summary {
              position error     max|e|        mean          RMS\n\
              \x20 normal  e_n   {:>10.3} µm {:>10.3} µm {:>10.3} µm\n\
              \x20 tangent e_t   {:>10.3} µm {:>10.3} µm {:>10.3} µm\n\
-             force              mean          max           min\n\
+             force              time average  max           min\n\
              \x20 normal  F_n   {:>8.3} N ({:.3} kgf) {:>8.3} N {:>8.3} N\n\
              \x20 tangent F_t   {:>8.3} N ({:.3} kgf) {:>8.3} N {:>8.3} N\n",
             self.scenario,

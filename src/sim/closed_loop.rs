@@ -1,6 +1,6 @@
 //! The closed loop as an ODE: arm (2.31), contact force (2.17), inner loop (3.4), outer loop.
 //!
-//! State x = [q1, q2, q̇1, q̇2, z1, z2, z3, z4] (rad, rad/s, controller integrators). The
+//! State x = [q1, q2, q̇1, q̇2, z1 … z4, ∫F_n, ∫F_t] (rad, rad/s, controller integrators, N·s). The
 //! discrete state (the controller's mode) is an argument. One evaluation allocates nothing.
 
 use nalgebra::{Matrix2, Vector2};
@@ -13,8 +13,11 @@ use crate::model::robot::{Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
 
-/// Number of continuous states.
-pub const STATES: usize = 4 + INTEGRATORS;
+/// Index of the impulse states ∫F_n dt, ∫F_t dt (N·s), which make time-averaged forces exact
+/// however short the force's spikes.
+pub const IMPULSE: usize = 4 + INTEGRATORS;
+/// Number of continuous states: q (2), q̇ (2), controller integrators, impulses (2).
+pub const STATES: usize = IMPULSE + 2;
 
 /// Everything that defines one closed-loop simulation (constants only).
 #[derive(Debug, Clone, PartialEq)]
@@ -142,8 +145,13 @@ impl ClosedLoop {
         solve2(m, &(tau_net - f_s))
     }
 
-    /// [q̇, q̈] of the plant under a held torque τ (N·m): the zero-order hold of sampled control.
-    pub fn plant_with_torque<T: Scalar>(&self, state: &[T; STATES], tau: [f64; 2]) -> [T; 4] {
+    /// [q̇, q̈] of the plant under a held torque τ (N·m), the zero-order hold of sampled control,
+    /// and the grinding force [F_n, F_t] (N).
+    pub fn plant_with_torque<T: Scalar>(
+        &self,
+        state: &[T; STATES],
+        tau: [f64; 2],
+    ) -> ([T; 4], Vector2<T>) {
         let q = Vector2::new(state[0], state[1]);
         let qd = Vector2::new(state[2], state[3]);
         let contact = self.contact(&q, &qd);
@@ -151,7 +159,7 @@ impl ClosedLoop {
         let cor = self.arm.coriolis(&q, &qd);
         let tau = Vector2::new(c::<T>(tau[0]), c::<T>(tau[1]));
         let qdd = self.plant(&q, &qd, &m, &cor, &tau, &contact.torque);
-        [qd[0], qd[1], qdd[0], qdd[1]]
+        ([qd[0], qd[1], qdd[0], qdd[1]], contact.f)
     }
 
     /// ẋ = f(t, x) in the given controller mode, and the auxiliary quantities.
@@ -193,7 +201,9 @@ impl ClosedLoop {
         dx[1] = qd[1];
         dx[2] = qdd[0];
         dx[3] = qdd[1];
-        dx[4..].copy_from_slice(&zdot);
+        dx[4..IMPULSE].copy_from_slice(&zdot);
+        dx[IMPULSE] = k.f[0];
+        dx[IMPULSE + 1] = k.f[1];
         Ok((
             dx,
             Aux {

@@ -6,7 +6,7 @@ mod dopri5;
 mod solver;
 mod trace;
 
-pub use closed_loop::{Aux, ClosedLoop, RhsError, STATES};
+pub use closed_loop::{Aux, ClosedLoop, RhsError, IMPULSE, STATES};
 pub use dopri5::dopri5_tableau;
 pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats};
 pub use trace::{Sample, Trace};

@@ -10,7 +10,7 @@ use diffsol::{
 };
 use num_dual::Dual64;
 
-use super::closed_loop::{Aux, ClosedLoop, STATES};
+use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
 use crate::control::{Controller, GainSchedule};
@@ -50,8 +50,8 @@ pub struct SolverOptions {
     pub method: Method,
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerances per state are rtol × these scales: q 1e-3 rad, q̇ 1e-3 rad/s,
-    /// ∫e_p 1e-4 m·s, ∫e_f 1e-1 N·s.
+    /// Absolute tolerances per state are rtol × these scales: q 1e-4 rad, q̇ 1e-5 rad/s,
+    /// ∫e_p 1e-5 m·s, ∫e_f 1e-2 N·s, impulses 1e-2 N·s.
     pub atol_scale: [f64; STATES],
     /// End time, s.
     pub t_end: f64,
@@ -70,7 +70,7 @@ impl Default for SolverOptions {
         SolverOptions {
             method: Method::Dopri5,
             rtol: 1e-6,
-            atol_scale: [1e-4, 1e-4, 1e-5, 1e-5, 1e-5, 1e-5, 1e-2, 1e-2],
+            atol_scale: [1e-4, 1e-4, 1e-5, 1e-5, 1e-5, 1e-5, 1e-2, 1e-2, 1e-2, 1e-2],
             t_end: 10.0,
             output_interval: 1e-3,
             sample_period: None,
@@ -88,6 +88,8 @@ pub struct SolverStats {
     pub rhs_evaluations: usize,
     pub jacobian_vector_products: usize,
     pub events: usize,
+    /// Events by surface: [d = 0, v_n = 0, v_t = 0, mode switch, edge discontinuity].
+    pub events_by_surface: [usize; 5],
     pub mode_switches: usize,
     pub wall_time_s: f64,
 }
@@ -105,6 +107,13 @@ pub enum SimError {
 
 /// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.
 const BASE_ROOTS: usize = 4;
+
+/// Hysteresis bands of the force law's surfaces d = 0 (m), v_n = 0 and v_t = 0 (m/s): a
+/// crossing is an event once the variable is this far beyond the surface, so a motion that
+/// stays on a surface (v_n ≈ 0 while the plunge damping holds the tool) does not restart the
+/// solver at every step. Across v_n = 0 and v_t = 0 the force is continuous (a kink), and within
+/// the band it changes by at most 1.5e5 N·s/m × 1e-9 m/s = 1.5e-4 N.
+const BAND: [f64; 3] = [1e-12, 1e-9, 1e-9];
 
 /// Integrates the closed loop from `x0` at t = 0 and samples it every output interval.
 /// `progress` is called with the simulated time now and then.
@@ -125,6 +134,7 @@ pub fn simulate(
         singular_at: Cell::new(None),
         breaks: cl.edge.discontinuities(),
         held: Cell::new(None),
+        side: Cell::new([false; 3]),
     };
     let nroots = BASE_ROOTS + ctx.breaks.len();
     let atol: Vec<f64> = opts.atol_scale.iter().map(|s| s * opts.rtol).collect();
@@ -140,7 +150,7 @@ pub fn simulate(
         .reset(|x, _p, _t, y| {
             y.copy_from_slice(x);
             if ctx.reset_integrators.get() {
-                y[4..].iter_mut().for_each(|z| *z = 0.0);
+                y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
             }
         })
         .build();
@@ -203,6 +213,8 @@ struct Ctx<'a> {
     breaks: Vec<f64>,
     /// Zero-order hold: the controller's output (τ, ż) held until the next sample.
     held: Cell<Option<Held>>,
+    /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
+    side: Cell<[bool; 3]>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -230,9 +242,11 @@ impl Ctx<'_> {
         if let Some(h) = self.held.get() {
             let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
             let (tau, zdot) = (h.tau, h.zdot);
-            let dx = self.cl.plant_with_torque(&s, tau);
+            let (dx, f) = self.cl.plant_with_torque(&s, tau);
             y[..4].copy_from_slice(&dx);
-            y[4..].copy_from_slice(&zdot);
+            y[4..IMPULSE].copy_from_slice(&zdot);
+            y[IMPULSE] = f[0];
+            y[IMPULSE + 1] = f[1];
             return;
         }
         match self.eval(t, x) {
@@ -246,11 +260,13 @@ impl Ctx<'_> {
         self.jvp_evals.set(self.jvp_evals.get() + 1);
         let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
         if let Some(h) = self.held.get() {
-            let dx = self.cl.plant_with_torque(&s, h.tau);
+            let (dx, f) = self.cl.plant_with_torque(&s, h.tau);
             for i in 0..4 {
                 y[i] = dx[i].eps;
             }
-            y[4..].iter_mut().for_each(|v| *v = 0.0);
+            y[4..IMPULSE].iter_mut().for_each(|v| *v = 0.0);
+            y[IMPULSE] = f[0].eps;
+            y[IMPULSE + 1] = f[1].eps;
             return;
         }
         match self.cl.rhs(t, &s, self.mode.get()) {
@@ -270,9 +286,16 @@ impl Ctx<'_> {
             g.iter_mut().for_each(|v| *v = 1.0);
             return;
         };
-        g[0] = aux.depth;
-        g[1] = aux.v_n;
-        g[2] = aux.v_t;
+        let side = self.side.get();
+        let vals = [aux.depth, aux.v_n, aux.v_t];
+        for i in 0..3 {
+            // Hysteresis: a crossing counts once the variable is BAND[i] beyond the surface.
+            g[i] = if side[i] {
+                vals[i] + BAND[i]
+            } else {
+                vals[i] - BAND[i]
+            };
+        }
         g[3] = self.switch_function(t, &aux);
         for (k, b) in self.breaks.iter().enumerate() {
             g[BASE_ROOTS + k] = aux.s - b;
@@ -316,6 +339,7 @@ impl Ctx<'_> {
             saturated: aux.saturated(),
             q: [x[0], x[1]],
             qd: [x[2], x[3]],
+            impulse: [x[IMPULSE], x[IMPULSE + 1]],
         })
     }
 
@@ -371,6 +395,10 @@ where
 
     // Initial mode from the initial state (a run may start above a switching threshold).
     let x0: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+    if let Some((_, aux)) = ctx.eval(0.0, &x0) {
+        ctx.side
+            .set([aux.depth > 0.0, aux.v_n > 0.0, aux.v_t > 0.0]);
+    }
     if let Some(m) = ctx.due_switch(0.0, &x0) {
         ctx.mode.set(m);
     }
@@ -443,7 +471,15 @@ where
                     });
                 }
                 solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
-                let _ = idx;
+                stats.events_by_surface[idx.min(BASE_ROOTS)] += 1;
+                if idx < 3 {
+                    let mut side = ctx.side.get();
+                    side[idx] = !side[idx];
+                    ctx.side.set(side);
+                }
+                if std::env::var_os("DEBURR_TRACE_EVENTS").is_some() {
+                    eprintln!("event {idx} at t = {t_now:.12e}");
+                }
             }
             if t_now >= opts.t_end * (1.0 - 1e-14) {
                 break;

@@ -29,6 +29,8 @@ pub struct Sample {
     /// Joint angles (rad) and velocities (rad/s).
     pub q: [f64; 2],
     pub qd: [f64; 2],
+    /// Impulses ∫F_n dt, ∫F_t dt since t = 0, N·s.
+    pub impulse: [f64; 2],
 }
 
 /// The samples of one run and the names of its controller's modes.
