@@ -1,6 +1,6 @@
 //! Analysis of runs: summaries, window metrics, convergence, the thesis' claims.
 
-mod claims;
+pub mod claims;
 mod convergence;
 mod metrics;
 mod summary;

@@ -1,7 +1,7 @@
 //! The `deburr` command line.
 
 mod model;
-mod reproduce;
+pub mod reproduce;
 mod run;
 
 use std::process::ExitCode;

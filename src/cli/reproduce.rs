@@ -19,22 +19,23 @@ pub struct ReproduceArgs {
     json: Option<std::path::PathBuf>,
 }
 
-/// `deburr reproduce`.
-pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
+/// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
+pub struct Reproduction {
+    pub scenarios: Vec<crate::scenario::Scenario>,
+    pub runs: BTreeMap<String, crate::analysis::claims::RunResult>,
+    pub outcomes: Vec<crate::analysis::Outcome>,
+}
+
+/// Runs the ten simulations and every scenario a claim names (on all cores, each run
+/// deterministic), and decides the claims.
+pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
     let claims = ClaimSet::thesis();
-    let mut names: Vec<String> = scenario::THESIS_SCENARIOS
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut names: Vec<String> = scenario::THESIS_SCENARIOS.iter().map(|s| s.to_string()).collect();
     for c in &claims.claim {
         if !names.contains(&c.scenario) {
             names.push(c.scenario.clone());
         }
-        if let crate::analysis::Check::Compare {
-            other_scenario: Some(o),
-            ..
-        } = &c.check
-        {
+        if let crate::analysis::Check::Compare { other_scenario: Some(o), .. } = &c.check {
             if !names.contains(o) {
                 names.push(o.clone());
             }
@@ -44,20 +45,19 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         .iter()
         .map(|n| scenario::load(n))
         .collect::<Result<Vec<_>, _>>()?;
-    let bar = ProgressBar::new(scenarios.len() as u64);
+    let bar = if show_progress {
+        ProgressBar::new(scenarios.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(
-        ProgressStyle::with_template(
-            "reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
+        ProgressStyle::with_template("reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
     );
     let results = Mutex::new(BTreeMap::new());
     let next = Mutex::new(0usize);
-    let workers = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(4);
+    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(4);
     std::thread::scope(|s| {
         for _ in 0..workers {
             s.spawn(|| loop {
@@ -80,7 +80,21 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
     });
     bar.finish_and_clear();
     let runs = results.into_inner().unwrap();
+    let outcomes = evaluate_claims(&claims, &runs);
+    Ok(Reproduction {
+        scenarios,
+        runs,
+        outcomes,
+    })
+}
 
+/// `deburr reproduce`.
+pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
+    let Reproduction {
+        scenarios,
+        runs,
+        outcomes,
+    } = reproduce_all(true)?;
     let mut out = String::from(
         "scenario          F_n mean   F_n max   max|e_n| (after 1 s)   steps   wall\n",
     );
@@ -103,10 +117,6 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
             Err(e) => out += &format!("{:<16} FAILED: {e}\n", sc.name()),
         }
     }
-    let outcomes = evaluate_claims(
-        &claims,
-        &runs.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
-    );
     out += "\nclaims of chapter IV: what the thesis says, what we measure\n";
     let (mut conf, mut contra, mut nc, mut unexpected) = (0, 0, 0, 0);
     for o in &outcomes {

@@ -1,0 +1,46 @@
+//! Simulation cost: one right-hand-side evaluation, each scenario's 10 s, and `reproduce`.
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use deburr::scenario::{self, BUILTIN};
+use deburr::sim::simulate;
+use std::hint::black_box;
+
+fn rhs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rhs");
+    for name in ["sim1", "sim7", "sim10"] {
+        let sc = scenario::load(name).unwrap();
+        let mut x = sc.x0;
+        x[2] = 0.1;
+        x[3] = -0.2;
+        g.bench_function(name, |b| {
+            b.iter(|| sc.closed_loop.rhs(black_box(1.234), black_box(&x), 0).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn scenarios(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scenario_10s");
+    g.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500));
+    for (name, _) in BUILTIN {
+        let sc = scenario::load(name).unwrap();
+        g.bench_function(*name, |b| {
+            b.iter(|| simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn reproduce(c: &mut Criterion) {
+    let mut g = c.benchmark_group("reproduce");
+    g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_millis(500));
+    g.bench_function("all scenarios and claims", |b| {
+        b.iter(|| deburr::cli::reproduce::reproduce_all(false).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rhs, scenarios, reproduce);
+criterion_main!(benches);
