@@ -15,7 +15,11 @@ fn rhs(c: &mut Criterion) {
         x[2] = 0.1;
         x[3] = -0.2;
         g.bench_function(name, |b| {
-            b.iter(|| sc.closed_loop.rhs(black_box(1.234), black_box(&x), 0).unwrap())
+            b.iter(|| {
+                sc.closed_loop
+                    .rhs(black_box(1.234), black_box(&x), 0)
+                    .unwrap()
+            })
         });
     }
     g.finish();
@@ -23,7 +27,9 @@ fn rhs(c: &mut Criterion) {
 
 fn scenarios(c: &mut Criterion) {
     let mut g = c.benchmark_group("scenario_10s");
-    g.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500));
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(500));
     for (name, _) in BUILTIN {
         let sc = scenario::load(name).unwrap();
         g.bench_function(*name, |b| {
@@ -35,7 +41,9 @@ fn scenarios(c: &mut Criterion) {
 
 fn reproduce(c: &mut Criterion) {
     let mut g = c.benchmark_group("reproduce");
-    g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_millis(500));
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_millis(500));
     g.bench_function("all scenarios and claims", |b| {
         b.iter(|| deburr::cli::reproduce::reproduce_all(false).unwrap())
     });

@@ -235,3 +235,12 @@ fn time_averaged_forces_do_not_depend_on_integrator() {
         }
     }
 }
+
+/// Erratum E20 (continued): simulation 5 holds the contour, so its time-averaged normal force is
+/// the force that cutting to the contour needs: 5.33 kgf, not the 5.5 kgf simulation 2 commands.
+#[test]
+fn force_needed_to_cut_to_the_contour() {
+    let (_, tr) = run("sim5");
+    let f = deburr::analysis::metric(&tr, "avg_f_n_kgf", (1.0, 10.0), None).unwrap();
+    assert!((f - 5.33).abs() < 0.02, "{f} kgf");
+}

@@ -45,6 +45,11 @@ fn rhs_does_not_allocate() {
             std::hint::black_box(cl.rhs(t, &xd, 0).unwrap());
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
-        assert_eq!(after - before, 0, "{name}: {} allocations in 200 evaluations", after - before);
+        assert_eq!(
+            after - before,
+            0,
+            "{name}: {} allocations in 200 evaluations",
+            after - before
+        );
     }
 }

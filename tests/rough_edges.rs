@@ -226,3 +226,28 @@ fn measured_profile_errors() {
         .to_string();
     assert!(e.contains("/nonexistent/edge.csv"), "{e}");
 }
+
+/// Erratum E20: simulation 2 commands F_d = 5.5 kgf "at d = 0.55 mm", the cut h_c plus the
+/// average burr height 0.05 mm; but 0.05 mm is the mean of the peaks: the mean height of
+/// half-sine burrs is (2/π)·0.05 = 0.0318 mm, so cutting to the contour at 0.01 m/s needs
+/// (0.5318 mm)·b V/Λm = 5.32 kgf on average (simulation 5 measures 5.33 kgf).
+#[test]
+fn mean_burr_height_is_two_over_pi_of_mean_peak() {
+    let e = RandomBurrs::thesis(0.1);
+    let n = 2_000_000;
+    let len = 0.1;
+    let mean = (0..n)
+        .map(|i| e.height(0.1 + (i as f64 + 0.5) * len / n as f64))
+        .sum::<f64>()
+        / n as f64;
+    let peaks = (0..200).map(|k| e.peak(k)).sum::<f64>() / 200.0;
+    assert!(
+        (mean - 2.0 / std::f64::consts::PI * peaks).abs() < 1e-9,
+        "{mean:e} vs {peaks:e}"
+    );
+    assert!((mean - 0.0318e-3).abs() < 0.002e-3, "mean burr {mean:e} m");
+    let p = deburr::model::grinding::GrindingParams::thesis();
+    let f = deburr::model::grinding::force(&p, 0.5e-3 + mean, 0.0, 0.01)[0]
+        / deburr::model::grinding::KGF;
+    assert!((f - 5.32).abs() < 0.03, "{f} kgf");
+}

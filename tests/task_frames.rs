@@ -287,3 +287,24 @@ fn printed_jacobian_is_not_the_frame_rotation() {
     let rot_n = Matrix2::new(n[0], n[1], t[0], t[1]);
     assert!((nm.jacobian(&y) - rot_n).norm() < 1e-14);
 }
+
+/// Erratum E19: simulation 10's ellipse has perimeter 1.938 m as stated, but its arc
+/// 0.1 ≤ x ≤ 0.2 m is 0.1022 m long: 5.3 % of the perimeter, not "approximately 6.5 %".
+#[test]
+fn ellipse_arc_fraction() {
+    let map = normal_map();
+    let e = Ellipse::THESIS;
+    let rule = deburr::model::contour::GaussLegendre::new();
+    let perimeter = 4.0 * rule.integrate(0.0, std::f64::consts::FRAC_PI_2, 8, |t| e.speed(t));
+    assert!(
+        (perimeter - 1.937_689_644_109_54).abs() < 1e-12,
+        "{perimeter}"
+    );
+    let arc = map.arc_length(e.theta_at_x(0.2).unwrap());
+    assert!((arc - 0.102_166_853_576_394).abs() < 1e-13, "{arc}");
+    let fraction = arc / perimeter;
+    assert!(
+        (fraction - 0.0527).abs() < 1e-4 && (0.065 - fraction) > 0.01,
+        "{fraction}"
+    );
+}

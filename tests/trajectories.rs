@@ -123,3 +123,23 @@ fn ellipse_path_outside_is_rejected() {
         .to_string();
     assert!(e.contains("x0") && e.contains("outside"), "{e}");
 }
+
+/// Erratum E21: the thesis explains simulation 10's falling forces by "constant V_x causes the
+/// tangential velocity to gradually decrease"; on the upper arc from x = 0.1 to 0.2 m the speed
+/// along the arc V_x √(1 + y′²) increases, from 10.083 to 10.408 mm/s.
+#[test]
+fn constant_vx_speed_increases_along_the_arc() {
+    let tr = EllipseConstantVx::new(Ellipse::THESIS, 0.1, 0.01, 10.0).unwrap();
+    let v0 = tr.sample(0.0).vel.norm();
+    let v1 = tr.sample(10.0).vel.norm();
+    assert!((v0 - 0.010_082_988_974_836_1).abs() < 1e-15, "{v0}");
+    assert!((v1 - 0.010_408_329_997_330_7).abs() < 1e-15, "{v1}");
+    let map = EllipseNormalMap::new(Ellipse::THESIS, 0.1).unwrap();
+    let mut prev = 0.0;
+    for k in 0..=10 {
+        let sp = tr.sample(k as f64);
+        let vt = (map.jacobian(&sp.pos) * sp.vel)[1];
+        assert!(vt > prev, "ṫ = {vt} at t = {k} s");
+        prev = vt;
+    }
+}

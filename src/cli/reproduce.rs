@@ -30,12 +30,19 @@ pub struct Reproduction {
 /// deterministic), and decides the claims.
 pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
     let claims = ClaimSet::thesis();
-    let mut names: Vec<String> = scenario::THESIS_SCENARIOS.iter().map(|s| s.to_string()).collect();
+    let mut names: Vec<String> = scenario::THESIS_SCENARIOS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for c in &claims.claim {
         if !names.contains(&c.scenario) {
             names.push(c.scenario.clone());
         }
-        if let crate::analysis::Check::Compare { other_scenario: Some(o), .. } = &c.check {
+        if let crate::analysis::Check::Compare {
+            other_scenario: Some(o),
+            ..
+        } = &c.check
+        {
             if !names.contains(o) {
                 names.push(o.clone());
             }
@@ -51,13 +58,18 @@ pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
         ProgressBar::hidden()
     };
     bar.set_style(
-        ProgressStyle::with_template("reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     let results = Mutex::new(BTreeMap::new());
     let next = Mutex::new(0usize);
-    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(4);
+    let workers = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(4);
     std::thread::scope(|s| {
         for _ in 0..workers {
             s.spawn(|| loop {
