@@ -1,6 +1,7 @@
 //! The `deburr` command line.
 
 mod model;
+mod recording;
 pub mod reproduce;
 mod run;
 

@@ -17,6 +17,12 @@ pub struct ReproduceArgs {
     /// Write the claims table and summaries as JSON.
     #[arg(long)]
     json: Option<std::path::PathBuf>,
+    /// Write one Rerun recording per scenario into this directory.
+    #[arg(long)]
+    rerun: Option<std::path::PathBuf>,
+    /// Write two SVG figures per scenario and a Markdown report into this directory.
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
 }
 
 /// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
@@ -157,6 +163,50 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         "\n{} claims: {conf} confirmed, {contra} contradicted, {nc} not checkable; {unexpected} differ from the verdicts we stand behind\n",
         outcomes.len()
     );
+    for dir in [&args.rerun, &args.out].into_iter().flatten() {
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Write {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+    }
+    let mut figures = Vec::new();
+    for sc in &scenarios {
+        let Some(summary) = summaries.iter().find(|m| m.scenario == sc.name()) else {
+            continue;
+        };
+        let Ok((trace, _, _)) = &runs[sc.name()] else {
+            continue;
+        };
+        if let Some(dir) = &args.rerun {
+            let text = super::recording::scenario_text(sc, summary, &outcomes);
+            let path = dir.join(format!("{}.rrd", sc.name()));
+            super::recording::write_recording(Some(&path), sc, trace, &text)?;
+        }
+        if let Some(dir) = &args.out {
+            let (e, f) = super::recording::write_figures(dir, sc, trace)?;
+            figures.push((sc.name().to_string(), e, f));
+        }
+    }
+    if let Some(dir) = &args.rerun {
+        out += &format!(
+            "wrote {} recordings into {} (open one with `rerun FILE.rrd`)\n",
+            summaries.len(),
+            dir.display()
+        );
+    }
+    if let Some(dir) = &args.out {
+        let report = crate::record::reproduce_report(&summaries, &figures, &outcomes);
+        let path = dir.join("report.md");
+        crate::record::write_atomic(&path, report.as_bytes()).map_err(|e| CliError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        out += &format!(
+            "wrote {} figures and {}\n",
+            2 * figures.len(),
+            path.display()
+        );
+    }
     if let Some(path) = &args.json {
         let v = serde_json::json!({ "summaries": summaries, "claims": outcomes });
         let text = serde_json::to_string_pretty(&v).expect("serialisable") + "\n";

@@ -31,6 +31,12 @@ pub struct RunArgs {
     /// Re-run at a 100× tighter tolerance and report the largest difference of each output.
     #[arg(long)]
     convergence: bool,
+    /// Write a Rerun recording (.rrd) of the run.
+    #[arg(long)]
+    rerun: Option<PathBuf>,
+    /// Stream the recording to a running Rerun viewer instead of a file.
+    #[arg(long)]
+    connect: bool,
 }
 
 /// The stated convergence tolerance, relative to each output's range, as a multiple of rtol:
@@ -166,6 +172,32 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
             message: e.to_string(),
         })?;
         out += &format!("wrote {} ({} rows)\n", path.display(), trace.samples.len());
+    }
+    if args.rerun.is_some() || args.connect {
+        let text = super::recording::scenario_text(
+            &sc,
+            &summary,
+            &super::recording::own_outcomes(&sc, &trace, stats),
+        );
+        super::recording::write_recording(
+            if args.connect {
+                None
+            } else {
+                args.rerun.as_deref()
+            },
+            &sc,
+            &trace,
+            &text,
+        )?;
+        out += &match (&args.rerun, args.connect) {
+            (_, true) => "streamed the recording to the Rerun viewer\n".to_string(),
+            (Some(p), _) => format!(
+                "wrote {} (open it with `rerun {}`)\n",
+                p.display(),
+                p.display()
+            ),
+            _ => String::new(),
+        };
     }
     if let Some(path) = &args.json {
         let report = RunReport {

@@ -1,5 +1,14 @@
-//! Records of runs: files written whole or not at all.
+//! Records of runs: CSV and JSON files written whole or not at all, Rerun recordings, SVG figures
+//! and Markdown reports.
 
 mod files;
+mod geometry;
+mod plots;
+mod report;
+mod rerun_file;
 
 pub use files::write_atomic;
+pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
+pub use plots::{plot_errors, plot_forces};
+pub use report::reproduce_report;
+pub use rerun_file::{entity, record_run, RecordError, RerunSink};

@@ -29,6 +29,8 @@ pub struct Scenario {
     pub file: ScenarioFile,
     /// Where it came from.
     pub origin: String,
+    /// The file's text.
+    pub source_text: String,
     /// The closed loop.
     pub closed_loop: ClosedLoop,
     /// How to integrate it.
@@ -51,7 +53,9 @@ impl Scenario {
             origin: origin.to_string(),
             message: e.to_string(),
         })?;
-        Builder { origin, dir }.build(file)
+        let mut sc = Builder { origin, dir }.build(file)?;
+        sc.source_text = text.to_string();
+        Ok(sc)
     }
 
     /// The scenario's name.
@@ -123,6 +127,7 @@ impl Builder<'_> {
         };
         Ok(Scenario {
             origin: self.origin.to_string(),
+            source_text: String::new(),
             file: f,
             closed_loop,
             options,

@@ -1,0 +1,133 @@
+//! Writing Rerun recordings, figures and the scenario text shown in the viewer.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::CliError;
+use crate::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
+use crate::record::{plot_errors, plot_forces, record_run, write_atomic, RerunSink};
+use crate::scenario::Scenario;
+use crate::sim::{SolverStats, Trace};
+
+/// The Markdown the viewer's scenario view shows: title, summary, verdicts, the file.
+pub fn scenario_text(sc: &Scenario, summary: &Summary, outcomes: &[Outcome]) -> String {
+    let mut s = format!(
+        "# {} — {}\n\nFrom `{}`.\n\n## Summary\n\n```\n{}```\n",
+        sc.name(),
+        sc.file.title,
+        sc.origin,
+        summary.to_text()
+    );
+    let mine: Vec<&Outcome> = outcomes
+        .iter()
+        .filter(|o| o.scenario == sc.name())
+        .collect();
+    if !mine.is_empty() {
+        s += "\n## Claims of the thesis\n\n";
+        for o in mine {
+            s += &format!(
+                "- **{}** `{}`: {}\n  - measured: {}\n",
+                o.verdict.label(),
+                o.id,
+                o.text,
+                o.measured
+            );
+        }
+    }
+    s += &format!(
+        "\n## Scenario file\n\n```toml\n{}\n```\n",
+        sc.source_text.trim_end()
+    );
+    s
+}
+
+/// The claims about this one scenario that its run alone decides.
+pub fn own_outcomes(sc: &Scenario, trace: &Trace, stats: SolverStats) -> Vec<Outcome> {
+    let mut runs = BTreeMap::new();
+    runs.insert(
+        sc.name().to_string(),
+        Ok((trace.clone(), stats, sc.force_limit)),
+    );
+    evaluate_claims(&ClaimSet::thesis(), &runs)
+        .into_iter()
+        .filter(|o| o.scenario == sc.name() && o.verdict != crate::analysis::Verdict::NotCheckable)
+        .collect()
+}
+
+/// Records a run to a `.rrd` file (through a temporary file, renamed when complete) or to a
+/// running viewer.
+pub fn write_recording(
+    target: Option<&Path>,
+    sc: &Scenario,
+    trace: &Trace,
+    text: &str,
+) -> Result<(), CliError> {
+    match target {
+        None => record_run(
+            RerunSink::Connect,
+            sc.name(),
+            &sc.closed_loop,
+            trace,
+            sc.force_limit,
+            text,
+        )
+        .map_err(|e| CliError::Write {
+            path: "the Rerun viewer".into(),
+            message: e.to_string(),
+        }),
+        Some(path) => {
+            let dir = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let tmp = dir.join(format!(
+                ".{}.tmp-{}",
+                path.file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_default(),
+                std::process::id()
+            ));
+            let w = |e: String| CliError::Write {
+                path: path.display().to_string(),
+                message: e,
+            };
+            let r = record_run(
+                RerunSink::File(&tmp),
+                sc.name(),
+                &sc.closed_loop,
+                trace,
+                sc.force_limit,
+                text,
+            )
+            .map_err(|e| w(e.to_string()))
+            .and_then(|_| std::fs::rename(&tmp, path).map_err(|e| w(e.to_string())));
+            if r.is_err() {
+                let _ = std::fs::remove_file(&tmp);
+            }
+            r
+        }
+    }
+}
+
+/// Writes the two SVG figures of a run into `dir`, returning their file names.
+pub fn write_figures(
+    dir: &Path,
+    sc: &Scenario,
+    trace: &Trace,
+) -> Result<(String, String), CliError> {
+    let e_name = format!("{}_errors.svg", sc.name());
+    let f_name = format!("{}_forces.svg", sc.name());
+    let w = |p: &Path, e: String| CliError::Write {
+        path: p.display().to_string(),
+        message: e,
+    };
+    let errors = plot_errors(&format!("{}: (a) position errors", sc.name()), trace)
+        .map_err(|e| w(&dir.join(&e_name), e))?;
+    let forces = plot_forces(&format!("{}: (b) forces", sc.name()), trace, sc.force_limit)
+        .map_err(|e| w(&dir.join(&f_name), e))?;
+    write_atomic(&dir.join(&e_name), errors.as_bytes())
+        .map_err(|e| w(&dir.join(&e_name), e.to_string()))?;
+    write_atomic(&dir.join(&f_name), forces.as_bytes())
+        .map_err(|e| w(&dir.join(&f_name), e.to_string()))?;
+    Ok((e_name, f_name))
+}
