@@ -3,6 +3,7 @@
 pub mod claims;
 mod convergence;
 mod metrics;
+pub mod stability;
 mod summary;
 
 pub use claims::{evaluate_claims, Check, Claim, ClaimSet, Outcome, Verdict, CLAIMS_TOML};

@@ -1,5 +1,6 @@
 //! The `deburr` command line.
 
+pub mod analyze;
 mod model;
 mod recording;
 pub mod reproduce;
@@ -33,6 +34,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run the ten simulations of chapter IV and print the thesis' claims beside our numbers.
     Reproduce(reproduce::ReproduceArgs),
+    /// Linearise a scenario's closed loop: eigenvalues, Lyapunov certificates, critical gains.
+    Analyze(analyze::AnalyzeArgs),
 }
 
 /// An error the CLI reports on stderr before exiting with [`EXIT_BAD_INPUT`].
@@ -71,6 +74,7 @@ pub fn main() -> ExitCode {
         Command::List => run::list(),
         Command::Run(args) => run::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
+        Command::Analyze(args) => analyze::run(&args),
     };
     match result {
         Ok(text) => {

@@ -111,6 +111,7 @@ impl Builder<'_> {
             path,
             controller,
             friction_compensation: f.robot.friction_compensation,
+            forced_branch: None,
         };
         self.check_workspace(&closed_loop, duration)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;

@@ -8,7 +8,7 @@ use nalgebra::{Matrix2, Vector2};
 use crate::control::{computed_torque, Controller, Measurement, Reference, INTEGRATORS};
 use crate::model::contour::{task_state, Contour, TaskMap};
 use crate::model::edge::Edge;
-use crate::model::grinding::{force, GrindingParams};
+use crate::model::grinding::{force_on_branch, Branch, GrindingParams};
 use crate::model::robot::{Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
@@ -40,6 +40,9 @@ pub struct ClosedLoop {
     pub controller: Controller,
     /// Compensate kinetic friction th·sign(q̇) in the inner loop (ideal model).
     pub friction_compensation: bool,
+    /// Hold the force law on one branch of (2.17) whatever the state (for linearising each
+    /// contact mode); `None`, the branch the state selects.
+    pub forced_branch: Option<Branch>,
 }
 
 /// What one evaluation computes besides ẋ, for outputs, events and summaries.
@@ -109,7 +112,10 @@ impl ClosedLoop {
         };
         let (n_hat, t_hat) = self.physics_map.frame(&ctl.y);
         let depth = self.edge.depth_of_cut(self.n_contour, n, s);
-        let f = force(&self.grinding, depth, v_n, v_t);
+        let branch = self
+            .forced_branch
+            .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
+        let f = force_on_branch(&self.grinding, branch, depth, v_n, v_t);
         let f_vec = n_hat * f[0] + t_hat * f[1];
         let torque = ctl.j_c.transpose() * f_vec;
         let (nc, tc) = if same {
@@ -220,6 +226,12 @@ impl ClosedLoop {
                 v,
             },
         ))
+    }
+
+    /// Position s along the edge where the desired path starts, m.
+    pub fn physics_map_start(&self) -> f64 {
+        let y = self.path.sample(0.0).pos;
+        self.physics_map.task_coords(&y)[1]
     }
 
     /// The state at rest at joint angles q with integrators at zero.

@@ -340,6 +340,7 @@ impl Ctx<'_> {
             q: [x[0], x[1]],
             qd: [x[2], x[3]],
             impulse: [x[IMPULSE], x[IMPULSE + 1]],
+            z: [x[4], x[5], x[6], x[7]],
         })
     }
 

@@ -31,6 +31,8 @@ pub struct Sample {
     pub qd: [f64; 2],
     /// Impulses ∫F_n dt, ∫F_t dt since t = 0, N·s.
     pub impulse: [f64; 2],
+    /// Controller integrator states [∫e_pn, ∫e_pt, ∫e_fn, ∫e_ft].
+    pub z: [f64; 4],
 }
 
 /// The samples of one run and the names of its controller's modes.

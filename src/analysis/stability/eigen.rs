@@ -1,0 +1,45 @@
+//! Eigenvalues of A with faer, and what they mean.
+
+use faer::Mat;
+use nalgebra::DMatrix;
+
+/// One eigenvalue λ = re + i·im (1/s) with its damping ratio ζ = −re/|λ|, natural frequency
+/// ω_n = |λ| (rad/s) and time constant τ = −1/re (s, for re < 0).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Pole {
+    pub re: f64,
+    pub im: f64,
+    pub damping: f64,
+    pub natural_frequency: f64,
+    pub time_constant: Option<f64>,
+}
+
+/// The eigenvalues of a real square matrix, sorted by real part then imaginary part.
+pub fn eigen_analysis(a: &DMatrix<f64>) -> Vec<Pole> {
+    let n = a.nrows();
+    if n == 0 {
+        return Vec::new();
+    }
+    let m = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let ev = m.eigenvalues().expect("the eigenvalue iteration converges");
+    let mut poles: Vec<Pole> = ev
+        .iter()
+        .map(|z| {
+            let (re, im) = (z.re, z.im);
+            let w = (re * re + im * im).sqrt();
+            Pole {
+                re,
+                im,
+                damping: if w > 0.0 { -re / w } else { 1.0 },
+                natural_frequency: w,
+                time_constant: (re < 0.0).then(|| -1.0 / re),
+            }
+        })
+        .collect();
+    poles.sort_by(|p, q| {
+        p.re.partial_cmp(&q.re)
+            .unwrap()
+            .then(p.im.partial_cmp(&q.im).unwrap())
+    });
+    poles
+}

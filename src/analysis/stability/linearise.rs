@@ -1,0 +1,204 @@
+//! The operating point and the exact Jacobian A = ∂f/∂x of the closed loop there.
+
+use nalgebra::DMatrix;
+use num_dual::DualSVec64;
+
+use crate::model::edge::Edge;
+use crate::model::grinding::Branch;
+use crate::sim::{simulate, ClosedLoop, SimError, SolverOptions, IMPULSE, STATES};
+
+/// Names of the states of the task-space linearisation (the impulses are outputs only).
+pub const STATE_NAMES: [&str; IMPULSE] = [
+    "n", "t", "n_dot", "t_dot", "int_e_pn", "int_e_pt", "int_e_fn", "int_e_ft",
+];
+
+/// Where the closed loop is linearised.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OperatingPoint {
+    /// Time, s.
+    pub t: f64,
+    /// The state [q, q̇, z] there.
+    pub state: Vec<f64>,
+    /// The flat edge used: the cut layer plus the burrs' mean height, m.
+    pub edge_layer: f64,
+    /// Depth of cut d0 (m), speeds v_n, v_t (m/s) and forces (N) at the point.
+    pub depth: f64,
+    pub v_n: f64,
+    pub v_t: f64,
+    pub f_n: f64,
+    pub f_t: f64,
+    /// How it was found.
+    pub definition: String,
+}
+
+/// The scenario's closed loop with its burrs replaced by their mean height along the path.
+pub fn flat_edge(cl: &ClosedLoop, s_range: (f64, f64)) -> ClosedLoop {
+    let n = 20_000;
+    let mean = (0..n)
+        .map(|i| {
+            cl.edge
+                .burr(s_range.0 + (i as f64 + 0.5) * (s_range.1 - s_range.0) / n as f64)
+        })
+        .sum::<f64>()
+        / n as f64;
+    let mut flat = cl.clone();
+    flat.edge = Edge::new(cl.edge.cut_layer + mean, vec![]).expect("a valid layer");
+    flat
+}
+
+/// The operating point: the state at time `t` of the run on the flat edge (the burrs as their
+/// mean height), in gain mode `mode`.
+pub fn operating_point(
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    t: f64,
+    s_range: (f64, f64),
+) -> Result<(ClosedLoop, OperatingPoint), SimError> {
+    let flat = flat_edge(cl, s_range);
+    let mut o = *opts;
+    o.t_end = t;
+    let (trace, _) = simulate(&flat, &o, x0, &mut |_| {})?;
+    let last = trace.samples.last().expect("a run has samples");
+    let mut state = vec![0.0; IMPULSE];
+    state[..2].copy_from_slice(&last.q);
+    state[2..4].copy_from_slice(&last.qd);
+    state[4..].copy_from_slice(&last.z);
+    let op = OperatingPoint {
+        t: last.t,
+        state,
+        edge_layer: flat.edge.cut_layer,
+        depth: last.depth,
+        v_n: last.v_n,
+        v_t: last.v_t,
+        f_n: last.f_n,
+        f_t: last.f_t,
+        definition: format!(
+            "the simulated state at t = {:.3} s of the scenario run on a flat edge at \
+             h_c + mean burr height = {:.4} mm (the burrs taken as a disturbance), frozen at \
+             that instant",
+            last.t,
+            flat.edge.cut_layer * 1e3
+        ),
+    };
+    Ok((flat, op))
+}
+
+/// A linear model of one mode: ẋ = A x on the kept states.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearModel {
+    /// The full 8 × 8 Jacobian.
+    pub full: DMatrix<f64>,
+    /// The states kept (those that influence the others).
+    pub kept: Vec<usize>,
+    /// A on the kept states.
+    pub a: DMatrix<f64>,
+}
+
+/// The closed loop in the controller's task coordinates, ξ = [X, Ẋ, z] ↦ [Ẋ, Ẍ, ż], through
+/// [`ClosedLoop::rhs`]: q(X) by Newton's method on L_ct(L(q)) = X from the operating point's q
+/// (8 steps; for dual numbers the first already carries the exact derivative), q̇ = J⁻¹ Ẋ, and
+/// Ẍ = J q̈ + J̇ q̇ from the simulator's q̈.
+pub fn task_rhs<T: crate::model::Scalar>(
+    cl: &ClosedLoop,
+    op: &OperatingPoint,
+    xi: &[T; IMPULSE],
+    mode: usize,
+) -> Result<[T; IMPULSE], crate::sim::RhsError> {
+    use crate::model::contour::{task_state, TaskMap};
+    use crate::model::robot::Manipulator;
+    use crate::model::scalar::c;
+    use nalgebra::Vector2;
+    let x = Vector2::new(xi[0], xi[1]);
+    let xd = Vector2::new(xi[2], xi[3]);
+    let mut q = Vector2::new(c::<T>(op.state[0]), c::<T>(op.state[1]));
+    for _ in 0..8 {
+        let y = cl.arm.forward_kinematics(&q);
+        let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
+        let r = cl.control_map.task_coords(&y) - x;
+        let step = j
+            .try_inverse()
+            .ok_or(crate::sim::RhsError::SingularJacobian)?
+            * r;
+        q -= step;
+    }
+    let y = cl.arm.forward_kinematics(&q);
+    let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
+    let qd = j
+        .try_inverse()
+        .ok_or(crate::sim::RhsError::SingularJacobian)?
+        * xd;
+    let mut state = [T::zero(); STATES];
+    state[0] = q[0];
+    state[1] = q[1];
+    state[2] = qd[0];
+    state[3] = qd[1];
+    state[4..IMPULSE].copy_from_slice(&xi[4..IMPULSE]);
+    let (dx, _) = cl.rhs(op.t, &state, mode)?;
+    let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
+    let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
+    let mut f = [T::zero(); IMPULSE];
+    f[0] = xd[0];
+    f[1] = xd[1];
+    f[2] = xdd[0];
+    f[3] = xdd[1];
+    f[4..IMPULSE].copy_from_slice(&dx[4..IMPULSE]);
+    Ok(f)
+}
+
+/// The operating point in task coordinates, ξ* = [X*, Ẋ*, z*].
+pub fn task_point(cl: &ClosedLoop, op: &OperatingPoint) -> [f64; IMPULSE] {
+    use crate::model::contour::task_state;
+    use nalgebra::Vector2;
+    let q = Vector2::new(op.state[0], op.state[1]);
+    let qd = Vector2::new(op.state[2], op.state[3]);
+    let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
+    let mut xi = [0.0; IMPULSE];
+    xi[0] = st.x[0];
+    xi[1] = st.x[1];
+    xi[2] = st.xd[0];
+    xi[3] = st.xd[1];
+    xi[4..].copy_from_slice(&op.state[4..IMPULSE]);
+    xi
+}
+
+/// A = ∂f/∂ξ of the closed loop in task coordinates at the operating point, the force law held
+/// on `branch` and the controller in gain mode `mode`, by dual numbers through [`task_rhs`].
+pub fn linearise(
+    flat: &ClosedLoop,
+    op: &OperatingPoint,
+    branch: Branch,
+    mode: usize,
+) -> Result<LinearModel, crate::sim::RhsError> {
+    let mut cl = flat.clone();
+    cl.forced_branch = Some(branch);
+    let xi0 = task_point(&cl, op);
+    let xi: [DualSVec64<IMPULSE>; IMPULSE] =
+        std::array::from_fn(|i| DualSVec64::from_re(xi0[i]).derivative(i));
+    let dx = task_rhs(&cl, op, &xi, mode)?;
+    let full = DMatrix::from_fn(IMPULSE, IMPULSE, |i, j| {
+        dx[i]
+            .eps
+            .unwrap_generic(nalgebra::Const::<IMPULSE>, nalgebra::U1)[j]
+    });
+    let kept = reduce(&full);
+    let a = DMatrix::from_fn(kept.len(), kept.len(), |i, j| full[(kept[i], kept[j])]);
+    Ok(LinearModel { full, kept, a })
+}
+
+/// The states that matter: drop, repeatedly, a state that no other kept state depends on and
+/// whose own rate does not depend on itself (an integrator of an error that no gain feeds back,
+/// an eigenvalue 0 that is neither controllable nor observable in the loop).
+pub fn reduce(a: &DMatrix<f64>) -> Vec<usize> {
+    let mut kept: Vec<usize> = (0..a.nrows()).collect();
+    loop {
+        let drop = kept
+            .iter()
+            .copied()
+            .find(|&j| j >= 4 && kept.iter().all(|&i| a[(i, j)] == 0.0));
+        match drop {
+            Some(j) => kept.retain(|&k| k != j),
+            None => return kept,
+        }
+    }
+}

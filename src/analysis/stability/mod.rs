@@ -1,0 +1,16 @@
+//! Stability of the closed loop: exact linearisation by dual numbers through the simulator's own
+//! right-hand side, eigen analysis (faer), Lyapunov certificates verified in exact rational
+//! arithmetic, and critical gains.
+
+mod certificate;
+mod critical;
+mod eigen;
+mod linearise;
+
+pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
+pub use critical::{critical_scale, spectral_abscissa, GainScale};
+pub use eigen::{eigen_analysis, Pole};
+pub use linearise::{
+    flat_edge, linearise, operating_point, reduce, task_point, task_rhs, LinearModel,
+    OperatingPoint, STATE_NAMES,
+};

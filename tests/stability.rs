@@ -1,0 +1,296 @@
+//! Stability analysis: the exact linearisation against closed forms and finite differences,
+//! eigenvalues, Lyapunov certificates verified in exact arithmetic, critical gains.
+
+use deburr::analysis::stability::{
+    critical_scale, eigen_analysis, linearise, lyapunov_certificate, operating_point, task_point,
+    task_rhs, verify_certificate, Certificate,
+};
+use deburr::control::Controller;
+use deburr::model::grinding::{Branch, LinearForce, Nominal};
+use deburr::scenario;
+use deburr::sim::{ClosedLoop, IMPULSE};
+use nalgebra::{DMatrix, Matrix2};
+
+fn setup(
+    name: &str,
+) -> (
+    scenario::Scenario,
+    ClosedLoop,
+    deburr::analysis::stability::OperatingPoint,
+) {
+    let sc = scenario::load(name).unwrap();
+    let s0 = sc.closed_loop.physics_map_start();
+    let (flat, op) =
+        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+    (sc, flat, op)
+}
+
+/// Roots of a real polynomial (coefficients highest degree first) from its companion matrix,
+/// with nalgebra (independent of faer), sorted like `eigen_analysis`.
+fn roots(c: &[f64]) -> Vec<(f64, f64)> {
+    let n = c.len() - 1;
+    let comp = DMatrix::from_fn(n, n, |i, j| {
+        if i == 0 {
+            -c[j + 1] / c[0]
+        } else if i == j + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let ev = comp.complex_eigenvalues();
+    let mut r: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
+    r.sort_by(|a, b| {
+        a.0.partial_cmp(&b.0)
+            .unwrap()
+            .then(a.1.partial_cmp(&b.1).unwrap())
+    });
+    r
+}
+
+fn assert_same_spectrum(a: &DMatrix<f64>, expected: &[(f64, f64)], rel: f64, what: &str) {
+    let got = eigen_analysis(a);
+    assert_eq!(got.len(), expected.len(), "{what}: {got:?} vs {expected:?}");
+    let mut used = vec![false; expected.len()];
+    for p in &got {
+        let (k, d) = expected
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !used[*k])
+            .map(|(k, e)| (k, ((p.re - e.0).powi(2) + (p.im - e.1).powi(2)).sqrt()))
+            .min_by(|x, y| x.1.partial_cmp(&y.1).unwrap())
+            .unwrap();
+        let scale = (expected[k].0.powi(2) + expected[k].1.powi(2))
+            .sqrt()
+            .max(1e-9);
+        assert!(
+            d <= rel * scale,
+            "{what}: λ = {} {:+}i, nearest expected {:?}, |diff| {d:e}",
+            p.re,
+            p.im,
+            expected[k]
+        );
+        used[k] = true;
+    }
+}
+
+/// K_e = [[∂F_n/∂d, 0], [∂F_t/∂d, 0]] and B_e = ∂F/∂(v_n, v_t) at the operating point, by dual
+/// numbers through the plunging branch of (2.17).
+fn env_at(cl: &ClosedLoop, op: &deburr::analysis::stability::OperatingPoint) -> LinearForce {
+    use nalgebra::Vector3;
+    use num_dual::DualSVec64;
+    let (f, j) = num_dual::jacobian(
+        |v: Vector3<DualSVec64<3>>| {
+            deburr::model::grinding::force_on_branch(
+                &cl.grinding,
+                Branch::PLUNGING,
+                v[0],
+                v[1],
+                v[2],
+            )
+        },
+        &Vector3::new(op.depth, op.v_n, op.v_t),
+    );
+    let _ = Nominal::new(op.v_t, 0.0, op.depth).unwrap();
+    LinearForce {
+        f0: f,
+        k_e: Matrix2::new(j[(0, 0)], 0.0, j[(1, 0)], 0.0),
+        b_e: Matrix2::new(j[(0, 1)], j[(0, 2)], j[(1, 1)], j[(1, 2)]),
+    }
+}
+
+/// Simulation 5: the PD loops put double poles at −20 in both directions, in every contact mode.
+#[test]
+fn simulation5_double_poles_at_minus_20() {
+    let (_, flat, op) = setup("sim5");
+    for (_, branch) in [
+        ("p", Branch::PLUNGING),
+        ("r", Branch::RETRACTING),
+        ("o", Branch::OUT_OF_CONTACT),
+    ] {
+        let lin = linearise(&flat, &op, branch, 0).unwrap();
+        assert_eq!(lin.kept, vec![0, 1, 2, 3]);
+        // double roots split by √ε: tolerance 1e-6 relative
+        assert_same_spectrum(&lin.a, &[(-20.0, 0.0); 4], 1e-6, "sim5");
+    }
+}
+
+/// Impedance control (simulation 1, plunging): the eigenvalues are the roots of
+/// det(M_d s² + (B + B_e) s + (K + K_e)) with the exact linearisation of (2.17) at the operating
+/// point — (3.13) with the environment's damping as well as its stiffness.
+#[test]
+fn impedance_poles_match_closed_form() {
+    let (_, flat, op) = setup("sim1");
+    let Controller::Impedance(imp) = flat.controller else {
+        panic!()
+    };
+    let lin = linearise(&flat, &op, Branch::PLUNGING, 0).unwrap();
+    // the environment's K_e, B_e at the operating point itself (v_n = −3.7e-8 m/s there), by
+    // dual numbers through the plunging branch of (2.17)
+    let env = env_at(&flat, &op);
+    // det of [[m s² + (b_n + B11) s + (k_n + K11), B12 s + K12], [B21 s + K21, m s² + (b_t + B22) s + (k_t + K22)]]
+    let (b, k) = (env.b_e, env.k_e);
+    let m = imp.mass;
+    let p11 = [
+        m[0],
+        imp.damping[0] + b[(0, 0)],
+        imp.stiffness[0] + k[(0, 0)],
+    ];
+    let p22 = [
+        m[1],
+        imp.damping[1] + b[(1, 1)],
+        imp.stiffness[1] + k[(1, 1)],
+    ];
+    let p12 = [0.0, b[(0, 1)], k[(0, 1)]];
+    let p21 = [0.0, b[(1, 0)], k[(1, 0)]];
+    let mul = |a: [f64; 3], c: [f64; 3]| {
+        let mut r = [0.0; 5];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i + j] += a[i] * c[j];
+            }
+        }
+        r
+    };
+    let (d1, d2) = (mul(p11, p22), mul(p12, p21));
+    let poly: Vec<f64> = (0..5).map(|i| d1[i] - d2[i]).collect();
+    assert_same_spectrum(&lin.a, &roots(&poly), 1e-6, "impedance");
+    let _ = Matrix2::<f64>::zeros();
+}
+
+/// Simultaneous P/F (simulation 6, plunging): per direction, normal
+/// s³ + (k_d + k_f k_vn) s² + (k_p + k_f k_d^e + k_fi k_vn) s + (k_i + k_fi k_d^e) and tangential
+/// s³ + k_d s² + k_p s + k_i (the normal force feeds back only along n).
+#[test]
+fn simultaneous_pf_characteristic_polynomials() {
+    let (_, flat, op) = setup("sim6");
+    let Controller::Simultaneous(g) = flat.controller else {
+        panic!()
+    };
+    let lin = linearise(&flat, &op, Branch::PLUNGING, 0).unwrap();
+    let env = env_at(&flat, &op);
+    let (kde, kvn) = (env.k_e[(0, 0)], env.b_e[(0, 0)]);
+    let normal = [
+        1.0,
+        g.kd[0] + g.kf[0] * kvn,
+        g.kp[0] + g.kf[0] * kde + g.kfi[0] * kvn,
+        g.ki[0] + g.kfi[0] * kde,
+    ];
+    let tangential = [1.0, g.kd[1], g.kp[1], g.ki[1]];
+    let mut expected = roots(&normal);
+    expected.extend(roots(&tangential));
+    // the normal polynomial's roots span 6 decades (stiff): 1e-5 relative
+    assert_same_spectrum(&lin.a, &expected, 1e-5, "sim6");
+}
+
+/// The dual-number A equals central finite differences of the nonlinear closed loop in task
+/// coordinates: step h = 1e-7 × max(|ξ_j|, scale_j); tolerance 1e-4 of the column's largest
+/// entry (truncation) plus the rounding floor 1e-14 × max|f| / h.
+#[test]
+fn dual_jacobian_matches_finite_differences() {
+    for name in ["sim1", "sim4", "sim6", "sim10"] {
+        let (_, flat, op) = setup(name);
+        for branch in [Branch::PLUNGING, Branch::RETRACTING] {
+            let lin = linearise(&flat, &op, branch, 0).unwrap();
+            let mut cl = flat.clone();
+            cl.forced_branch = Some(branch);
+            let xi0 = task_point(&cl, &op);
+            let scales = [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-1, 1e-1];
+            for j in 0..IMPULSE {
+                let h = 1e-7 * xi0[j].abs().max(scales[j]);
+                let mut p = xi0;
+                let mut m = xi0;
+                p[j] += h;
+                m[j] -= h;
+                let fp = task_rhs(&cl, &op, &p, 0).unwrap();
+                let fm = task_rhs(&cl, &op, &m, 0).unwrap();
+                let col: Vec<f64> = (0..IMPULSE).map(|i| (fp[i] - fm[i]) / (2.0 * h)).collect();
+                let big = (0..IMPULSE)
+                    .map(|i| lin.full[(i, j)].abs())
+                    .fold(1e-9, f64::max);
+                let fmax = fp
+                    .iter()
+                    .chain(fm.iter())
+                    .fold(0.0_f64, |m, v| m.max(v.abs()));
+                let floor = 1e-14 * fmax / h;
+                for i in 0..IMPULSE {
+                    assert!(
+                        (col[i] - lin.full[(i, j)]).abs() <= 1e-4 * big + floor,
+                        "{name} ∂f{i}/∂ξ{j}: FD {} vs dual {}",
+                        col[i],
+                        lin.full[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Every certificate in proofs/certificates/ verifies in exact rational arithmetic, and a
+/// perturbed copy of each (P's first entry negated; α made 10⁶ times larger) is rejected.
+#[test]
+fn certificates_verify_exactly() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs/certificates");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "json") {
+            continue;
+        }
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let c = Certificate::from_json(&v).unwrap();
+        verify_certificate(&c).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut bad = c.clone();
+        bad.p[0][0] = -bad.p[0][0].clone();
+        assert!(
+            verify_certificate(&bad).is_err(),
+            "{}: negated P₀₀ accepted",
+            path.display()
+        );
+        let mut fast = c.clone();
+        fast.alpha = &fast.alpha * num_rational::BigRational::from_integer(1_000_000.into());
+        assert!(
+            verify_certificate(&fast).is_err(),
+            "{}: α × 10⁶ accepted",
+            path.display()
+        );
+        n += 1;
+    }
+    assert!(n >= 25, "{n} certificates");
+}
+
+/// A known-unstable system gets no certificate; a stable one does, and it verifies.
+#[test]
+fn unstable_system_gets_no_certificate() {
+    let unstable = DMatrix::from_row_slice(2, 2, &[0.1, 1.0, 0.0, -1.0]);
+    assert!(lyapunov_certificate(&unstable).is_none());
+    let stable = DMatrix::from_row_slice(2, 2, &[-0.1, 10.0, 0.0, -1.0]);
+    let c = lyapunov_certificate(&stable).unwrap();
+    assert!(verify_certificate(&c).is_ok());
+}
+
+/// The thesis: "large values of force integral gain led to instability" (simulation 6). The
+/// normal force integral gain k_fi has a finite critical value in both cutting modes, far above
+/// the 5.95e-5 m/(s³·N) used: ≈ 16.9 while plunging and ≈ 0.677 while retracting.
+#[test]
+fn simulation6_critical_force_integral_gain() {
+    let (_, flat, op) = setup("sim6");
+    for (branch, lo, hi) in [
+        (Branch::PLUNGING, 10.0, 30.0),
+        (Branch::RETRACTING, 0.3, 1.5),
+    ] {
+        let a_of = |f: f64| {
+            let mut c = flat.clone();
+            if let Controller::Simultaneous(g) = &mut c.controller {
+                g.kfi[0] *= f;
+            }
+            linearise(&c, &op, branch, 0).unwrap().a
+        };
+        let s = critical_scale(a_of, 1e9);
+        let kfi = s.critical.expect("a finite critical gain") * 5.95e-5;
+        assert!((lo..hi).contains(&kfi), "critical k_fi = {kfi}");
+        // just above it the loop is unstable and gets no certificate
+        assert!(lyapunov_certificate(&a_of(s.critical.unwrap() * 1.01)).is_none());
+    }
+}
