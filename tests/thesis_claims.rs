@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use deburr::analysis::{evaluate_claims, Check, ClaimSet, Verdict};
+use deburr::analysis::{evaluate_claims_with_facts, Check, ClaimSet, Verdict};
 use deburr::scenario;
 use deburr::sim::simulate;
 
@@ -30,7 +30,8 @@ fn claims_verdicts_hold() {
             .map_err(|e| e.to_string());
         runs.insert(n.clone(), r);
     }
-    let outcomes = evaluate_claims(&claims, &runs);
+    let facts = deburr::cli::analyze::claim_facts(&claims).unwrap();
+    let outcomes = evaluate_claims_with_facts(&claims, &runs, &facts);
     assert!(outcomes.len() >= 20);
     for o in &outcomes {
         assert_eq!(

@@ -65,6 +65,14 @@ pub enum Check {
     },
     /// The thesis reports that the scenario produced no result: contradicted if it completes.
     NoResult,
+    /// A fact of the stability analysis lies in [min, max]: `key` is "SCENARIO/MODE/abscissa"
+    /// (largest real part of the eigenvalues, 1/s) or "SCENARIO/MODE/critical:GAIN" (the gain's
+    /// critical value; absent when none was found).
+    Fact {
+        key: String,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
     /// Not decidable by simulation (yet).
     NotCheckable { reason: String },
 }
@@ -115,12 +123,21 @@ pub struct Outcome {
     pub measured: String,
 }
 
-/// Decides every claim from the runs by scenario name.
+/// Decides every claim from the runs by scenario name (facts of the stability analysis: none).
 pub fn evaluate_claims(set: &ClaimSet, runs: &BTreeMap<String, RunResult>) -> Vec<Outcome> {
+    evaluate_claims_with_facts(set, runs, &BTreeMap::new())
+}
+
+/// Decides every claim from the runs and the stability analysis' facts.
+pub fn evaluate_claims_with_facts(
+    set: &ClaimSet,
+    runs: &BTreeMap<String, RunResult>,
+    facts: &BTreeMap<String, f64>,
+) -> Vec<Outcome> {
     set.claim
         .iter()
         .map(|c| {
-            let (verdict, measured) = decide(c, runs);
+            let (verdict, measured) = decide(c, runs, facts);
             Outcome {
                 id: c.id.clone(),
                 scenario: c.scenario.clone(),
@@ -133,7 +150,11 @@ pub fn evaluate_claims(set: &ClaimSet, runs: &BTreeMap<String, RunResult>) -> Ve
         .collect()
 }
 
-fn decide(c: &Claim, runs: &BTreeMap<String, RunResult>) -> (Verdict, String) {
+fn decide(
+    c: &Claim,
+    runs: &BTreeMap<String, RunResult>,
+    facts: &BTreeMap<String, f64>,
+) -> (Verdict, String) {
     let get = |name: &str| -> Result<&(Trace, SolverStats, Option<f64>), String> {
         match runs.get(name) {
             Some(Ok(r)) => Ok(r),
@@ -154,6 +175,20 @@ fn decide(c: &Claim, runs: &BTreeMap<String, RunResult>) -> (Verdict, String) {
     };
     match &c.check {
         Check::NotCheckable { reason } => (Verdict::NotCheckable, reason.clone()),
+        Check::Fact { key, min, max } => match facts.get(key) {
+            Some(v) => {
+                let ok = min.is_none_or(|lo| *v >= lo) && max.is_none_or(|hi| *v <= hi);
+                (
+                    yes(ok),
+                    format!("{key} = {v:.4e} (check: [{min:?}, {max:?}])"),
+                )
+            }
+            None if key.contains("/critical:") => (
+                Verdict::Contradicted,
+                format!("{key}: no critical value (stable however large the gain, up to 1e6×)"),
+            ),
+            None => (Verdict::NotCheckable, format!("{key} was not analysed")),
+        },
         Check::NoResult => match get(&c.scenario) {
             Ok((_, stats, _)) => (
                 Verdict::Contradicted,

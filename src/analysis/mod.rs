@@ -6,7 +6,10 @@ mod metrics;
 pub mod stability;
 mod summary;
 
-pub use claims::{evaluate_claims, Check, Claim, ClaimSet, Outcome, Verdict, CLAIMS_TOML};
+pub use claims::{
+    evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, Outcome, Verdict,
+    CLAIMS_TOML,
+};
 pub use convergence::{compare_traces, ColumnDifference};
 pub use metrics::{column, metric, MetricError};
 pub use summary::{ErrorStats, ForceStats, Summary};

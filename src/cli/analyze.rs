@@ -433,3 +433,36 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     }
     Ok(out)
 }
+
+/// The facts the claims' `fact` checks need, by key, from analysing each scenario they name.
+pub fn claim_facts(
+    claims: &crate::analysis::ClaimSet,
+) -> Result<std::collections::BTreeMap<String, f64>, CliError> {
+    let mut facts = std::collections::BTreeMap::new();
+    let mut done = std::collections::BTreeSet::new();
+    for c in &claims.claim {
+        let crate::analysis::Check::Fact { key, .. } = &c.check else {
+            continue;
+        };
+        let name = key.split('/').next().unwrap_or("").to_string();
+        if !done.insert(name.clone()) {
+            continue;
+        }
+        let sc = scenario::load(&name)?;
+        let (a, _) = analyze_scenario(&sc, 5.0)?;
+        for m in &a.modes {
+            let abscissa = m
+                .poles
+                .iter()
+                .map(|p| p.re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            facts.insert(format!("{name}/{}/abscissa", m.name), abscissa);
+            for g in &m.critical_gains {
+                if let Some(v) = g.critical_value {
+                    facts.insert(format!("{name}/{}/critical:{}", m.name, g.gain), v);
+                }
+            }
+        }
+    }
+    Ok(facts)
+}

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::run::run_scenario;
 use super::CliError;
-use crate::analysis::{evaluate_claims, ClaimSet, Summary, Verdict};
+use crate::analysis::{ClaimSet, Summary, Verdict};
 use crate::scenario;
 
 /// Arguments of `deburr reproduce`.
@@ -98,7 +98,8 @@ pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
     });
     bar.finish_and_clear();
     let runs = results.into_inner().unwrap();
-    let outcomes = evaluate_claims(&claims, &runs);
+    let facts = super::analyze::claim_facts(&claims)?;
+    let outcomes = crate::analysis::evaluate_claims_with_facts(&claims, &runs, &facts);
     Ok(Reproduction {
         scenarios,
         runs,
