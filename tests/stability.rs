@@ -294,3 +294,50 @@ fn simulation6_critical_force_integral_gain() {
         assert!(lyapunov_certificate(&a_of(s.critical.unwrap() * 1.01)).is_none());
     }
 }
+
+/// The common-Lyapunov SDP (clarabel, PSD cone): two stable oscillators with orthogonal
+/// elongations, A₁ = [[−0.1, 1], [−10, −0.1]] and A₂ = [[−0.1, 10], [−1, −0.1]], which switching
+/// can destabilise, share no quadratic Lyapunov function; a mode with itself does, verified
+/// exactly.
+#[test]
+fn common_lyapunov_sdp() {
+    use deburr::analysis::stability::{common_lyapunov, verify_common, Common};
+    let a1 = DMatrix::from_row_slice(2, 2, &[-0.1, 1.0, -10.0, -0.1]);
+    let a2 = DMatrix::from_row_slice(2, 2, &[-0.1, 10.0, -1.0, -0.1]);
+    assert_eq!(
+        common_lyapunov(&[a1.clone(), a2.clone()]),
+        Common::Infeasible
+    );
+    match common_lyapunov(&[a1.clone(), a1.clone()]) {
+        Common::Found(p) => assert!(verify_common(&p, &[a1.clone()])),
+        other => panic!("{other:?}"),
+    }
+    let a3 = DMatrix::from_row_slice(2, 2, &[-1.0, 0.5, 0.0, -2.0]);
+    match common_lyapunov(&[a1.clone(), a3.clone()]) {
+        Common::Found(p) => assert!(verify_common(&p, &[a1, a3])),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Per scenario: simulation 5's contact modes share a quadratic Lyapunov function (stable under
+/// arbitrary switching between them); simulation 1's do not, and a dwell time is given instead.
+#[test]
+fn scenarios_common_lyapunov() {
+    let sc5 = scenario::load("sim5").unwrap();
+    let (a5, _) = deburr::cli::analyze::analyze_scenario(&sc5, 5.0).unwrap();
+    assert!(
+        a5.common_lyapunov_p.is_some(),
+        "{}",
+        a5.common_lyapunov_note
+    );
+    let sc1 = scenario::load("sim1").unwrap();
+    let (a1, _) = deburr::cli::analyze::analyze_scenario(&sc1, 5.0).unwrap();
+    assert!(a1.common_lyapunov_p.is_none());
+    assert!(
+        a1.common_lyapunov_note.contains("infeasible"),
+        "{}",
+        a1.common_lyapunov_note
+    );
+    let t = a1.dwell_time_s.expect("a dwell time");
+    assert!(t > 0.0 && t.is_finite(), "{t}");
+}

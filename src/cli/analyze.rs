@@ -81,6 +81,104 @@ pub struct Analysis {
     pub common_lyapunov_p: Option<Vec<Vec<f64>>>,
     pub dwell_time_s: Option<f64>,
     pub common_lyapunov_note: String,
+    /// Per gain mode: the common quadratic Lyapunov function over the contact modes.
+    pub common_by_gain_mode: Vec<CommonReport>,
+}
+
+/// The common-Lyapunov result over the contact modes of one gain mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct CommonReport {
+    pub gain_mode: String,
+    pub states: Vec<&'static str>,
+    /// P ⪰ I with AᵢᵀP + PAᵢ ⪯ −I for every contact mode, verified exactly; or null.
+    pub p: Option<Vec<Vec<f64>>>,
+    /// When there is no common P: a dwell time guaranteeing stability under switching, s.
+    pub dwell_time_s: Option<f64>,
+    pub note: String,
+}
+
+/// The SDP over the contact modes of gain mode `gm`, on the union of their kept states.
+fn common_over_contact_modes(
+    flat: &ClosedLoop,
+    op: &OperatingPoint,
+    gm: usize,
+    gname: &str,
+) -> CommonReport {
+    use crate::analysis::stability::{common_lyapunov, dwell_time, verify_common, Common};
+    let lins: Vec<_> = CONTACT_MODES
+        .iter()
+        .filter_map(|(_, b)| linearise(flat, op, *b, gm).ok())
+        .collect();
+    let mut kept: Vec<usize> = lins.iter().flat_map(|l| l.kept.iter().copied()).collect();
+    kept.sort();
+    kept.dedup();
+    let states: Vec<&'static str> = kept.iter().map(|&k| STATE_NAMES[k]).collect();
+    let mats: Vec<DMatrix<f64>> = lins
+        .iter()
+        .map(|l| DMatrix::from_fn(kept.len(), kept.len(), |i, j| l.full[(kept[i], kept[j])]))
+        .collect();
+    let unstable: Vec<&str> = mats
+        .iter()
+        .zip(CONTACT_MODES.iter())
+        .filter(|(a, _)| crate::analysis::stability::spectral_abscissa(a) >= 0.0)
+        .map(|(_, (n, _))| *n)
+        .collect();
+    let mut report = CommonReport {
+        gain_mode: gname.to_string(),
+        states,
+        p: None,
+        dwell_time_s: None,
+        note: String::new(),
+    };
+    if !unstable.is_empty() {
+        report.note = format!(
+            "{gname}: no common Lyapunov function and no dwell time: the contact mode(s) {} are not \
+             asymptotically stable on their own",
+            unstable.join(", ")
+        );
+        return report;
+    }
+    match common_lyapunov(&mats) {
+        Common::Found(p) if verify_common(&p, &mats) => {
+            report.p = Some(rows(&p));
+            report.note = format!(
+                "{gname}: a common quadratic Lyapunov function over plunging, retracting and out of \
+                 contact exists (clarabel SDP, verified exactly for every mode): stable under \
+                 arbitrary switching between contact modes"
+            );
+        }
+        other => {
+            let certs: Vec<(DMatrix<f64>, f64)> = mats
+                .iter()
+                .filter_map(|a| lyapunov_certificate(a))
+                .map(|c| {
+                    let n = c.p.len();
+                    let p = DMatrix::from_fn(n, n, |i, j| {
+                        num_traits::ToPrimitive::to_f64(&c.p[i][j]).unwrap_or(f64::NAN)
+                    });
+                    (p, num_traits::ToPrimitive::to_f64(&c.alpha).unwrap_or(0.0))
+                })
+                .collect();
+            report.dwell_time_s = if certs.len() == mats.len() {
+                dwell_time(&certs)
+            } else {
+                None
+            };
+            report.note = format!(
+                "{gname}: the SDP for a common quadratic Lyapunov function is {}; {}",
+                match other {
+                    Common::Infeasible => "infeasible".to_string(),
+                    Common::Found(_) => "solved but its P does not verify exactly".to_string(),
+                    Common::Unresolved(s) => format!("unresolved ({s})"),
+                },
+                match report.dwell_time_s {
+                    Some(t) => format!("switching between contact modes no faster than every {t:.4e} s is stable (dwell time from the modes' certificates)"),
+                    None => "no dwell time could be computed".to_string(),
+                }
+            );
+        }
+    }
+    report
 }
 
 fn rows(a: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -145,7 +243,9 @@ pub fn analyze_scenario(
     let gain_modes = cl.controller.mode_names();
     let mut modes = Vec::new();
     let mut certs = Vec::new();
+    let mut commons = Vec::new();
     for (gm, gname) in gain_modes.iter().enumerate() {
+        commons.push(common_over_contact_modes(&flat, &op, gm, gname));
         for (cname, branch) in CONTACT_MODES {
             let name = if gain_modes.len() > 1 {
                 format!("{gname}/{cname}")
@@ -232,16 +332,30 @@ pub fn analyze_scenario(
             });
         }
     }
+    let single = commons.len() == 1;
+    let common_lyapunov_p = if single { commons[0].p.clone() } else { None };
+    let dwell_time_s = if single {
+        commons[0].dwell_time_s
+    } else {
+        None
+    };
+    let mut note: Vec<String> = commons.iter().map(|c| c.note.clone()).collect();
+    if !single {
+        note.push(
+            "across gain modes the schedule resets the integrators at every switch, so the \
+             gain modes have different state spaces: no common function is sought across them"
+                .to_string(),
+        );
+    }
     Ok((
         Analysis {
             scenario: sc.name().to_string(),
             operating_point: op,
             modes,
-            common_lyapunov_p: None,
-            dwell_time_s: None,
-            common_lyapunov_note: "not computed: the common quadratic Lyapunov function over all \
-                modes needs the SDP with clarabel's PSD cone, not yet implemented (issue 4 open)"
-                .to_string(),
+            common_lyapunov_p,
+            dwell_time_s,
+            common_lyapunov_note: note.join("; "),
+            common_by_gain_mode: commons,
         },
         certs,
     ))

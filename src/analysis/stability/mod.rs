@@ -3,11 +3,13 @@
 //! arithmetic, and critical gains.
 
 mod certificate;
+mod common;
 mod critical;
 mod eigen;
 mod linearise;
 
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
+pub use common::{common_lyapunov, dwell_time, verify_common, Common};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
 pub use linearise::{

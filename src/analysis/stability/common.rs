@@ -1,0 +1,177 @@
+//! A common quadratic Lyapunov function over several modes (the SDP, with clarabel's PSD cone),
+//! or, when there is none, a minimum dwell time from the modes' own certificates.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::{DMatrix, SymmetricEigen};
+
+use super::{verify_certificate, Certificate};
+
+/// The outcome of the common-Lyapunov SDP.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Common {
+    /// P with P ⪰ I and AᵢᵀP + PAᵢ ⪯ −I for every mode, verified exactly for each mode.
+    Found(DMatrix<f64>),
+    /// The SDP is infeasible (no common quadratic Lyapunov function exists).
+    Infeasible,
+    /// The solver stopped otherwise (status given).
+    Unresolved(String),
+}
+
+fn svec_index(n: usize) -> Vec<(usize, usize)> {
+    let mut v = Vec::with_capacity(n * (n + 1) / 2);
+    for c in 0..n {
+        for r in 0..=c {
+            v.push((r, c));
+        }
+    }
+    v
+}
+
+/// svec of a symmetric matrix (upper triangle by columns, off-diagonals × √2), clarabel's order.
+fn svec(m: &DMatrix<f64>) -> Vec<f64> {
+    svec_index(m.nrows())
+        .into_iter()
+        .map(|(r, c)| {
+            if r == c {
+                m[(r, c)]
+            } else {
+                std::f64::consts::SQRT_2 * m[(r, c)]
+            }
+        })
+        .collect()
+}
+
+/// Solves: minimise trace P subject to P − I ⪰ 0 and −(AᵢᵀP + PAᵢ) − I ⪰ 0 for each i.
+pub fn common_lyapunov(modes: &[DMatrix<f64>]) -> Common {
+    let n = modes[0].nrows();
+    if modes.iter().any(|a| a.nrows() != n) {
+        return Common::Unresolved("modes of different dimension".into());
+    }
+    let vars = svec_index(n);
+    let nv = vars.len();
+    let basis: Vec<DMatrix<f64>> = vars
+        .iter()
+        .map(|&(r, c)| {
+            let mut e = DMatrix::zeros(n, n);
+            e[(r, c)] = 1.0;
+            e[(c, r)] = 1.0;
+            e
+        })
+        .collect();
+    let eye = DMatrix::<f64>::identity(n, n);
+    // constraint rows: one svec block per cone
+    let mut dense: Vec<Vec<f64>> = Vec::new();
+    let mut b: Vec<f64> = Vec::new();
+    let mut cones = Vec::new();
+    // P − I ⪰ 0: s = svec(P) − svec(I) = b − G x with G = −svec(E_k), b = −svec(I)
+    let cols: Vec<Vec<f64>> = basis
+        .iter()
+        .map(|e| svec(e).iter().map(|v| -v).collect())
+        .collect();
+    for row in 0..nv {
+        dense.push(cols.iter().map(|c| c[row]).collect());
+    }
+    b.extend(svec(&eye).iter().map(|v| -v));
+    cones.push(SupportedConeT::PSDTriangleConeT(n));
+    for a in modes {
+        let cols: Vec<Vec<f64>> = basis
+            .iter()
+            .map(|e| svec(&(a.transpose() * e + e * a)))
+            .collect();
+        for row in 0..nv {
+            dense.push(cols.iter().map(|c| c[row]).collect());
+        }
+        b.extend(svec(&eye).iter().map(|v| -v));
+        cones.push(SupportedConeT::PSDTriangleConeT(n));
+    }
+    let m = dense.len();
+    let g = {
+        let mut colptr = vec![0usize];
+        let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
+        for k in 0..nv {
+            for (r, row) in dense.iter().enumerate() {
+                if row[k] != 0.0 {
+                    rowval.push(r);
+                    nzval.push(row[k]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        CscMatrix::new(m, nv, colptr, rowval, nzval)
+    };
+    let q: Vec<f64> = vars
+        .iter()
+        .map(|&(r, c)| if r == c { 1.0 } else { 0.0 })
+        .collect();
+    let p = CscMatrix::zeros((nv, nv));
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(500)
+        .build()
+        .expect("valid settings");
+    let mut solver = match DefaultSolver::new(&p, &q, &g, &b, &cones, settings) {
+        Ok(s) => s,
+        Err(e) => return Common::Unresolved(format!("{e:?}")),
+    };
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let x = &solver.solution.x;
+            let mut pm = DMatrix::zeros(n, n);
+            for (k, &(r, c)) in vars.iter().enumerate() {
+                pm[(r, c)] = x[k];
+                pm[(c, r)] = x[k];
+            }
+            Common::Found(pm)
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Common::Infeasible,
+        other => Common::Unresolved(format!("{other:?}")),
+    }
+}
+
+/// Verifies a common P for every mode exactly (α = 0: P ≻ 0, AᵢᵀP + PAᵢ ≺ 0).
+pub fn verify_common(p: &DMatrix<f64>, modes: &[DMatrix<f64>]) -> bool {
+    use num_rational::BigRational;
+    use num_traits::FromPrimitive;
+    let n = p.nrows();
+    let r = |x: f64| BigRational::from_f64(x).expect("finite");
+    let pr: Vec<Vec<BigRational>> = (0..n)
+        .map(|i| (0..n).map(|j| r(0.5 * (p[(i, j)] + p[(j, i)]))).collect())
+        .collect();
+    modes.iter().all(|a| {
+        let c = Certificate {
+            a: (0..n)
+                .map(|i| (0..n).map(|j| r(a[(i, j)])).collect())
+                .collect(),
+            p: pr.clone(),
+            alpha: BigRational::from_integer(0.into()),
+        };
+        verify_certificate(&c).is_ok()
+    })
+}
+
+/// A dwell time that guarantees stability under switching among modes with certificates
+/// (Pᵢ, αᵢ): with μ = max over i ≠ j of λ_max(Pⱼ⁻¹Pᵢ), τ_d = ln μ / (2 min αᵢ) (s).
+pub fn dwell_time(certs: &[(DMatrix<f64>, f64)]) -> Option<f64> {
+    let alpha = certs.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    if !(alpha > 0.0) || certs.len() < 2 {
+        return None;
+    }
+    let mut mu = 1.0_f64;
+    for (i, (pi, _)) in certs.iter().enumerate() {
+        for (j, (pj, _)) in certs.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            let l = pj.clone().cholesky()?.l();
+            let li = l.try_inverse()?;
+            let m = &li * pi * li.transpose();
+            let ev = SymmetricEigen::new(0.5 * (&m + m.transpose())).eigenvalues;
+            mu = mu.max(ev.max());
+        }
+    }
+    Some(mu.ln() / (2.0 * alpha))
+}
