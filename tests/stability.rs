@@ -341,3 +341,32 @@ fn scenarios_common_lyapunov() {
     let t = a1.dwell_time_s.expect("a dwell time");
     assert!(t > 0.0 && t.is_finite(), "{t}");
 }
+
+/// Robustness maps: 16 × 16 grids over Λm × μ and depth × Λm; at the scenario's own Λm (the
+/// grid's last column) and μ = 0.7 (nearest row) the verdict equals the mode analysis'.
+#[test]
+fn robustness_maps_agree_with_mode_analysis() {
+    let sc = scenario::load("sim6").unwrap();
+    let (a, _) = deburr::cli::analyze::analyze_scenario(&sc, 5.0).unwrap();
+    let m = &a.robustness[0];
+    assert_eq!((m.x.len(), m.y.len()), (16, 16));
+    assert!((m.x[15] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
+    let (s0, flat, op) = setup("sim6");
+    let _ = s0;
+    let mut c = flat.clone();
+    c.grinding.mu = m.y[8]; // nearest row to 0.7 on linspace(0.3, 1.0, 16) is 0.7 − 0.0333
+    for (k, branch) in [Branch::PLUNGING, Branch::RETRACTING]
+        .into_iter()
+        .enumerate()
+    {
+        let direct = deburr::analysis::stability::spectral_abscissa(
+            &linearise(&c, &op, branch, 0).unwrap().a,
+        );
+        assert!(
+            (m.abscissa[k][8][15] - direct).abs() <= 1e-9 * direct.abs().max(1e-9),
+            "{} vs {direct}",
+            m.abscissa[k][8][15]
+        );
+    }
+    assert_eq!(a.robustness[1].abscissa[0].len(), 16);
+}

@@ -83,6 +83,8 @@ pub struct Analysis {
     pub common_lyapunov_note: String,
     /// Per gain mode: the common quadratic Lyapunov function over the contact modes.
     pub common_by_gain_mode: Vec<CommonReport>,
+    /// Stability maps of the first gain mode over Λm × μ and depth × Λm.
+    pub robustness: Vec<crate::analysis::stability::RobustnessMap>,
 }
 
 /// The common-Lyapunov result over the contact modes of one gain mode.
@@ -332,6 +334,10 @@ pub fn analyze_scenario(
             });
         }
     }
+    let robustness = vec![
+        crate::analysis::stability::map_lambda_mu(&flat, &op, 0, 16),
+        crate::analysis::stability::map_depth_lambda(&flat, &op, 0, 16),
+    ];
     let single = commons.len() == 1;
     let common_lyapunov_p = if single { commons[0].p.clone() } else { None };
     let dwell_time_s = if single {
@@ -356,6 +362,7 @@ pub fn analyze_scenario(
             dwell_time_s,
             common_lyapunov_note: note.join("; "),
             common_by_gain_mode: commons,
+            robustness,
         },
         certs,
     ))
@@ -413,7 +420,89 @@ pub fn summary_text(a: &Analysis) -> String {
         }
     }
     s += &format!("\ncommon Lyapunov function: {}\n", a.common_lyapunov_note);
+    for m in &a.robustness {
+        for (k, mode) in m.modes.iter().enumerate() {
+            let total = m.x.len() * m.y.len();
+            let stable = m.abscissa[k].iter().flatten().filter(|v| **v < 0.0).count();
+            s += &format!(
+                "robustness {} × {} ({mode}): stable at {stable} of {total} grid points\n",
+                m.x_label, m.y_label
+            );
+        }
+    }
     s
+}
+
+fn robustness_svg(
+    a: &Analysis,
+    m: &crate::analysis::stability::RobustnessMap,
+) -> Result<String, String> {
+    use plotters::prelude::*;
+    let tr = |v: f64, label: &str| {
+        if label.starts_with("Λm") {
+            v.log10()
+        } else {
+            v
+        }
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((1, m.modes.len()));
+        for (k, panel) in panels.iter().enumerate() {
+            let xs: Vec<f64> = m.x.iter().map(|v| tr(*v, &m.x_label)).collect();
+            let ys: Vec<f64> = m.y.iter().map(|v| tr(*v, &m.y_label)).collect();
+            let dx = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
+            let dy = (ys[ys.len() - 1] - ys[0]) / (ys.len() - 1) as f64;
+            let xl = if m.x_label.starts_with("Λm") {
+                format!("log10 {}", m.x_label)
+            } else {
+                m.x_label.clone()
+            };
+            let yl = if m.y_label.starts_with("Λm") {
+                format!("log10 {}", m.y_label)
+            } else {
+                m.y_label.clone()
+            };
+            let mut c = ChartBuilder::on(panel)
+                .caption(
+                    format!("{} {}: green stable, red unstable", a.scenario, m.modes[k]),
+                    ("sans-serif", 16),
+                )
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(
+                    (xs[0] - dx / 2.0)..(xs[xs.len() - 1] + dx / 2.0),
+                    (ys[0] - dy / 2.0)..(ys[ys.len() - 1] + dy / 2.0),
+                )
+                .map_err(|e| e.to_string())?;
+            c.configure_mesh()
+                .x_desc(xl)
+                .y_desc(yl)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            let mut cells = Vec::new();
+            for (iy, y) in ys.iter().enumerate() {
+                for (ix, x) in xs.iter().enumerate() {
+                    let v = m.abscissa[k][iy][ix];
+                    let col = if v < 0.0 {
+                        RGBColor(60, 170, 80)
+                    } else {
+                        RGBColor(210, 60, 50)
+                    };
+                    cells.push(Rectangle::new(
+                        [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                        col.filled(),
+                    ));
+                }
+            }
+            c.draw_series(cells).map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
 }
 
 fn pole_map(a: &Analysis) -> Result<String, String> {
@@ -512,8 +601,18 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         })?;
         let svg_name = format!("{}_poles.svg", sc.name());
         write(&dir.join(&svg_name), svg.as_bytes())?;
+        let mut maps = String::new();
+        for (k, m) in analysis.robustness.iter().enumerate() {
+            let name = format!("{}_robustness_{}.svg", sc.name(), k + 1);
+            let svg = robustness_svg(&analysis, m).map_err(|e| CliError::Write {
+                path: name.clone(),
+                message: e,
+            })?;
+            write(&dir.join(&name), svg.as_bytes())?;
+            maps += &format!("![robustness map {}]({name})\n", k + 1);
+        }
         let report = format!(
-            "# Stability of {}\n\n![pole map]({svg_name})\n\n```\n{}```\n\nVerified certificates (proofs/certificates/): {}.\n",
+            "# Stability of {}\n\n![pole map]({svg_name})\n\n{maps}\n```\n{}```\n\nVerified certificates (proofs/certificates/): {}.\n",
             sc.name(),
             summary_text(&analysis),
             certs.iter().map(|(m, _)| format!("`{}__{m}.json`", sc.name())).collect::<Vec<_>>().join(", ")

@@ -7,6 +7,7 @@ mod common;
 mod critical;
 mod eigen;
 mod linearise;
+mod robustness;
 
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
 pub use common::{common_lyapunov, dwell_time, verify_common, Common};
@@ -16,3 +17,4 @@ pub use linearise::{
     flat_edge, linearise, operating_point, reduce, task_point, task_rhs, LinearModel,
     OperatingPoint, STATE_NAMES,
 };
+pub use robustness::{map_depth_lambda, map_lambda_mu, RobustnessMap};
