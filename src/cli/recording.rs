@@ -76,35 +76,21 @@ pub fn write_recording(
             message: e.to_string(),
         }),
         Some(path) => {
-            let dir = path
-                .parent()
-                .filter(|d| !d.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            let tmp = dir.join(format!(
-                ".{}.tmp-{}",
-                path.file_name()
-                    .map(|n| n.to_string_lossy().to_string())
-                    .unwrap_or_default(),
-                std::process::id()
-            ));
-            let w = |e: String| CliError::Write {
+            let r: Result<(), std::io::Error> = crate::record::with_temp_file(path, |tmp| {
+                record_run(
+                    RerunSink::File(tmp),
+                    sc.name(),
+                    &sc.closed_loop,
+                    trace,
+                    sc.force_limit,
+                    text,
+                )
+                .map_err(|e| std::io::Error::other(e.to_string()))
+            });
+            r.map_err(|e| CliError::Write {
                 path: path.display().to_string(),
-                message: e,
-            };
-            let r = record_run(
-                RerunSink::File(&tmp),
-                sc.name(),
-                &sc.closed_loop,
-                trace,
-                sc.force_limit,
-                text,
-            )
-            .map_err(|e| w(e.to_string()))
-            .and_then(|_| std::fs::rename(&tmp, path).map_err(|e| w(e.to_string())));
-            if r.is_err() {
-                let _ = std::fs::remove_file(&tmp);
-            }
-            r
+                message: e.to_string(),
+            })
         }
     }
 }

@@ -7,7 +7,7 @@ mod plots;
 mod report;
 mod rerun_file;
 
-pub use files::write_atomic;
+pub use files::{with_temp_file, write_atomic};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_forces};
 pub use report::reproduce_report;
