@@ -239,6 +239,9 @@ fn certificates_verify_exactly() {
         }
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        if v.get("kind").is_some() {
+            continue; // a passivity certificate: tests/passivity.rs
+        }
         let c = Certificate::from_json(&v).unwrap();
         verify_certificate(&c).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut bad = c.clone();
@@ -324,14 +327,14 @@ fn common_lyapunov_sdp() {
 #[test]
 fn scenarios_common_lyapunov() {
     let sc5 = scenario::load("sim5").unwrap();
-    let (a5, _) = deburr::cli::analyze::analyze_scenario(&sc5, 5.0).unwrap();
+    let (a5, _) = deburr::cli::analyze::analyze_scenario(&sc5, 5.0, 0, &|| {}).unwrap();
     assert!(
         a5.common_lyapunov_p.is_some(),
         "{}",
         a5.common_lyapunov_note
     );
     let sc1 = scenario::load("sim1").unwrap();
-    let (a1, _) = deburr::cli::analyze::analyze_scenario(&sc1, 5.0).unwrap();
+    let (a1, _) = deburr::cli::analyze::analyze_scenario(&sc1, 5.0, 0, &|| {}).unwrap();
     assert!(a1.common_lyapunov_p.is_none());
     assert!(
         a1.common_lyapunov_note.contains("infeasible"),
@@ -342,31 +345,49 @@ fn scenarios_common_lyapunov() {
     assert!(t > 0.0 && t.is_finite(), "{t}");
 }
 
-/// Robustness maps: 16 × 16 grids over Λm × μ and depth × Λm; at the scenario's own Λm (the
-/// grid's last column) and μ = 0.7 (nearest row) the verdict equals the mode analysis'.
+/// Robustness maps: every grid point's operating point is re-solved. On a 2 × 2 grid over
+/// Λm × μ of simulation 6, the corner (Λm = 2e-10, μ = 0.3) equals an independent assessment:
+/// the scenario's closed loop with those parameters, its operating point solved with the grid's
+/// options, linearised per cutting mode.
 #[test]
-fn robustness_maps_agree_with_mode_analysis() {
+fn robustness_maps_resolve_the_operating_point() {
+    use deburr::analysis::stability::{
+        grid_options, map_lambda_mu, spectral_abscissa, OperatingPointSpec,
+    };
+    use deburr::model::grinding::KGF;
     let sc = scenario::load("sim6").unwrap();
-    let (a, _) = deburr::cli::analyze::analyze_scenario(&sc, 5.0).unwrap();
-    let m = &a.robustness[0];
-    assert_eq!((m.x.len(), m.y.len()), (16, 16));
-    assert!((m.x[15] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
-    let (s0, flat, op) = setup("sim6");
-    let _ = s0;
-    let mut c = flat.clone();
-    c.grinding.mu = m.y[8]; // nearest row to 0.7 on linspace(0.3, 1.0, 16) is 0.7 − 0.0333
+    let s0 = sc.closed_loop.physics_map_start();
+    let spec = OperatingPointSpec {
+        options: &sc.options,
+        x0: sc.x0,
+        t: 5.0,
+        s_range: (s0, s0 + 0.1),
+        gain_mode: 0,
+    };
+    let m = map_lambda_mu(&sc.closed_loop, &spec, 2, &|| {});
+    assert_eq!((m.x.len(), m.y.len()), (2, 2));
+    assert!((m.x[1] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
+    assert_eq!(m.y, vec![0.3, 1.0]);
+    let mut c = sc.closed_loop.clone();
+    c.grinding.removal_parameter = 2e-10 / KGF;
+    c.grinding.mu = 0.3;
+    let (flat, op) =
+        operating_point(&c, &grid_options(&sc.options), sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+    assert!(op.depth > 0.0);
+    assert!(m.in_contact[0][0]);
     for (k, branch) in [Branch::PLUNGING, Branch::RETRACTING]
         .into_iter()
         .enumerate()
     {
-        let direct = deburr::analysis::stability::spectral_abscissa(
-            &linearise(&c, &op, branch, 0).unwrap().a,
-        );
-        assert!(
-            (m.abscissa[k][8][15] - direct).abs() <= 1e-9 * direct.abs().max(1e-9),
-            "{} vs {direct}",
-            m.abscissa[k][8][15]
-        );
+        let direct = spectral_abscissa(&linearise(&flat, &op, branch, 0).unwrap().a);
+        assert_eq!(m.abscissa[k][0][0], direct, "mode {k}");
     }
-    assert_eq!(a.robustness[1].abscissa[0].len(), 16);
+    // the operating point moved with the parameters: at the nominal Λm = 1e-8 the cut is deeper
+    let (_, _, nominal) = setup("sim6");
+    assert!(
+        (nominal.depth - op.depth).abs() > 1e-3 * nominal.depth,
+        "{} vs {}",
+        nominal.depth,
+        op.depth
+    );
 }

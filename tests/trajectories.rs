@@ -143,3 +143,43 @@ fn constant_vx_speed_increases_along_the_arc() {
         prev = vt;
     }
 }
+
+proptest! {
+    /// `Path::retimed(k)` is the same path k times as fast, Y_d^k(t) = Y_d(k t): positions equal,
+    /// velocities k×, accelerations k² × (relative 1e-12), for every kind of path.
+    #[test]
+    fn retimed_path_is_the_path_at_k_times_the_speed(t in 0.0..4.0f64, k in 0.25..2.0f64) {
+        use deburr::model::trajectory::Path;
+        let map = EllipseNormalMap::new(Ellipse::THESIS, 0.1).unwrap();
+        let paths = [
+            Path::Constant(ConstantSpeed {
+                start: Vector2::new(0.1, 0.4),
+                velocity: Vector2::new(0.01, 0.0),
+            }),
+            Path::Lspb(LspbLine { profile: Lspb::thesis(), y0: 0.4 }),
+            Path::EllipseVx(EllipseConstantVx::new(Ellipse::THESIS, 0.1, 0.01, 10.0).unwrap()),
+            Path::EllipseSpeed(EllipseConstantSpeed { map, speed: 0.01 }),
+        ];
+        for p in paths {
+            let r = p.retimed(k).unwrap();
+            let (a, b) = (r.sample(t), p.sample(k * t));
+            let close = |x: Vector2<f64>, y: Vector2<f64>| (x - y).norm() <= 1e-12 * y.norm().max(1e-12);
+            prop_assert!(close(a.pos, b.pos), "{p:?}: {} vs {}", a.pos, b.pos);
+            prop_assert!(close(a.vel, b.vel * k), "{p:?}: {} vs {}", a.vel, b.vel * k);
+            prop_assert!(close(a.acc, b.acc * (k * k)), "{p:?}: {} vs {}", a.acc, b.acc * (k * k));
+        }
+    }
+}
+
+/// `retimed` rejects factors that are not positive and finite.
+#[test]
+fn retimed_rejects_bad_factors() {
+    use deburr::model::trajectory::Path;
+    let p = Path::Lspb(LspbLine {
+        profile: Lspb::thesis(),
+        y0: 0.4,
+    });
+    for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(p.retimed(k).is_none(), "{k}");
+    }
+}

@@ -90,3 +90,21 @@ pub fn main() -> ExitCode {
         }
     }
 }
+
+/// A progress bar on stderr with `len` steps of `what`, hidden when stderr is not a terminal or
+/// there is nothing to count.
+pub(crate) fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if len == 0 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let b = indicatif::ProgressBar::new(len);
+    b.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "[{{bar:30}}] {{pos}}/{{len}} {what} ({{elapsed}}, ETA {{eta}})"
+        ))
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    b
+}

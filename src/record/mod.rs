@@ -6,9 +6,13 @@ mod geometry;
 mod plots;
 mod report;
 mod rerun_file;
+mod stability;
 
 pub use files::{with_temp_file, write_atomic};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_forces};
 pub use report::reproduce_report;
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
+pub use stability::{
+    passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary,
+};

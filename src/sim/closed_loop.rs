@@ -100,8 +100,16 @@ impl ClosedLoop {
     }
 
     /// The contact: the controller's task state, the true geometry, depth of cut, the force
-    /// (2.17), its joint torque Jᵀ F and the force as measured in the controller's frame.
-    fn contact<T: Scalar>(&self, q: &Vector2<T>, qd: &Vector2<T>) -> Contact<T> {
+    /// (2.17), the joint torque Jᵀ(F − F_env) of the net force the tool exerts and that force as
+    /// measured in the controller's frame. `f_env` (N) is an extra force the environment exerts on
+    /// the tool, in the controller's frame (n̂, t̂): the input of the contact port (zero in
+    /// simulation).
+    fn contact<T: Scalar>(
+        &self,
+        q: &Vector2<T>,
+        qd: &Vector2<T>,
+        f_env: &Vector2<T>,
+    ) -> Contact<T> {
         let ctl = task_state(&self.arm, &self.control_map, q, qd);
         let same = self.physics_map == self.control_map;
         let (n, s, v_n, v_t) = if same {
@@ -116,13 +124,13 @@ impl ClosedLoop {
             .forced_branch
             .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
         let f = force_on_branch(&self.grinding, branch, depth, v_n, v_t);
-        let f_vec = n_hat * f[0] + t_hat * f[1];
-        let torque = ctl.j_c.transpose() * f_vec;
         let (nc, tc) = if same {
             (n_hat, t_hat)
         } else {
             self.control_map.frame(&ctl.y)
         };
+        let f_vec = n_hat * f[0] + t_hat * f[1] - (nc * f_env[0] + tc * f_env[1]);
+        let torque = ctl.j_c.transpose() * f_vec;
         Contact {
             measured: Vector2::new(f_vec.dot(&nc), f_vec.dot(&tc)),
             ctl,
@@ -160,7 +168,7 @@ impl ClosedLoop {
     ) -> ([T; 4], Vector2<T>) {
         let q = Vector2::new(state[0], state[1]);
         let qd = Vector2::new(state[2], state[3]);
-        let contact = self.contact(&q, &qd);
+        let contact = self.contact(&q, &qd, &Vector2::zeros());
         let m = self.arm.mass_matrix(&q);
         let cor = self.arm.coriolis(&q, &qd);
         let tau = Vector2::new(c::<T>(tau[0]), c::<T>(tau[1]));
@@ -175,11 +183,24 @@ impl ClosedLoop {
         state: &[T; STATES],
         mode: usize,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
+        self.rhs_with_port_force(t, state, mode, &Vector2::zeros())
+    }
+
+    /// [`ClosedLoop::rhs`] with a force `f_env` (N) that the environment exerts on the tool, in
+    /// the controller's frame (n̂, t̂), besides the grinding force: it acts on the arm through
+    /// J_cᵀ and the force sensor measures it (the input of the contact port).
+    pub fn rhs_with_port_force<T: Scalar>(
+        &self,
+        t: f64,
+        state: &[T; STATES],
+        mode: usize,
+        f_env: &Vector2<T>,
+    ) -> Result<([T; STATES], Aux<T>), RhsError> {
         let q = Vector2::new(state[0], state[1]);
         let qd = Vector2::new(state[2], state[3]);
         let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
         let arm = &self.arm;
-        let k = self.contact(&q, &qd);
+        let k = self.contact(&q, &qd, f_env);
 
         // Outer loop, inner loop (3.4), saturation.
         let r = self.reference::<T>(t);

@@ -97,7 +97,7 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
 
 /// LDLᵀ by exact Gaussian elimination: the index of the first pivot ≤ 0, or `None` if the
 /// symmetric matrix is positive definite.
-fn first_nonpositive_pivot(m: &[Vec<BigRational>]) -> Option<usize> {
+pub(super) fn first_nonpositive_pivot(m: &[Vec<BigRational>]) -> Option<usize> {
     let n = m.len();
     let mut w: Vec<Vec<BigRational>> = m.to_vec();
     for k in 0..n {

@@ -20,7 +20,7 @@ pub enum Common {
     Unresolved(String),
 }
 
-fn svec_index(n: usize) -> Vec<(usize, usize)> {
+pub(super) fn svec_index(n: usize) -> Vec<(usize, usize)> {
     let mut v = Vec::with_capacity(n * (n + 1) / 2);
     for c in 0..n {
         for r in 0..=c {
@@ -31,7 +31,7 @@ fn svec_index(n: usize) -> Vec<(usize, usize)> {
 }
 
 /// svec of a symmetric matrix (upper triangle by columns, off-diagonals × √2), clarabel's order.
-fn svec(m: &DMatrix<f64>) -> Vec<f64> {
+pub(super) fn svec(m: &DMatrix<f64>) -> Vec<f64> {
     svec_index(m.nrows())
         .into_iter()
         .map(|(r, c)| {

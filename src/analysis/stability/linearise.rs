@@ -105,6 +105,20 @@ pub fn task_rhs<T: crate::model::Scalar>(
     xi: &[T; IMPULSE],
     mode: usize,
 ) -> Result<[T; IMPULSE], crate::sim::RhsError> {
+    task_rhs_port(cl, op, xi, mode, &nalgebra::Vector2::zeros()).map(|(f, _)| f)
+}
+
+/// [`task_rhs`] with the contact port: the input u = F_env (N), a force the environment exerts
+/// on the tool in the controller's frame (n̂, t̂) (see [`ClosedLoop::rhs_with_port_force`]), and
+/// the output y = [n̂·Ẏ, t̂·Ẏ] (m/s), the tool's velocity resolved in that frame, so that u·y is
+/// the power (W) flowing into the manipulator at the port.
+pub fn task_rhs_port<T: crate::model::Scalar>(
+    cl: &ClosedLoop,
+    op: &OperatingPoint,
+    xi: &[T; IMPULSE],
+    mode: usize,
+    u: &nalgebra::Vector2<T>,
+) -> Result<([T; IMPULSE], [T; 2]), crate::sim::RhsError> {
     use crate::model::contour::{task_state, TaskMap};
     use crate::model::robot::Manipulator;
     use crate::model::scalar::c;
@@ -134,7 +148,7 @@ pub fn task_rhs<T: crate::model::Scalar>(
     state[2] = qd[0];
     state[3] = qd[1];
     state[4..IMPULSE].copy_from_slice(&xi[4..IMPULSE]);
-    let (dx, _) = cl.rhs(op.t, &state, mode)?;
+    let (dx, _) = cl.rhs_with_port_force(op.t, &state, mode, u)?;
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
     let mut f = [T::zero(); IMPULSE];
@@ -143,7 +157,9 @@ pub fn task_rhs<T: crate::model::Scalar>(
     f[2] = xdd[0];
     f[3] = xdd[1];
     f[4..IMPULSE].copy_from_slice(&dx[4..IMPULSE]);
-    Ok(f)
+    let (n_hat, t_hat) = cl.control_map.frame(&y);
+    let y_dot = cl.arm.jacobian(&q) * qd;
+    Ok((f, [n_hat.dot(&y_dot), t_hat.dot(&y_dot)]))
 }
 
 /// The operating point in task coordinates, ξ* = [X*, Ẋ*, z*].

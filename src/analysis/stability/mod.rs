@@ -1,20 +1,34 @@
 //! Stability of the closed loop: exact linearisation by dual numbers through the simulator's own
 //! right-hand side, eigen analysis (faer), Lyapunov certificates verified in exact rational
-//! arithmetic, and critical gains.
+//! arithmetic, common Lyapunov functions (clarabel), passivity at the contact port (KYP lemma),
+//! critical gains and robustness maps, gathered by [`assess`].
 
+mod assess;
 mod certificate;
 mod common;
 mod critical;
 mod eigen;
 mod linearise;
+mod passivity;
 mod robustness;
 
+pub use assess::{
+    assess, Analysis, AssessSettings, Certificates, CommonReport, CriticalGain, ModeReport,
+    CONTACT_MODES,
+};
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
 pub use common::{common_lyapunov, dwell_time, verify_common, Common};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
 pub use linearise::{
-    flat_edge, linearise, operating_point, reduce, task_point, task_rhs, LinearModel,
-    OperatingPoint, STATE_NAMES,
+    flat_edge, linearise, operating_point, reduce, task_point, task_rhs, task_rhs_port,
+    LinearModel, OperatingPoint, STATE_NAMES,
 };
-pub use robustness::{map_depth_lambda, map_lambda_mu, RobustnessMap};
+pub use passivity::{
+    kyp, passivity, port_model, sweep, verify_passivity, Passivity, PassivityCertificate,
+    PortModel, Sweep,
+};
+pub use robustness::{
+    grid_options, map_depth_lambda, map_lambda_mu, map_speed_lambda, OperatingPointSpec,
+    RobustnessMap, LAMBDA_RANGE,
+};

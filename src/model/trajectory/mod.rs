@@ -43,6 +43,38 @@ pub enum Path {
     EllipseSpeed(EllipseConstantSpeed),
 }
 
+impl Path {
+    /// The same path traversed k times as fast, Y_d^k(t) = Y_d(k t) (so Ẏ_d^k = k Ẏ_d(k t),
+    /// Ÿ_d^k = k² Ÿ_d(k t)); `None` for k ≤ 0, a non-finite k or an LSPB that the factor makes
+    /// invalid.
+    pub fn retimed(&self, k: f64) -> Option<Path> {
+        if !(k.is_finite() && k > 0.0) {
+            return None;
+        }
+        Some(match *self {
+            Path::Constant(p) => Path::Constant(ConstantSpeed {
+                velocity: p.velocity * k,
+                ..p
+            }),
+            Path::Lspb(p) => Path::Lspb(LspbLine {
+                profile: Lspb::new(
+                    p.profile.x0,
+                    p.profile.xf,
+                    p.profile.v * k,
+                    p.profile.tf / k,
+                )
+                .ok()?,
+                ..p
+            }),
+            Path::EllipseVx(p) => Path::EllipseVx(EllipseConstantVx { vx: p.vx * k, ..p }),
+            Path::EllipseSpeed(p) => Path::EllipseSpeed(EllipseConstantSpeed {
+                speed: p.speed * k,
+                ..p
+            }),
+        })
+    }
+}
+
 impl Trajectory for Path {
     fn sample(&self, t: f64) -> Setpoint {
         match self {

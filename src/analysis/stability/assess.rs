@@ -1,0 +1,392 @@
+//! The whole stability assessment of one closed loop: operating point, each mode's linearisation,
+//! eigenvalues, certificates and critical gains, the common Lyapunov function over contact modes,
+//! passivity at the contact port and robustness maps, gathered in [`Analysis`].
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use super::{
+    critical_scale, eigen_analysis, linearise, lyapunov_certificate, map_depth_lambda,
+    map_lambda_mu, map_speed_lambda, operating_point, passivity, Certificate, GainScale,
+    OperatingPoint, OperatingPointSpec, Passivity, PassivityCertificate, Pole, RobustnessMap,
+    STATE_NAMES,
+};
+use crate::control::{Controller, SimultaneousPF};
+use crate::model::grinding::Branch;
+use crate::sim::{ClosedLoop, SimError, SolverOptions, STATES};
+
+/// The contact modes of (2.17) that a linearisation holds.
+pub const CONTACT_MODES: [(&str, Branch); 3] = [
+    ("plunging", Branch::PLUNGING),
+    ("retracting", Branch::RETRACTING),
+    ("out_of_contact", Branch::OUT_OF_CONTACT),
+];
+
+/// One mode's analysis.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeReport {
+    pub name: String,
+    pub states: Vec<&'static str>,
+    pub a_matrix: Vec<Vec<f64>>,
+    pub eigenvalues: Vec<[f64; 2]>,
+    pub poles: Vec<Pole>,
+    pub stable: bool,
+    /// max |Re λ| / min |Re λ| over the eigenvalues with Re λ < 0.
+    pub stiffness_ratio: Option<f64>,
+    pub lyapunov_p: Option<Vec<Vec<f64>>>,
+    /// The certified decay rate α (1/s): AᵀP + PA ≺ −2αP, verified exactly.
+    pub certified_decay_rate: Option<f64>,
+    pub critical_gains: Vec<CriticalGain>,
+    /// Whether a joint torque is at its limit at the operating point in this mode (the inner
+    /// loop's cancellation, and with it (3.5), is then lost).
+    pub saturated: bool,
+}
+
+/// A gain's stability boundary in one mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct CriticalGain {
+    pub gain: String,
+    pub value: f64,
+    pub critical_value: Option<f64>,
+    pub scale: GainScale,
+}
+
+/// The whole analysis.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    pub scenario: String,
+    pub operating_point: OperatingPoint,
+    pub modes: Vec<ModeReport>,
+    pub common_lyapunov_p: Option<Vec<Vec<f64>>>,
+    pub dwell_time_s: Option<f64>,
+    pub common_lyapunov_note: String,
+    /// Per gain mode: the common quadratic Lyapunov function over the contact modes.
+    pub common_by_gain_mode: Vec<CommonReport>,
+    /// Passivity at the contact port, per gain mode.
+    pub passivity: Vec<Passivity>,
+    /// Stability maps over Λm × μ, depth × Λm and traverse speed × Λm, each point's operating
+    /// point re-solved, linearised in gain mode `robustness_gain_mode`.
+    pub robustness: Vec<RobustnessMap>,
+    pub robustness_gain_mode: String,
+}
+
+/// The certificates an assessment found, each verified exactly, by mode name.
+#[derive(Debug, Clone, Default)]
+pub struct Certificates {
+    pub lyapunov: Vec<(String, Certificate)>,
+    pub passivity: Vec<(String, PassivityCertificate)>,
+}
+
+/// The common-Lyapunov result over the contact modes of one gain mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct CommonReport {
+    pub gain_mode: String,
+    pub states: Vec<&'static str>,
+    /// P ⪰ I with AᵢᵀP + PAᵢ ⪯ −I for every contact mode, verified exactly; or null.
+    pub p: Option<Vec<Vec<f64>>>,
+    /// When there is no common P: a dwell time guaranteeing stability under switching, s.
+    pub dwell_time_s: Option<f64>,
+    pub note: String,
+}
+
+/// The SDP over the contact modes of gain mode `gm`, on the union of their kept states.
+fn common_over_contact_modes(
+    flat: &ClosedLoop,
+    op: &OperatingPoint,
+    gm: usize,
+    gname: &str,
+) -> CommonReport {
+    use super::{common_lyapunov, dwell_time, verify_common, Common};
+    let lins: Vec<_> = CONTACT_MODES
+        .iter()
+        .filter_map(|(_, b)| linearise(flat, op, *b, gm).ok())
+        .collect();
+    let mut kept: Vec<usize> = lins.iter().flat_map(|l| l.kept.iter().copied()).collect();
+    kept.sort();
+    kept.dedup();
+    let states: Vec<&'static str> = kept.iter().map(|&k| STATE_NAMES[k]).collect();
+    let mats: Vec<DMatrix<f64>> = lins
+        .iter()
+        .map(|l| DMatrix::from_fn(kept.len(), kept.len(), |i, j| l.full[(kept[i], kept[j])]))
+        .collect();
+    let unstable: Vec<&str> = mats
+        .iter()
+        .zip(CONTACT_MODES.iter())
+        .filter(|(a, _)| super::spectral_abscissa(a) >= 0.0)
+        .map(|(_, (n, _))| *n)
+        .collect();
+    let mut report = CommonReport {
+        gain_mode: gname.to_string(),
+        states,
+        p: None,
+        dwell_time_s: None,
+        note: String::new(),
+    };
+    if !unstable.is_empty() {
+        report.note = format!(
+            "{gname}: no common Lyapunov function and no dwell time: the contact mode(s) {} are not \
+             asymptotically stable on their own",
+            unstable.join(", ")
+        );
+        return report;
+    }
+    match common_lyapunov(&mats) {
+        Common::Found(p) if verify_common(&p, &mats) => {
+            report.p = Some(rows(&p));
+            report.note = format!(
+                "{gname}: a common quadratic Lyapunov function over plunging, retracting and out of \
+                 contact exists (clarabel SDP, verified exactly for every mode): stable under \
+                 arbitrary switching between contact modes"
+            );
+        }
+        other => {
+            let certs: Vec<(DMatrix<f64>, f64)> = mats
+                .iter()
+                .filter_map(|a| lyapunov_certificate(a))
+                .map(|c| {
+                    let n = c.p.len();
+                    let p = DMatrix::from_fn(n, n, |i, j| {
+                        num_traits::ToPrimitive::to_f64(&c.p[i][j]).unwrap_or(f64::NAN)
+                    });
+                    (p, num_traits::ToPrimitive::to_f64(&c.alpha).unwrap_or(0.0))
+                })
+                .collect();
+            report.dwell_time_s = if certs.len() == mats.len() {
+                dwell_time(&certs)
+            } else {
+                None
+            };
+            report.note = format!(
+                "{gname}: the SDP for a common quadratic Lyapunov function is {}; {}",
+                match other {
+                    Common::Infeasible => "infeasible".to_string(),
+                    Common::Found(_) => "solved but its P does not verify exactly".to_string(),
+                    Common::Unresolved(s) => format!("unresolved ({s})"),
+                },
+                match report.dwell_time_s {
+                    Some(t) => format!("switching between contact modes no faster than every {t:.4e} s is stable (dwell time from the modes' certificates)"),
+                    None => "no dwell time could be computed".to_string(),
+                }
+            );
+        }
+    }
+    report
+}
+
+fn rows(a: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..a.nrows())
+        .map(|i| (0..a.ncols()).map(|j| a[(i, j)]).collect())
+        .collect()
+}
+
+/// The gains of a P/F gain set that a critical-gain search scales, by name.
+fn pf_gains(g: &SimultaneousPF) -> Vec<(&'static str, f64)> {
+    vec![
+        ("kp_n", g.kp[0]),
+        ("kd_n", g.kd[0]),
+        ("ki_n", g.ki[0]),
+        ("kf_n", g.kf[0]),
+        ("kfi_n", g.kfi[0]),
+    ]
+}
+
+fn scaled(cl: &ClosedLoop, mode: usize, gain: &str, factor: f64) -> ClosedLoop {
+    let mut c = cl.clone();
+    let set = |g: &mut SimultaneousPF| match gain {
+        "kp_n" => g.kp[0] *= factor,
+        "kd_n" => g.kd[0] *= factor,
+        "ki_n" => g.ki[0] *= factor,
+        "kf_n" => g.kf[0] *= factor,
+        "kfi_n" => g.kfi[0] *= factor,
+        _ => {}
+    };
+    match &mut c.controller {
+        Controller::Simultaneous(g) => set(g),
+        Controller::Scheduled(s) => set(if mode == 1 {
+            &mut s.force
+        } else {
+            &mut s.position
+        }),
+        _ => {}
+    }
+    c
+}
+
+/// What [`assess`] computes beyond the modes: the operating point's time and the robustness
+/// maps' resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AssessSettings {
+    /// Time of the operating point on the flat-edge run, s (clamped to the run's end).
+    pub time: f64,
+    /// Grid points per axis of the robustness maps; 0 computes none.
+    pub robustness_grid: usize,
+}
+
+impl Default for AssessSettings {
+    fn default() -> Self {
+        AssessSettings {
+            time: 5.0,
+            robustness_grid: 12,
+        }
+    }
+}
+
+/// Assesses the stability of a closed loop started at `x0` and integrated with `opts` (no files
+/// written). `name` labels the analysis.
+pub fn assess(
+    name: &str,
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    settings: &AssessSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Analysis, Certificates), SimError> {
+    let s0 = cl.physics_map_start();
+    let s_range = (s0, s0 + 0.1);
+    let t = settings.time.min(opts.t_end);
+    let (flat, op) = operating_point(cl, opts, x0, t, s_range)?;
+    let gain_modes = cl.controller.mode_names();
+    let mut modes = Vec::new();
+    let mut certs = Certificates::default();
+    let mut commons = Vec::new();
+    let mut ports = Vec::new();
+    for (gm, gname) in gain_modes.iter().enumerate() {
+        commons.push(common_over_contact_modes(&flat, &op, gm, gname));
+        let (port, pcert) =
+            passivity(&flat, &op, gm, gname).map_err(|_| SimError::Singular { t: op.t })?;
+        if let Some(c) = pcert {
+            certs.passivity.push((format!("port-{gname}"), c));
+        }
+        ports.push(port);
+        for (cname, branch) in CONTACT_MODES {
+            let name = if gain_modes.len() > 1 {
+                format!("{gname}/{cname}")
+            } else {
+                cname.to_string()
+            };
+            let lin =
+                linearise(&flat, &op, branch, gm).map_err(|_| SimError::Singular { t: op.t })?;
+            let poles = eigen_analysis(&lin.a);
+            let stable = poles.iter().all(|p| p.re < 0.0);
+            let decays: Vec<f64> = poles.iter().filter(|p| p.re < 0.0).map(|p| -p.re).collect();
+            let stiffness_ratio = (!decays.is_empty()).then(|| {
+                decays.iter().cloned().fold(0.0, f64::max)
+                    / decays.iter().cloned().fold(f64::INFINITY, f64::min)
+            });
+            let cert = if stable {
+                lyapunov_certificate(&lin.a)
+            } else {
+                None
+            };
+            let lyapunov_p = cert.as_ref().map(|c| {
+                c.p.iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|v| num_traits::ToPrimitive::to_f64(v).unwrap_or(f64::NAN))
+                            .collect()
+                    })
+                    .collect()
+            });
+            let certified_decay_rate = cert
+                .as_ref()
+                .and_then(|c| num_traits::ToPrimitive::to_f64(&c.alpha));
+            let mut critical_gains = Vec::new();
+            let gains = match &cl.controller {
+                Controller::Simultaneous(g) => pf_gains(g),
+                Controller::Scheduled(s) => pf_gains(s.mode(gm)),
+                _ => vec![],
+            };
+            for (gain, value) in gains {
+                if value == 0.0 || !stable {
+                    continue;
+                }
+                let scale = critical_scale(
+                    |f| {
+                        linearise(&scaled(&flat, gm, gain, f), &op, branch, gm)
+                            .map(|l| l.a)
+                            .unwrap_or_else(|_| DMatrix::from_element(1, 1, 1.0))
+                    },
+                    1e6,
+                );
+                critical_gains.push(CriticalGain {
+                    gain: gain.to_string(),
+                    value,
+                    critical_value: scale.critical.map(|g| g * value),
+                    scale,
+                });
+            }
+            if let Some(c) = cert {
+                certs.lyapunov.push((name.replace('/', "-"), c));
+            }
+            let saturated = {
+                let mut c = flat.clone();
+                c.forced_branch = Some(branch);
+                let mut x = [0.0; STATES];
+                x[..op.state.len()].copy_from_slice(&op.state);
+                c.rhs(op.t, &x, gm)
+                    .map(|(_, aux)| aux.saturated())
+                    .unwrap_or(false)
+            };
+            modes.push(ModeReport {
+                saturated,
+                name,
+                states: lin.kept.iter().map(|&k| STATE_NAMES[k]).collect(),
+                a_matrix: rows(&lin.a),
+                eigenvalues: poles.iter().map(|p| [p.re, p.im]).collect(),
+                poles,
+                stable,
+                stiffness_ratio,
+                lyapunov_p,
+                certified_decay_rate,
+                critical_gains,
+            });
+        }
+    }
+    let n = settings.robustness_grid;
+    let robustness = if n == 0 {
+        Vec::new()
+    } else {
+        let spec = OperatingPointSpec {
+            options: opts,
+            x0,
+            t,
+            s_range,
+            gain_mode: 0,
+        };
+        vec![
+            map_lambda_mu(cl, &spec, n, progress),
+            map_depth_lambda(cl, &spec, op.edge_layer, n, progress),
+            map_speed_lambda(cl, &spec, n, progress),
+        ]
+    };
+    let single = commons.len() == 1;
+    let common_lyapunov_p = if single { commons[0].p.clone() } else { None };
+    let dwell_time_s = if single {
+        commons[0].dwell_time_s
+    } else {
+        None
+    };
+    let mut note: Vec<String> = commons.iter().map(|c| c.note.clone()).collect();
+    if !single {
+        note.push(
+            "across gain modes the schedule resets the integrators at every switch, so the \
+             gain modes have different state spaces: no common function is sought across them"
+                .to_string(),
+        );
+    }
+    Ok((
+        Analysis {
+            scenario: name.to_string(),
+            operating_point: op,
+            modes,
+            common_lyapunov_p,
+            dwell_time_s,
+            common_lyapunov_note: note.join("; "),
+            common_by_gain_mode: commons,
+            passivity: ports,
+            robustness_gain_mode: gain_modes[0].to_string(),
+            robustness,
+        },
+        certs,
+    ))
+}
