@@ -1,4 +1,5 @@
-//! Simulation cost: one right-hand-side evaluation, each scenario's 10 s, and `reproduce`.
+//! Simulation cost: one right-hand-side evaluation, each scenario's 10 s, `reproduce`, and the
+//! stability assessment (`deburr analyze` without robustness maps, and one passivity check).
 
 use std::time::Duration;
 
@@ -50,5 +51,32 @@ fn reproduce(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, scenarios, reproduce);
+fn stability(c: &mut Criterion) {
+    use deburr::analysis::stability::{assess, operating_point, passivity, AssessSettings};
+    let mut g = c.benchmark_group("stability");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(500));
+    let settings = AssessSettings {
+        time: 5.0,
+        robustness_grid: 0,
+    };
+    for name in ["sim4", "sim6", "sim8"] {
+        let sc = scenario::load(name).unwrap();
+        g.bench_function(format!("assess {name} (no maps)"), |b| {
+            b.iter(|| assess(name, &sc.closed_loop, &sc.options, sc.x0, &settings, &|| {}).unwrap())
+        });
+    }
+    let sc = scenario::load("sim6").unwrap();
+    let s0 = sc.closed_loop.physics_map_start();
+    let (flat, op) =
+        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+    g.bench_function(
+        "passivity sim6 (port model, sweep, KYP SDP, certificate)",
+        |b| b.iter(|| passivity(&flat, &op, 0, "position_force").unwrap()),
+    );
+    g.finish();
+}
+
+criterion_group!(benches, rhs, scenarios, reproduce, stability);
 criterion_main!(benches);

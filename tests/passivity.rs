@@ -194,5 +194,49 @@ fn passivity_certificates_verify_exactly() {
         assert!(verify_passivity(&bad).is_err(), "{}", path.display());
         n += 1;
     }
-    assert!(n >= 8, "only {n} passivity certificates");
+    // sim1–4, sim6 and the force modes of sim7 and sim8; the other ports are rigid (Y ≡ 0)
+    assert!(n >= 7, "only {n} passivity certificates");
+}
+
+/// The linearised grinding process (2.21) as an environment, Z_e(s) = K_e/s + B_e: the symmetric
+/// part of B_e has determinant −(k_vt − μ k_vn)²/4 ≤ 0 (so (2.17) is never passive: F_t = μ F_n
+/// is a circulatory coupling), and ½λ_min(Z_e(jω) + Z_e(jω)ᴴ) equals the closed form
+/// tr S/2 − √(((s₁₁ − s₂₂)/2)² + s₁₂² + (μ k_d/(2ω))²), S = sym B_e, to 1e-9 relative.
+#[test]
+fn grinding_environment_is_not_passive() {
+    use deburr::analysis::stability::{environment_passivity, impedance_floor};
+    use deburr::model::grinding::Branch;
+    for name in ["sim4", "sim6"] {
+        let (flat, op) = setup(name);
+        let mu = flat.grinding.mu;
+        for (b, bname) in [
+            (Branch::PLUNGING, "plunging"),
+            (Branch::RETRACTING, "retracting"),
+        ] {
+            let e = environment_passivity(&flat, &op, b, bname);
+            let (k_vn, k_vt, k_d) = (e.b_e[0][0], e.b_e[0][1], e.k_e[0][0]);
+            assert!((e.b_e[1][0] - mu * k_vn).abs() <= 1e-12 * k_vn.abs().max(1.0));
+            let det = -(k_vt - mu * k_vn).powi(2) / 4.0;
+            assert!(
+                (e.det_sym_b - det).abs() <= 1e-9 * det.abs(),
+                "{} vs {det}",
+                e.det_sym_b
+            );
+            assert!(!e.passive, "{name}/{bname}");
+            let k = nalgebra::Matrix2::new(e.k_e[0][0], 0.0, e.k_e[1][0], 0.0);
+            let bm = nalgebra::Matrix2::new(e.b_e[0][0], e.b_e[0][1], e.b_e[1][0], e.b_e[1][1]);
+            for w in [0.5, 10.0, 1e3] {
+                let (s11, s22, s12) = (k_vn, mu * k_vt, (k_vt + mu * k_vn) / 2.0);
+                let closed = (s11 + s22) / 2.0
+                    - (((s11 - s22) / 2.0).powi(2) + s12 * s12 + (mu * k_d / (2.0 * w)).powi(2))
+                        .sqrt();
+                let got = impedance_floor(&k, &bm, w);
+                assert!(
+                    (got - closed).abs() <= 1e-9 * closed.abs(),
+                    "{name}/{bname} ω = {w}: {got} vs {closed}"
+                );
+                assert!(got < 0.0);
+            }
+        }
+    }
 }

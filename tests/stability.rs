@@ -77,17 +77,20 @@ fn assert_same_spectrum(a: &DMatrix<f64>, expected: &[(f64, f64)], rel: f64, wha
 /// K_e = [[∂F_n/∂d, 0], [∂F_t/∂d, 0]] and B_e = ∂F/∂(v_n, v_t) at the operating point, by dual
 /// numbers through the plunging branch of (2.17).
 fn env_at(cl: &ClosedLoop, op: &deburr::analysis::stability::OperatingPoint) -> LinearForce {
+    env_on(cl, op, Branch::PLUNGING)
+}
+
+/// As [`env_at`], on any branch of (2.17).
+fn env_on(
+    cl: &ClosedLoop,
+    op: &deburr::analysis::stability::OperatingPoint,
+    branch: Branch,
+) -> LinearForce {
     use nalgebra::Vector3;
     use num_dual::DualSVec64;
     let (f, j) = num_dual::jacobian(
         |v: Vector3<DualSVec64<3>>| {
-            deburr::model::grinding::force_on_branch(
-                &cl.grinding,
-                Branch::PLUNGING,
-                v[0],
-                v[1],
-                v[2],
-            )
+            deburr::model::grinding::force_on_branch(&cl.grinding, branch, v[0], v[1], v[2])
         },
         &Vector3::new(op.depth, op.v_n, op.v_t),
     );
@@ -156,6 +159,55 @@ fn impedance_poles_match_closed_form() {
     let poly: Vec<f64> = (0..5).map(|i| d1[i] - d2[i]).collect();
     assert_same_spectrum(&lin.a, &roots(&poly), 1e-6, "impedance");
     let _ = Matrix2::<f64>::zeros();
+}
+
+/// The roots of det(M s² + B s + K) for 2 × 2 coefficient matrices (highest degree first).
+fn quadratic_matrix_poly_roots(
+    m: Matrix2<f64>,
+    b: Matrix2<f64>,
+    k: Matrix2<f64>,
+) -> Vec<(f64, f64)> {
+    let entry = |i: usize, j: usize| [m[(i, j)], b[(i, j)], k[(i, j)]];
+    let mul = |a: [f64; 3], c: [f64; 3]| {
+        let mut r = [0.0; 5];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i + j] += a[i] * c[j];
+            }
+        }
+        r
+    };
+    let (d1, d2) = (mul(entry(0, 0), entry(1, 1)), mul(entry(0, 1), entry(1, 0)));
+    let poly: Vec<f64> = (0..5).map(|i| d1[i] - d2[i]).collect();
+    roots(&poly)
+}
+
+/// Hybrid impedance control (simulation 4, S = diag(0, 1)): from (3.17) with the linearised
+/// process, M_d ΔẌ + (B_d + B_e) ΔẊ + (K_d S + K_e) ΔX = 0, so the eigenvalues are the roots of
+/// det(M_d s² + (B_d + B_e) s + (K_d S + K_e)), on the plunging and on the retracting branch
+/// (where one pair crosses into the right half-plane).
+#[test]
+fn hybrid_impedance_poles_match_closed_form() {
+    let (_, flat, op) = setup("sim4");
+    let Controller::HybridImpedance(h) = flat.controller else {
+        panic!()
+    };
+    let s = Matrix2::new(
+        if h.position_controlled[0] { 1.0 } else { 0.0 },
+        0.0,
+        0.0,
+        if h.position_controlled[1] { 1.0 } else { 0.0 },
+    );
+    let md = Matrix2::from_diagonal(&h.mass);
+    let bd = Matrix2::from_diagonal(&h.damping);
+    let kd = Matrix2::from_diagonal(&h.stiffness);
+    for branch in [Branch::PLUNGING, Branch::RETRACTING] {
+        let lin = linearise(&flat, &op, branch, 0).unwrap();
+        assert_eq!(lin.kept, vec![0, 1, 2, 3]);
+        let env = env_on(&flat, &op, branch);
+        let expected = quadratic_matrix_poly_roots(md, bd + env.b_e, kd * s + env.k_e);
+        assert_same_spectrum(&lin.a, &expected, 1e-6, "hybrid impedance");
+    }
 }
 
 /// Simultaneous P/F (simulation 6, plunging): per direction, normal
@@ -273,28 +325,45 @@ fn unstable_system_gets_no_certificate() {
     assert!(verify_certificate(&c).is_ok());
 }
 
-/// The thesis: "large values of force integral gain led to instability" (simulation 6). The
-/// normal force integral gain k_fi has a finite critical value in both cutting modes, far above
-/// the 5.95e-5 m/(s³·N) used: ≈ 16.9 while plunging and ≈ 0.677 while retracting.
+/// The thesis: "large values of force integral gain led to instability" (simulation 6). With the
+/// operating point rebalanced for each gain (the integrator ∫e_f holding the same command, as the
+/// steady cut of the scaled loop would), the normal force integral gain k_fi is critical while
+/// cutting and retracting at the Routh–Hurwitz bound of the normal cubic (proofs/
+/// closed_loop_poles.md), k_fi* = k_d (k_p + k_f k_d^e)/k_d^e (k_vn = 0 on that branch), to
+/// 1e-5; while plunging the plunge damping k_vn keeps a₂a₁ > a₀ for every k_fi and no critical
+/// value exists (searched to 1e6 × the scenario's).
 #[test]
 fn simulation6_critical_force_integral_gain() {
+    use deburr::analysis::stability::rebalanced;
     let (_, flat, op) = setup("sim6");
-    for (branch, lo, hi) in [
-        (Branch::PLUNGING, 10.0, 30.0),
-        (Branch::RETRACTING, 0.3, 1.5),
-    ] {
+    let Controller::Simultaneous(g) = flat.controller else {
+        panic!()
+    };
+    for branch in [Branch::PLUNGING, Branch::RETRACTING] {
         let a_of = |f: f64| {
             let mut c = flat.clone();
             if let Controller::Simultaneous(g) = &mut c.controller {
                 g.kfi[0] *= f;
             }
-            linearise(&c, &op, branch, 0).unwrap().a
+            let o = rebalanced(&flat, &c, &op, branch, 0);
+            linearise(&c, &o, branch, 0).unwrap().a
         };
-        let s = critical_scale(a_of, 1e9);
-        let kfi = s.critical.expect("a finite critical gain") * 5.95e-5;
-        assert!((lo..hi).contains(&kfi), "critical k_fi = {kfi}");
-        // just above it the loop is unstable and gets no certificate
-        assert!(lyapunov_certificate(&a_of(s.critical.unwrap() * 1.01)).is_none());
+        let s = critical_scale(a_of, 1e6);
+        let env = env_on(&flat, &op, branch);
+        let (kde, kvn) = (env.k_e[(0, 0)], env.b_e[(0, 0)]);
+        let a2 = g.kd[0] + g.kf[0] * kvn;
+        let slack = a2 * kvn - kde; // a₂a₁ − a₀ = a₂(k_p + k_f k_de) + k_fi (a₂ k_vn − k_de)
+        if branch == Branch::PLUNGING {
+            assert!(slack > 0.0, "{slack}");
+            assert_eq!(s.critical, None, "{s:?}");
+        } else {
+            assert_eq!(kvn, 0.0);
+            let routh = a2 * (g.kp[0] + g.kf[0] * kde) / -slack;
+            let kfi = s.critical.expect("a finite critical gain") * g.kfi[0];
+            assert!((kfi - routh).abs() <= 1e-5 * routh, "{kfi} vs {routh}");
+            // just above it the loop is unstable and gets no certificate
+            assert!(lyapunov_certificate(&a_of(s.critical.unwrap() * 1.01)).is_none());
+        }
     }
 }
 
@@ -347,12 +416,12 @@ fn scenarios_common_lyapunov() {
 
 /// Robustness maps: every grid point's operating point is re-solved. On a 2 × 2 grid over
 /// Λm × μ of simulation 6, the corner (Λm = 2e-10, μ = 0.3) equals an independent assessment:
-/// the scenario's closed loop with those parameters, its operating point solved with the grid's
-/// options, linearised per cutting mode.
+/// the scenario's closed loop with those parameters, its operating point solved by the first of
+/// the grid's solver attempts that succeeds, linearised per cutting mode.
 #[test]
 fn robustness_maps_resolve_the_operating_point() {
     use deburr::analysis::stability::{
-        grid_options, map_lambda_mu, spectral_abscissa, OperatingPointSpec,
+        grid_attempts, map_lambda_mu, spectral_abscissa, OperatingPointSpec,
     };
     use deburr::model::grinding::KGF;
     let sc = scenario::load("sim6").unwrap();
@@ -371,8 +440,10 @@ fn robustness_maps_resolve_the_operating_point() {
     let mut c = sc.closed_loop.clone();
     c.grinding.removal_parameter = 2e-10 / KGF;
     c.grinding.mu = 0.3;
-    let (flat, op) =
-        operating_point(&c, &grid_options(&sc.options), sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+    let (flat, op) = grid_attempts(&sc.options)
+        .iter()
+        .find_map(|o| operating_point(&c, o, sc.x0, 5.0, (s0, s0 + 0.1)).ok())
+        .unwrap();
     assert!(op.depth > 0.0);
     assert!(m.in_contact[0][0]);
     for (k, branch) in [Branch::PLUNGING, Branch::RETRACTING]

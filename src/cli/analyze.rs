@@ -27,11 +27,11 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     certificates: Option<PathBuf>,
     /// Time of the operating point on the (flat-edge) run, s.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     time: f64,
     /// Grid points per axis of the robustness maps (each point re-solves the operating point);
     /// 0 skips the maps.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 8)]
     grid: usize,
 }
 
@@ -249,6 +249,12 @@ pub fn claim_facts(
                     facts.insert(format!("{name}/{}/critical:{}", m.name, g.gain), v);
                 }
             }
+        }
+        for e in &a.environment {
+            facts.insert(
+                format!("{name}/environment/{}/floor_10", e.branch),
+                e.floor[1][1],
+            );
         }
         for p in &a.passivity {
             facts.insert(

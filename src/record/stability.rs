@@ -67,6 +67,9 @@ pub fn stability_summary(a: &Analysis) -> String {
             }
         );
     }
+    for e in &a.environment {
+        s += &format!("grinding process as an environment: {}\n", e.note);
+    }
     for m in &a.robustness {
         let total = m.x.len() * m.y.len();
         let contact = m.in_contact.iter().flatten().filter(|c| **c).count();
@@ -248,15 +251,17 @@ pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
     } else {
         1.0
     };
-    let pts: Vec<(f64, f64)> = sw
-        .omega
-        .iter()
-        .zip(&sw.floor)
-        .map(|(w, f)| (w.log10(), f / peak))
-        .collect();
+    let curve = |v: &[f64]| -> Vec<(f64, f64)> {
+        sw.omega
+            .iter()
+            .zip(v)
+            .map(|(w, f)| (w.log10(), f / peak))
+            .collect()
+    };
+    let (pts, top) = (curve(&sw.floor), curve(&sw.ceiling));
     let (x0, x1) = (pts[0].0, pts[pts.len() - 1].0);
-    let lo = pts.iter().map(|p| p.1).fold(0.0, f64::min);
-    let hi = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+    let lo = pts.iter().chain(&top).map(|p| p.1).fold(0.0, f64::min);
+    let hi = pts.iter().chain(&top).map(|p| p.1).fold(0.0, f64::max);
     let pad = ((hi - lo) * 0.08).max(1e-3);
     let mut svg = String::new();
     {
@@ -284,8 +289,12 @@ pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
             .map_err(|e| e.to_string())?;
         c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
             .map_err(|e| e.to_string())?
-            .label("½λ_min(Y(jω)+Y(jω)ᴴ), sweep")
+            .label("½λ_min(Y(jω)+Y(jω)ᴴ): passive while ≥ 0")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        c.draw_series(LineSeries::new(top.iter().copied(), GREEN.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label("½λ_max(Y(jω)+Y(jω)ᴴ)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
         c.draw_series(LineSeries::new(
             [(x0, 0.0), (x1, 0.0)],
             BLACK.stroke_width(1),

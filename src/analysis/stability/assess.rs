@@ -6,10 +6,10 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::{
-    critical_scale, eigen_analysis, linearise, lyapunov_certificate, map_depth_lambda,
-    map_lambda_mu, map_speed_lambda, operating_point, passivity, Certificate, GainScale,
-    OperatingPoint, OperatingPointSpec, Passivity, PassivityCertificate, Pole, RobustnessMap,
-    STATE_NAMES,
+    critical_scale, eigen_analysis, environment_passivity, linearise, lyapunov_certificate,
+    map_depth_lambda, map_lambda_mu, map_speed_lambda, operating_point, passivity, Certificate,
+    EnvironmentPassivity, GainScale, OperatingPoint, OperatingPointSpec, Passivity,
+    PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
 };
 use crate::control::{Controller, SimultaneousPF};
 use crate::model::grinding::Branch;
@@ -64,6 +64,8 @@ pub struct Analysis {
     pub common_by_gain_mode: Vec<CommonReport>,
     /// Passivity at the contact port, per gain mode.
     pub passivity: Vec<Passivity>,
+    /// Passivity of the linearised grinding process, per cutting mode.
+    pub environment: Vec<EnvironmentPassivity>,
     /// Stability maps over Λm × μ, depth × Λm and traverse speed × Λm, each point's operating
     /// point re-solved, linearised in gain mode `robustness_gain_mode`.
     pub robustness: Vec<RobustnessMap>,
@@ -212,6 +214,47 @@ fn scaled(cl: &ClosedLoop, mode: usize, gain: &str, factor: f64) -> ClosedLoop {
     c
 }
 
+/// The operating point of the loop with changed gains: the same state, with the integrator
+/// states shifted so that the command v at the operating point is unchanged (per direction, the
+/// force integral ∫e_f absorbs the change if its gain is nonzero, else ∫e_p). With integral
+/// action the steady cut (X, F) does not depend on the gains, only the integrators' values do;
+/// without the shift a scaled gain times the old integrator value would drive the torques into
+/// saturation and report the saturation as instability. Directions without an integrator keep
+/// their state (their command changes).
+pub fn rebalanced(
+    original: &ClosedLoop,
+    changed: &ClosedLoop,
+    op: &OperatingPoint,
+    branch: Branch,
+    gain_mode: usize,
+) -> OperatingPoint {
+    let command = |cl: &ClosedLoop, state: &[f64]| {
+        let mut c = cl.clone();
+        c.forced_branch = Some(branch);
+        let mut x = [0.0; STATES];
+        x[..state.len()].copy_from_slice(state);
+        c.rhs(op.t, &x, gain_mode).map(|(_, aux)| aux.v).ok()
+    };
+    let gains = match &changed.controller {
+        Controller::Simultaneous(g) => *g,
+        Controller::Scheduled(s) => *s.mode(gain_mode),
+        _ => return op.clone(),
+    };
+    let (Some(v0), Some(v1)) = (command(original, &op.state), command(changed, &op.state)) else {
+        return op.clone();
+    };
+    let mut out = op.clone();
+    for i in 0..2 {
+        let dv = v1[i] - v0[i];
+        if gains.kfi[i] != 0.0 {
+            out.state[4 + 2 + i] -= dv / gains.kfi[i];
+        } else if gains.ki[i] != 0.0 {
+            out.state[4 + i] -= dv / gains.ki[i];
+        }
+    }
+    out
+}
+
 /// What [`assess`] computes beyond the modes: the operating point's time and the robustness
 /// maps' resolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -226,7 +269,7 @@ impl Default for AssessSettings {
     fn default() -> Self {
         AssessSettings {
             time: 5.0,
-            robustness_grid: 12,
+            robustness_grid: 8,
         }
     }
 }
@@ -302,7 +345,9 @@ pub fn assess(
                 }
                 let scale = critical_scale(
                     |f| {
-                        linearise(&scaled(&flat, gm, gain, f), &op, branch, gm)
+                        let c = scaled(&flat, gm, gain, f);
+                        let o = rebalanced(&flat, &c, &op, branch, gm);
+                        linearise(&c, &o, branch, gm)
                             .map(|l| l.a)
                             .unwrap_or_else(|_| DMatrix::from_element(1, 1, 1.0))
                     },
@@ -374,6 +419,13 @@ pub fn assess(
                 .to_string(),
         );
     }
+    let environment: Vec<EnvironmentPassivity> = [
+        ("plunging", Branch::PLUNGING),
+        ("retracting", Branch::RETRACTING),
+    ]
+    .iter()
+    .map(|(n, b)| environment_passivity(&flat, &op, *b, n))
+    .collect();
     Ok((
         Analysis {
             scenario: name.to_string(),
@@ -384,6 +436,7 @@ pub fn assess(
             common_lyapunov_note: note.join("; "),
             common_by_gain_mode: commons,
             passivity: ports,
+            environment,
             robustness_gain_mode: gain_modes[0].to_string(),
             robustness,
         },

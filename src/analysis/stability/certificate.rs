@@ -31,12 +31,12 @@ pub enum CertificateError {
     Parse(String),
 }
 
-fn rat(x: f64) -> BigRational {
+pub(super) fn rat(x: f64) -> BigRational {
     BigRational::from_f64(x).expect("finite")
 }
 
 /// Rounds to `bits` significant bits, so the certificate's numbers stay short.
-fn round_bits(x: f64, bits: i32) -> f64 {
+pub(super) fn round_bits(x: f64, bits: i32) -> f64 {
     if x == 0.0 || bits >= 52 {
         return x;
     }
@@ -155,43 +155,56 @@ pub fn verify_certificate(c: &Certificate) -> Result<(), CertificateError> {
     Ok(())
 }
 
+/// A rational matrix as JSON rows of "p/q" strings.
+pub(super) fn rationals_to_json(x: &[Vec<BigRational>]) -> serde_json::Value {
+    serde_json::json!(x
+        .iter()
+        .map(|r| r.iter().map(|v| v.to_string()).collect::<Vec<_>>())
+        .collect::<Vec<_>>())
+}
+
+/// A rational from a JSON "p/q" string.
+pub(super) fn rational_from_json(s: &serde_json::Value) -> Result<BigRational, CertificateError> {
+    let t = s
+        .as_str()
+        .ok_or_else(|| CertificateError::Parse(s.to_string()))?;
+    t.parse::<BigRational>()
+        .map_err(|_| CertificateError::Parse(t.to_string()))
+}
+
+/// A rational matrix from JSON rows of "p/q" strings.
+pub(super) fn rationals_from_json(
+    x: &serde_json::Value,
+) -> Result<Vec<Vec<BigRational>>, CertificateError> {
+    x.as_array()
+        .ok_or(CertificateError::Shape)?
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .ok_or(CertificateError::Shape)?
+                .iter()
+                .map(rational_from_json)
+                .collect()
+        })
+        .collect()
+}
+
 impl Certificate {
     /// As JSON: rationals as "p/q" strings, rows of matrices.
     pub fn to_json(&self) -> serde_json::Value {
-        let m = |x: &Vec<Vec<BigRational>>| -> Vec<Vec<String>> {
-            x.iter()
-                .map(|r| r.iter().map(|v| v.to_string()).collect())
-                .collect()
-        };
-        serde_json::json!({ "a": m(&self.a), "p": m(&self.p), "alpha": self.alpha.to_string() })
+        serde_json::json!({
+            "a": rationals_to_json(&self.a),
+            "p": rationals_to_json(&self.p),
+            "alpha": self.alpha.to_string(),
+        })
     }
 
     /// From the JSON of [`Certificate::to_json`].
     pub fn from_json(v: &serde_json::Value) -> Result<Self, CertificateError> {
-        let parse = |s: &serde_json::Value| -> Result<BigRational, CertificateError> {
-            let t = s
-                .as_str()
-                .ok_or_else(|| CertificateError::Parse(s.to_string()))?;
-            t.parse::<BigRational>()
-                .map_err(|_| CertificateError::Parse(t.to_string()))
-        };
-        let mat = |x: &serde_json::Value| -> Result<Vec<Vec<BigRational>>, CertificateError> {
-            x.as_array()
-                .ok_or(CertificateError::Shape)?
-                .iter()
-                .map(|r| {
-                    r.as_array()
-                        .ok_or(CertificateError::Shape)?
-                        .iter()
-                        .map(parse)
-                        .collect()
-                })
-                .collect()
-        };
         Ok(Certificate {
-            a: mat(&v["a"])?,
-            p: mat(&v["p"])?,
-            alpha: parse(&v["alpha"])?,
+            a: rationals_from_json(&v["a"])?,
+            p: rationals_from_json(&v["p"])?,
+            alpha: rational_from_json(&v["alpha"])?,
         })
     }
 }

@@ -13,8 +13,8 @@ mod passivity;
 mod robustness;
 
 pub use assess::{
-    assess, Analysis, AssessSettings, Certificates, CommonReport, CriticalGain, ModeReport,
-    CONTACT_MODES,
+    assess, rebalanced, Analysis, AssessSettings, Certificates, CommonReport, CriticalGain,
+    ModeReport, CONTACT_MODES,
 };
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
 pub use common::{common_lyapunov, dwell_time, verify_common, Common};
@@ -25,10 +25,10 @@ pub use linearise::{
     LinearModel, OperatingPoint, STATE_NAMES,
 };
 pub use passivity::{
-    kyp, passivity, port_model, sweep, verify_passivity, Passivity, PassivityCertificate,
-    PortModel, Sweep,
+    environment_passivity, impedance_floor, kyp, passivity, port_force_at, port_model, sweep,
+    verify_passivity, EnvironmentPassivity, Passivity, PassivityCertificate, PortModel, Sweep,
 };
 pub use robustness::{
-    grid_options, map_depth_lambda, map_lambda_mu, map_speed_lambda, OperatingPointSpec,
-    RobustnessMap, LAMBDA_RANGE,
+    grid_attempts, grid_operating_point, map_depth_lambda, map_lambda_mu, map_speed_lambda,
+    OperatingPointSpec, RobustnessMap, LAMBDA_RANGE,
 };

@@ -18,9 +18,12 @@ use clarabel::solver::{
 use nalgebra::{Complex, DMatrix, Vector2};
 use num_dual::DualSVec64;
 use num_rational::BigRational;
-use num_traits::{FromPrimitive, ToPrimitive, Zero};
+use num_traits::{ToPrimitive, Zero};
 
-use super::certificate::first_nonpositive_pivot;
+use super::certificate::{
+    first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
+    round_bits,
+};
 use super::common::{svec, svec_index};
 use super::linearise::{task_point, task_rhs_port};
 use super::{eigen_analysis, CertificateError, OperatingPoint, STATE_NAMES};
@@ -216,13 +219,15 @@ impl PortModel {
 
     /// ½ λ_min(Y(jω) + Y(jω)ᴴ), (m/s)/N.
     pub fn hermitian_floor(&self, omega: f64) -> f64 {
+        self.hermitian_range(omega).0
+    }
+
+    /// ½ λ_min and ½ λ_max of Y(jω) + Y(jω)ᴴ, (m/s)/N.
+    pub fn hermitian_range(&self, omega: f64) -> (f64, f64) {
         let g = self.response(omega);
         let h = (&g + g.adjoint()) * Complex::new(0.5, 0.0);
-        nalgebra::SymmetricEigen::new(h)
-            .eigenvalues
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
+        let ev = nalgebra::SymmetricEigen::new(h).eigenvalues;
+        (ev.min(), ev.max())
     }
 
     /// max_ω σ_max(Y(jω)) over the sweep's grid, (m/s)/N.
@@ -243,8 +248,9 @@ impl PortModel {
 pub struct Sweep {
     /// rad/s.
     pub omega: Vec<f64>,
-    /// (m/s)/N.
+    /// ½λ_min and ½λ_max of Y + Yᴴ at each ω, (m/s)/N.
     pub floor: Vec<f64>,
+    pub ceiling: Vec<f64>,
     /// min ν(ω), (m/s)/N, and where, rad/s.
     pub min: f64,
     pub omega_at_min: f64,
@@ -276,7 +282,9 @@ pub fn sweep(m: &PortModel, per_decade: usize) -> Sweep {
     let omega: Vec<f64> = (0..n)
         .map(|i| lo * 10f64.powf(decades * i as f64 / (n - 1) as f64))
         .collect();
-    let floor: Vec<f64> = omega.iter().map(|&w| m.hermitian_floor(w)).collect();
+    let range: Vec<(f64, f64)> = omega.iter().map(|&w| m.hermitian_range(w)).collect();
+    let floor: Vec<f64> = range.iter().map(|r| r.0).collect();
+    let ceiling: Vec<f64> = range.iter().map(|r| r.1).collect();
     let k = (0..n)
         .min_by(|&i, &j| floor[i].total_cmp(&floor[j]))
         .expect("a non-empty grid");
@@ -305,6 +313,7 @@ pub fn sweep(m: &PortModel, per_decade: usize) -> Sweep {
         peak_gain: m.peak_gain(&omega),
         omega,
         floor,
+        ceiling,
         min,
         omega_at_min,
     }
@@ -493,10 +502,6 @@ pub struct PassivityCertificate {
     pub sigma: f64,
 }
 
-fn rat(x: f64) -> BigRational {
-    BigRational::from_f64(x).expect("finite")
-}
-
 fn rat_rows(m: &DMatrix<f64>) -> Vec<Vec<BigRational>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| rat(m[(i, j)])).collect())
@@ -572,11 +577,7 @@ impl PassivityCertificate {
 
     /// As JSON: rationals as "p/q" strings.
     pub fn to_json(&self) -> serde_json::Value {
-        let m = |x: &Vec<Vec<BigRational>>| -> Vec<Vec<String>> {
-            x.iter()
-                .map(|r| r.iter().map(|v| v.to_string()).collect())
-                .collect()
-        };
+        let m = rationals_to_json;
         serde_json::json!({
             "kind": "passivity (KYP)",
             "a": m(&self.a), "b": m(&self.b), "c": m(&self.c), "d": m(&self.d),
@@ -587,26 +588,7 @@ impl PassivityCertificate {
 
     /// From the JSON of [`PassivityCertificate::to_json`].
     pub fn from_json(v: &serde_json::Value) -> Result<Self, CertificateError> {
-        let parse = |s: &serde_json::Value| -> Result<BigRational, CertificateError> {
-            let t = s
-                .as_str()
-                .ok_or_else(|| CertificateError::Parse(s.to_string()))?;
-            t.parse::<BigRational>()
-                .map_err(|_| CertificateError::Parse(t.to_string()))
-        };
-        let mat = |x: &serde_json::Value| -> Result<Vec<Vec<BigRational>>, CertificateError> {
-            x.as_array()
-                .ok_or(CertificateError::Shape)?
-                .iter()
-                .map(|r| {
-                    r.as_array()
-                        .ok_or(CertificateError::Shape)?
-                        .iter()
-                        .map(parse)
-                        .collect()
-                })
-                .collect()
-        };
+        let mat = rationals_from_json;
         let num = |k: &str| v[k].as_f64().ok_or(CertificateError::Shape);
         Ok(PassivityCertificate {
             a: mat(&v["a"])?,
@@ -614,7 +596,7 @@ impl PassivityCertificate {
             c: mat(&v["c"])?,
             d: mat(&v["d"])?,
             p: mat(&v["p"])?,
-            nu: parse(&v["nu"])?,
+            nu: rational_from_json(&v["nu"])?,
             omega0: num("omega0_rad_per_s")?,
             sigma: num("sigma_m_per_s_per_n")?,
         })
@@ -667,16 +649,8 @@ pub fn kyp(m: &PortModel, sw: &Sweep) -> (Option<f64>, Option<PassivityCertifica
             continue;
         }
         for bits in [30, 40, 52] {
-            let round = |x: f64| {
-                if x == 0.0 || bits >= 52 {
-                    return x;
-                }
-                let e = x.abs().log2().floor() as i32 - bits;
-                let s = 2f64.powi(e);
-                (x / s).round() * s
-            };
             let pr = DMatrix::from_fn(p.nrows(), p.ncols(), |i, j| {
-                round(0.5 * (p[(i, j)] + p[(j, i)]))
+                round_bits(0.5 * (p[(i, j)] + p[(j, i)]), bits)
             });
             let c = PassivityCertificate {
                 a: rat_rows(&ms.a),
@@ -761,4 +735,76 @@ pub fn passivity(
         },
         cert,
     ))
+}
+
+/// The grinding process seen from the same port: its linearised impedance from the tool's
+/// velocity deviation to the force it meets, Z_e(s) = K_e/s + B_e (N·s/m), eq. (2.21) with the
+/// exact coefficients of one branch of (2.17) at the operating point (by dual numbers).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvironmentPassivity {
+    pub branch: String,
+    /// K_e (N/m) and B_e (N·s/m), rows (F_n, F_t), columns (n, t).
+    pub k_e: [[f64; 2]; 2],
+    pub b_e: [[f64; 2]; 2],
+    /// det of the symmetric part of B_e, (N·s/m)²: −(k_vt − μ k_vn)²/4 for (2.17).
+    pub det_sym_b: f64,
+    /// ½λ_min(Z_e(jω) + Z_e(jω)ᴴ) at ω = 1, 10, 100, 1000 rad/s, N·s/m.
+    pub floor: Vec<[f64; 2]>,
+    pub passive: bool,
+    pub note: String,
+}
+
+/// ½λ_min(Z + Zᴴ) of Z = K/(jω) + B.
+pub fn impedance_floor(k: &nalgebra::Matrix2<f64>, b: &nalgebra::Matrix2<f64>, omega: f64) -> f64 {
+    let z = k.map(|v| Complex::new(0.0, -v / omega)) + b.map(|v| Complex::new(v, 0.0));
+    let h = (z + z.adjoint()) * Complex::new(0.5, 0.0);
+    nalgebra::SymmetricEigen::new(h).eigenvalues.min()
+}
+
+/// Whether the linearised grinding process on `branch` is passive at the operating point.
+pub fn environment_passivity(
+    flat: &ClosedLoop,
+    op: &OperatingPoint,
+    branch: Branch,
+    name: &str,
+) -> EnvironmentPassivity {
+    use crate::model::grinding::force_on_branch;
+    let x = nalgebra::Vector3::new(op.depth.max(0.0), op.v_n, op.v_t);
+    let (_, jac) = num_dual::jacobian(
+        |v: nalgebra::Vector3<DualSVec64<3>>| {
+            force_on_branch(&flat.grinding, branch, v[0], v[1], v[2])
+        },
+        &x,
+    );
+    let k = nalgebra::Matrix2::new(jac[(0, 0)], 0.0, jac[(1, 0)], 0.0);
+    let b = nalgebra::Matrix2::new(jac[(0, 1)], jac[(0, 2)], jac[(1, 1)], jac[(1, 2)]);
+    let sym = (b + b.transpose()) * 0.5;
+    let det_sym_b = sym.determinant();
+    let floor: Vec<[f64; 2]> = [1.0, 10.0, 100.0, 1000.0]
+        .iter()
+        .map(|&w| [w, impedance_floor(&k, &b, w)])
+        .collect();
+    let passive = floor.iter().all(|f| f[1] >= -TOL * b.amax());
+    let note = if passive {
+        format!("{name}: the linearised process is passive at the sampled frequencies")
+    } else {
+        format!(
+            "{name}: the linearised grinding process is NOT passive: F_t = μ F_n makes the \
+             tangential force follow the normal motion (a circulatory coupling), so the symmetric \
+             part of B_e has determinant {det_sym_b:.3e} (N·s/m)² < 0 and ½λ_min(Z_e + Z_eᴴ) = \
+             {:.3e} N·s/m at 10 rad/s; Colgate and Hogan's guarantee (a positive-real port is \
+             stable against every passive environment) does not cover it",
+            floor[1][1]
+        )
+    };
+    let rows = |m: &nalgebra::Matrix2<f64>| [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]];
+    EnvironmentPassivity {
+        branch: name.to_string(),
+        k_e: rows(&k),
+        b_e: rows(&b),
+        det_sym_b,
+        floor,
+        passive,
+        note,
+    }
 }

@@ -17,7 +17,7 @@ pub struct RobustnessMap {
     pub y: Vec<f64>,
     /// [mode][iy][ix]: largest real part (1/s), for plunging and retracting; NaN where the
     /// operating point could not be found (the run failed, e.g. chattering on the contact
-    /// surface, or the Jacobian was singular). Each point's run uses [`grid_options`].
+    /// surface, or the Jacobian was singular). Each point's run: [`grid_operating_point`].
     pub abscissa: Vec<Vec<Vec<f64>>>,
     /// [iy][ix]: whether the re-solved operating point is in contact (d > 0).
     pub in_contact: Vec<Vec<bool>>,
@@ -59,22 +59,45 @@ const MODES: [(&str, Branch); 2] = [
 /// One grid point: (abscissa per mode, in contact, saturated).
 type Cell = ([f64; 2], bool, bool);
 
-/// The solver options of a grid point's run: BDF whatever the scenario's method (at the hard
-/// end of the Λm range the plunge damping b/Λm reaches ~1e7 N·s/m and an explicit method needs
-/// millions of steps), with step and event budgets that let a chattering run fail fast.
-pub fn grid_options(o: &SolverOptions) -> SolverOptions {
-    SolverOptions {
-        method: crate::sim::Method::Bdf,
-        max_steps: 200_000,
-        max_events: 20_000,
-        ..*o
+/// The solver options a grid point's run tries, in order: BDF with a budget of 200 000 steps
+/// (at the hard end of the Λm range the plunge damping b/Λm reaches ~1e7 N·s/m and an explicit
+/// method needs millions of steps), then the scenario's own method with 300 000 (where torques
+/// saturate on and off, BDF's restarts can stall while DOPRI5 passes). Event budgets let a
+/// chattering run fail fast.
+pub fn grid_attempts(o: &SolverOptions) -> [SolverOptions; 2] {
+    [
+        SolverOptions {
+            method: crate::sim::Method::Bdf,
+            max_steps: 200_000,
+            max_events: 20_000,
+            ..*o
+        },
+        SolverOptions {
+            max_steps: 300_000,
+            max_events: 20_000,
+            ..*o
+        },
+    ]
+}
+
+/// The operating point of a grid point: the first of [`grid_attempts`] whose run succeeds.
+pub fn grid_operating_point(
+    cl: &ClosedLoop,
+    spec: &OperatingPointSpec<'_>,
+) -> Result<(ClosedLoop, super::OperatingPoint), crate::sim::SimError> {
+    let mut last = None;
+    for opts in grid_attempts(spec.options) {
+        match operating_point(cl, &opts, spec.x0, spec.t, spec.s_range) {
+            Ok(r) => return Ok(r),
+            Err(e) => last = Some(e),
+        }
     }
+    Err(last.expect("at least one attempt"))
 }
 
 fn cell(cl: &ClosedLoop, spec: &OperatingPointSpec<'_>) -> Cell {
     let failed = ([f64::NAN; 2], false, false);
-    let opts = grid_options(spec.options);
-    let Ok((flat, op)) = operating_point(cl, &opts, spec.x0, spec.t, spec.s_range) else {
+    let Ok((flat, op)) = grid_operating_point(cl, spec) else {
         return failed;
     };
     if !op.state.iter().all(|v| v.is_finite()) {

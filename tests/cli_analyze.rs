@@ -1,0 +1,112 @@
+//! `deburr analyze`: the JSON the issue specifies, the report and its figures, the certificates
+//! it writes (verified again here), and its errors (exit 2, nothing written).
+
+use std::process::Command;
+
+use deburr::analysis::stability::{
+    verify_certificate, verify_passivity, Certificate, PassivityCertificate,
+};
+use serde_json::Value;
+
+fn deburr(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("deburr-cli-analyze-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Simulation 5 on a 2 × 2 grid: the JSON has the issue's fields (modes with name, a_matrix,
+/// eigenvalues, stable, lyapunov_p; common_lyapunov_p; dwell_time_s) and the passivity results;
+/// the report names its figures, which exist and parse as SVG; every certificate written verifies.
+#[test]
+fn analyze_writes_json_report_and_certificates() {
+    let d = scratch("ok");
+    let (json, out, certs) = (d.join("a.json"), d.join("report"), d.join("certs"));
+    let o = deburr(&[
+        "analyze",
+        "sim5",
+        "--grid",
+        "2",
+        "--json",
+        json.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--certificates",
+        certs.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("passivity at the contact port"), "{stdout}");
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["scenario"], "sim5");
+    assert!(v["operating_point"]["definition"].is_string());
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    for m in modes {
+        let n = m["a_matrix"].as_array().unwrap().len();
+        assert_eq!(m["eigenvalues"].as_array().unwrap().len(), n);
+        assert!(m["name"].is_string() && m["stable"].is_boolean());
+        assert!(m["lyapunov_p"].is_array() || m["lyapunov_p"].is_null());
+    }
+    assert!(v["common_lyapunov_p"].is_array());
+    assert!(v.get("dwell_time_s").is_some());
+    assert_eq!(v["passivity"][0]["passive"], true);
+    assert_eq!(v["robustness"].as_array().unwrap().len(), 3);
+    let report = std::fs::read_to_string(out.join("sim5_stability.md")).unwrap();
+    let mut figures = 0;
+    for line in report.lines().filter(|l| l.starts_with("![")) {
+        let file = line.split('(').nth(1).unwrap().trim_end_matches(')');
+        let svg = std::fs::read_to_string(out.join(file)).unwrap();
+        roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{file}: {e}"));
+        figures += 1;
+    }
+    assert_eq!(
+        figures,
+        1 + 1 + 3,
+        "pole map, passivity sweep, three robustness maps"
+    );
+    let mut verified = 0;
+    for e in std::fs::read_dir(&certs).unwrap() {
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(e.unwrap().path()).unwrap()).unwrap();
+        if v.get("kind").is_some() {
+            verify_passivity(&PassivityCertificate::from_json(&v).unwrap()).unwrap();
+        } else {
+            verify_certificate(&Certificate::from_json(&v).unwrap()).unwrap();
+        }
+        verified += 1;
+    }
+    assert_eq!(
+        verified, 3,
+        "three contact modes; sim5's port is rigid (Y ≡ 0)"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Bad arguments: exit status 2, the message names the field, the value and the rule, and no
+/// file is written.
+#[test]
+fn analyze_rejects_bad_arguments() {
+    let d = scratch("bad");
+    for (args, field) in [
+        (vec!["--grid", "1"], "--grid"),
+        (vec!["--grid", "65"], "--grid"),
+        (vec!["--time", "-1"], "--time"),
+    ] {
+        let mut all = vec!["analyze", "sim5", "--out", d.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = deburr(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(field), "{args:?}: {err}");
+        assert!(!d.exists(), "{args:?} wrote {}", d.display());
+    }
+    let o = deburr(&["analyze", "no-such-scenario"]);
+    assert_eq!(o.status.code(), Some(2));
+}
