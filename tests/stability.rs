@@ -102,7 +102,8 @@ fn env_on(
     }
 }
 
-/// Simulation 5: the PD loops put double poles at −20 in both directions, in every contact mode.
+/// Simulation 5: the PD loops put double poles at −20 in both directions, in every contact mode,
+/// and the Lyapunov certificate proves a decay rate of at least 0.99 × 20 1/s.
 #[test]
 fn simulation5_double_poles_at_minus_20() {
     let (_, flat, op) = setup("sim5");
@@ -115,6 +116,10 @@ fn simulation5_double_poles_at_minus_20() {
         assert_eq!(lin.kept, vec![0, 1, 2, 3]);
         // double roots split by √ε: tolerance 1e-6 relative
         assert_same_spectrum(&lin.a, &[(-20.0, 0.0); 4], 1e-6, "sim5");
+        // the certified decay rate is maximised: 0.99 of the supremum 20 1/s
+        let c = lyapunov_certificate(&lin.a).expect("a certificate");
+        let alpha = num_traits::ToPrimitive::to_f64(&c.alpha).unwrap();
+        assert!(alpha >= 0.99 * 20.0 * (1.0 - 1e-6), "α = {alpha}");
     }
 }
 

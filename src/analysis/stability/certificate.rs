@@ -46,7 +46,9 @@ pub(super) fn round_bits(x: f64, bits: i32) -> f64 {
 }
 
 /// Finds and verifies a certificate for a Hurwitz A, or `None` if A has an eigenvalue with
-/// real part ≥ 0 or no certificate verifies. Tries α = ½, ¼, … of the slowest decay rate.
+/// real part ≥ 0 or no certificate verifies. The certified decay rate is maximised over the
+/// candidates α = 0.99, 0.95, 0.9, 0.75, ½, ¼, … (to 1/64) of the slowest decay rate min(−Re λ),
+/// its supremum: the first whose rounded P verifies exactly is returned.
 pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
     let n = a.nrows();
     let poles = eigen_analysis(a);
@@ -57,8 +59,8 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
     let a_rat: Vec<Vec<BigRational>> = (0..n)
         .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
         .collect();
-    let mut alpha = 0.5 * slowest;
-    for _ in 0..6 {
+    let fractions = [0.99, 0.95, 0.9, 0.75, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625];
+    for alpha in fractions.map(|f| f * slowest) {
         let shifted = a + DMatrix::identity(n, n) * alpha;
         // (I ⊗ Sᵀ + Sᵀ ⊗ I) vec(P) = −vec(I), column-major vec.
         let st = shifted.transpose();
@@ -90,7 +92,6 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
                 }
             }
         }
-        alpha *= 0.5;
     }
     None
 }
