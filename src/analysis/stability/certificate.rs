@@ -59,7 +59,9 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
     let a_rat: Vec<Vec<BigRational>> = (0..n)
         .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
         .collect();
-    let fractions = [0.99, 0.95, 0.9, 0.75, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625];
+    let fractions = [
+        0.99, 0.95, 0.9, 0.75, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625,
+    ];
     for alpha in fractions.map(|f| f * slowest) {
         let shifted = a + DMatrix::identity(n, n) * alpha;
         // (I ⊗ Sᵀ + Sᵀ ⊗ I) vec(P) = −vec(I), column-major vec.
