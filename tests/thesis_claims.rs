@@ -1,4 +1,4 @@
-//! The claims of chapter IV (reference-data/thesis_claims.toml): every verdict we stand behind,
+//! The claims of the thesis (reference-data/thesis_claims.toml): every verdict we stand behind,
 //! re-decided from fresh runs, so a regression fails CI.
 
 use std::collections::BTreeMap;

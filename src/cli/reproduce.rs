@@ -136,7 +136,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
             Err(e) => out += &format!("{:<16} FAILED: {e}\n", sc.name()),
         }
     }
-    out += "\nclaims of chapter IV: what the thesis says, what we measure\n";
+    out += "\nclaims of the thesis: what it says, what we measure\n";
     let (mut conf, mut contra, mut nc, mut unexpected) = (0, 0, 0, 0);
     for o in &outcomes {
         match o.verdict {
