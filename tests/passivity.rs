@@ -2,6 +2,8 @@
 //! against the closed forms of each controller, the KYP SDP against the frequency sweep, the
 //! passivity boundary of simultaneous P/F control, and the exact certificates.
 
+mod common;
+
 use deburr::analysis::stability::{
     operating_point, passivity, port_model, verify_passivity, OperatingPoint, PassivityCertificate,
     PortModel,
@@ -172,15 +174,8 @@ fn thesis_scenarios_ports_are_passive() {
 /// (claiming more passivity than the system has) and one with P₀₀ negated are rejected.
 #[test]
 fn passivity_certificates_verify_exactly() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs/certificates");
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_none_or(|x| x != "json") {
-            continue;
-        }
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for (path, v) in common::committed_certificates() {
         if v.get("kind").and_then(|k| k.as_str()) != Some("passivity (KYP)") {
             continue;
         }

@@ -1,6 +1,8 @@
 //! Stability analysis: the exact linearisation against closed forms and finite differences,
 //! eigenvalues, Lyapunov certificates verified in exact arithmetic, critical gains.
 
+mod common;
+
 use deburr::analysis::stability::{
     critical_scale, eigen_analysis, linearise, lyapunov_certificate, operating_point, task_point,
     task_rhs, verify_certificate, Certificate,
@@ -287,15 +289,8 @@ fn dual_jacobian_matches_finite_differences() {
 /// perturbed copy of each (P's first entry negated; α made 10⁶ times larger) is rejected.
 #[test]
 fn certificates_verify_exactly() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs/certificates");
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_none_or(|x| x != "json") {
-            continue;
-        }
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for (path, v) in common::committed_certificates() {
         if v.get("kind").is_some() {
             continue; // a passivity certificate: tests/passivity.rs
         }

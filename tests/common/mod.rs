@@ -58,3 +58,19 @@ pub fn m2(m: &Matrix2<f64>) -> [f64; 4] {
 pub fn v2(v: &Vector2<f64>) -> [f64; 2] {
     [v[0], v[1]]
 }
+
+/// Every certificate committed in proofs/certificates/: (path, its JSON).
+pub fn committed_certificates() -> Vec<(std::path::PathBuf, serde_json::Value)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("proofs/certificates");
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "json") {
+            continue;
+        }
+        let v = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        out.push((path, v));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}

@@ -157,9 +157,8 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     f[2] = xdd[0];
     f[3] = xdd[1];
     f[4..IMPULSE].copy_from_slice(&dx[4..IMPULSE]);
-    let (n_hat, t_hat) = cl.control_map.frame(&y);
-    let y_dot = cl.arm.jacobian(&q) * qd;
-    Ok((f, [n_hat.dot(&y_dot), t_hat.dot(&y_dot)]))
+    let (n_hat, t_hat) = cl.control_map.frame(&st.y);
+    Ok((f, [n_hat.dot(&st.yd), t_hat.dot(&st.yd)]))
 }
 
 /// The operating point in task coordinates, ξ* = [X*, Ẋ*, z*].
