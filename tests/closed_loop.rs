@@ -184,7 +184,7 @@ fn runs_are_deterministic() {
 #[test]
 fn sampled_data_control() {
     let mut sc = scenario::load("sim5").unwrap();
-    sc.options.sample_period = Some(1e-3);
+    sc.closed_loop.implementation = Some(deburr::sim::Implementation::sampled(1e-3).unwrap());
     sc.options.output_interval = 2.5e-4;
     let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
     let worst = tr

@@ -8,6 +8,7 @@ pub mod edge;
 pub mod grinding;
 pub mod robot;
 pub mod scalar;
+pub mod sensor;
 pub mod trajectory;
 
 pub use scalar::Scalar;

@@ -25,8 +25,77 @@ pub struct ScenarioFile {
     pub controller: ControllerSpec,
     #[serde(default)]
     pub solver: SolverSpec,
+    /// How the controller is implemented (docs/deployment.md); absent, the thesis' ideal loop.
+    pub implementation: Option<ImplementationSpec>,
     #[serde(default)]
     pub outputs: OutputSpec,
+}
+
+/// The real implementation of the controller: every part optional.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImplementationSpec {
+    /// Sample period T of the digital controller, s (zero-order hold). Absent: continuous
+    /// control, which admits only `model_error`.
+    pub sample_period: Option<f64>,
+    /// Computation delay, 0 or 1 samples.
+    #[serde(default)]
+    pub delay_samples: usize,
+    /// Encoder counts per revolution quantising the measured joint angles.
+    pub encoder_counts_per_rev: Option<u64>,
+    pub force_sensor: Option<ForceSensorSpec>,
+    pub noise: Option<NoiseSpec>,
+    pub model_error: Option<ModelErrorSpec>,
+}
+
+/// The force sensor's low-pass.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceSensorSpec {
+    /// 1 or 2.
+    pub order: u32,
+    /// Cut-off (first order) or natural frequency (second order), Hz.
+    pub cutoff_hz: f64,
+    /// Damping ratio ζ (second order only).
+    pub damping: Option<f64>,
+}
+
+/// Gaussian white measurement noise, one draw per sample.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// N, per direction of the controller's frame.
+    #[serde(default)]
+    pub force_std: f64,
+    /// rad, per joint.
+    #[serde(default)]
+    pub q_std: f64,
+    /// rad/s, per joint.
+    #[serde(default)]
+    pub qd_std: f64,
+    #[serde(default = "one")]
+    pub seed: u64,
+}
+
+/// The inner loop's own arm model: another parameter file and/or relative errors.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelErrorSpec {
+    /// A robot parameter file (relative to the scenario file) the controller believes in.
+    pub parameters: Option<String>,
+    /// Relative errors of p̂1, p̂2, p̂3 (0.05 = 5 % too large).
+    #[serde(default)]
+    pub p1: f64,
+    #[serde(default)]
+    pub p2: f64,
+    #[serde(default)]
+    pub p3: f64,
+    /// Relative error of the friction magnitudes th1, th2.
+    #[serde(default)]
+    pub friction: f64,
+    /// The model's payload mass minus the plant's, kg.
+    #[serde(default)]
+    pub payload_kg: f64,
 }
 
 /// The arm.

@@ -9,7 +9,7 @@ use crate::control::{computed_torque, Controller, Measurement, Reference, INTEGR
 use crate::model::contour::{task_state, Contour, TaskMap};
 use crate::model::edge::Edge;
 use crate::model::grinding::{force_on_branch, Branch, GrindingParams};
-use crate::model::robot::{Manipulator, Scara};
+use crate::model::robot::{stick_slip, Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
 
@@ -43,6 +43,9 @@ pub struct ClosedLoop {
     /// Hold the force law on one branch of (2.17) whatever the state (for linearising each
     /// contact mode); `None`, the branch the state selects.
     pub forced_branch: Option<Branch>,
+    /// A digital implementation of the controller (sampling, delay, sensor, noise, model
+    /// error); `None`, the thesis' continuous, ideal loop.
+    pub implementation: Option<super::digital::Implementation>,
 }
 
 /// What one evaluation computes besides ẋ, for outputs, events and summaries.
@@ -159,23 +162,6 @@ impl ClosedLoop {
         solve2(m, &(tau_net - f_s))
     }
 
-    /// [q̇, q̈] of the plant under a held torque τ (N·m), the zero-order hold of sampled control,
-    /// and the grinding force [F_n, F_t] (N).
-    pub fn plant_with_torque<T: Scalar>(
-        &self,
-        state: &[T; STATES],
-        tau: [f64; 2],
-    ) -> ([T; 4], Vector2<T>) {
-        let q = Vector2::new(state[0], state[1]);
-        let qd = Vector2::new(state[2], state[3]);
-        let contact = self.contact(&q, &qd, &Vector2::zeros());
-        let m = self.arm.mass_matrix(&q);
-        let cor = self.arm.coriolis(&q, &qd);
-        let tau = Vector2::new(c::<T>(tau[0]), c::<T>(tau[1]));
-        let qdd = self.plant(&q, &qd, &m, &cor, &tau, &contact.torque);
-        ([qd[0], qd[1], qdd[0], qdd[1]], contact.f)
-    }
-
     /// ẋ = f(t, x) in the given controller mode, and the auxiliary quantities.
     pub fn rhs<T: Scalar>(
         &self,
@@ -201,26 +187,21 @@ impl ClosedLoop {
         let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
         let arm = &self.arm;
         let k = self.contact(&q, &qd, f_env);
-
-        // Outer loop, inner loop (3.4), saturation.
-        let r = self.reference::<T>(t);
-        let meas = Measurement {
-            x: k.ctl.x,
-            xd: k.ctl.xd,
-            f: k.measured,
-        };
-        let (v, zdot) = self.controller.command(mode, &r, &meas, &z);
         let m = arm.mass_matrix(&q);
         let cor = arm.coriolis(&q, &qd);
-        let th = arm.params().friction;
-        let f_hat = if self.friction_compensation {
-            Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
-        } else {
-            Vector2::zeros()
-        };
-        let tau_cmd = computed_torque(&m, &cor, &k.ctl.j, &k.ctl.jdot, &qd, &v, &f_hat, &k.torque)
-            .ok_or(RhsError::SingularJacobian)?;
-        let tau = arm.saturate(&tau_cmd);
+        let cmd = self.command(
+            arm,
+            t,
+            &qd,
+            &k.ctl,
+            &k.measured,
+            &k.torque,
+            &m,
+            &cor,
+            &z,
+            mode,
+        )?;
+        let (v, zdot, tau_cmd, tau, r) = (cmd.v, cmd.zdot, cmd.tau_cmd, cmd.tau, cmd.reference);
         let qdd = self.plant(&q, &qd, &m, &cor, &tau, &k.torque);
 
         let mut dx = [T::zero(); STATES];
@@ -249,6 +230,84 @@ impl ClosedLoop {
         ))
     }
 
+    /// The controller's output from what it measures: the outer loop's v and ż, then the
+    /// computed-torque inner loop (3.4) with the controller's own arm model `model` (M̂, Ĉ,
+    /// friction F̂_s; the plant's arm in the ideal loop), then the actuators' saturation.
+    /// `ctl` is the measured task state, `f_meas` the force reading in the controller's frame
+    /// (N), `contact_torque` the compensated Jᵀ F (N·m), `m` and `cor` the model's M̂(q̃) and
+    /// Ĉ(q̃, q̃̇) at the measured joint state.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn command<T: Scalar>(
+        &self,
+        model: &Scara,
+        t: f64,
+        qd: &Vector2<T>,
+        ctl: &crate::model::contour::TaskState<T>,
+        f_meas: &Vector2<T>,
+        contact_torque: &Vector2<T>,
+        m: &Matrix2<T>,
+        cor: &Matrix2<T>,
+        z: &[T; INTEGRATORS],
+        mode: usize,
+    ) -> Result<Command<T>, RhsError> {
+        // Outer loop, inner loop (3.4), saturation.
+        let r = self.reference::<T>(t);
+        let meas = Measurement {
+            x: ctl.x,
+            xd: ctl.xd,
+            f: *f_meas,
+        };
+        let (v, zdot) = self.controller.command(mode, &r, &meas, z);
+        let th = model.params().friction;
+        let f_hat = if self.friction_compensation {
+            Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
+        } else {
+            Vector2::zeros()
+        };
+        let tau_cmd = computed_torque(m, cor, &ctl.j, &ctl.jdot, qd, &v, &f_hat, contact_torque)
+            .ok_or(RhsError::SingularJacobian)?;
+        let tau = self.arm.saturate(&tau_cmd);
+        Ok(Command {
+            v,
+            zdot,
+            tau_cmd,
+            tau,
+            reference: r,
+        })
+    }
+
+    /// The plant's response to an applied torque τ (N·m) at joint state (q, q̇), with no
+    /// controller in the loop (the zero-order hold of digital control): q̈ of (2.31) with the
+    /// joints in `stuck` held by stiction ([`stick_slip`]), the grinding force (2.17) and the
+    /// contact force resolved in the controller's frame, which is what a force sensor on the
+    /// tool measures.
+    pub fn plant_response<T: Scalar>(
+        &self,
+        q: &Vector2<T>,
+        qd: &Vector2<T>,
+        tau: &Vector2<T>,
+        stuck: [bool; 2],
+    ) -> PlantResponse<T> {
+        let k = self.contact(q, qd, &Vector2::zeros());
+        let m = self.arm.mass_matrix(q);
+        let cor = self.arm.coriolis(q, qd);
+        let tau_net = tau - cor * qd - k.torque;
+        let th = self.arm.params().friction;
+        let (qdd, friction) = stick_slip(&m, &tau_net, qd, stuck, [th.th1, th.th2]);
+        PlantResponse {
+            qdd,
+            friction,
+            f: k.f,
+            measured: k.measured,
+            y: k.ctl.y,
+            x: k.ctl.x,
+            s: k.s,
+            depth: k.depth,
+            v_n: k.v_n,
+            v_t: k.v_t,
+        }
+    }
+
     /// Position s along the edge where the desired path starts, m.
     pub fn physics_map_start(&self) -> f64 {
         let y = self.path.sample(0.0).pos;
@@ -262,6 +321,41 @@ impl ClosedLoop {
         x[1] = q[1];
         x
     }
+}
+
+/// The controller's output at one instant (see [`ClosedLoop::command`]).
+pub(crate) struct Command<T: Scalar> {
+    /// Task acceleration command v, m/s².
+    pub v: Vector2<T>,
+    /// Rates of the controller's integrators.
+    pub zdot: [T; INTEGRATORS],
+    /// τ before and after saturation, N·m.
+    pub tau_cmd: Vector2<T>,
+    pub tau: Vector2<T>,
+    /// The reference the outer loop tracked.
+    pub reference: Reference<T>,
+}
+
+/// What the plant does under an applied torque (see [`ClosedLoop::plant_response`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantResponse<T: Scalar> {
+    /// q̈, rad/s².
+    pub qdd: Vector2<T>,
+    /// Joint friction F_s (N·m): kinetic, or the holding torque of a stuck joint.
+    pub friction: Vector2<T>,
+    /// Grinding force [F_n, F_t] (2.17), N.
+    pub f: Vector2<T>,
+    /// The net contact force resolved in the controller's frame (n̂, t̂), N: what an ideal force
+    /// sensor reads.
+    pub measured: Vector2<T>,
+    /// Tool point Y and X in the controller's coordinates, m.
+    pub y: Vector2<T>,
+    pub x: Vector2<T>,
+    /// Position along the edge s, depth of cut d (m), speeds v_n, v_t (m/s).
+    pub s: T,
+    pub depth: T,
+    pub v_n: T,
+    pub v_t: T,
 }
 
 /// The contact at one state.

@@ -2,11 +2,13 @@
 //! sampled trace.
 
 mod closed_loop;
-mod dopri5;
+pub mod digital;
+pub(crate) mod dopri5;
 mod solver;
 mod trace;
 
-pub use closed_loop::{Aux, ClosedLoop, RhsError, IMPULSE, STATES};
+pub use closed_loop::{Aux, ClosedLoop, PlantResponse, RhsError, IMPULSE, STATES};
+pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats};
 pub use trace::{Sample, Trace};

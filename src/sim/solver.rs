@@ -57,8 +57,6 @@ pub struct SolverOptions {
     pub t_end: f64,
     /// Output interval, s.
     pub output_interval: f64,
-    /// Zero-order hold of the controller's output at this period (s), or continuous control.
-    pub sample_period: Option<f64>,
     /// Give up after this many accepted steps.
     pub max_steps: usize,
     /// Give up after this many events (a chattering surface the run cannot resolve).
@@ -73,7 +71,6 @@ impl Default for SolverOptions {
             atol_scale: [1e-4, 1e-4, 1e-5, 1e-5, 1e-5, 1e-5, 1e-2, 1e-2, 1e-2, 1e-2],
             t_end: 10.0,
             output_interval: 1e-3,
-            sample_period: None,
             max_steps: 5_000_000,
             max_events: 200_000,
         }
@@ -103,6 +100,18 @@ pub enum SimError {
     Singular { t: f64 },
     #[error("more than {max} events by t = {t} s: the motion chatters on a switching surface")]
     EventStorm { t: f64, max: usize },
+    /// A sampled loop whose tracking error grew past a bound: unstable as implemented.
+    #[error(
+        "the loop is unstable as implemented: at t = {t} s the tracking error is \
+         e_n = {e_n:.3e} m, e_t = {e_t:.3e} m, beyond {bound} m (see `deburr analyze` for the \
+         growing mode)"
+    )]
+    Unstable {
+        t: f64,
+        e_n: f64,
+        e_t: f64,
+        bound: f64,
+    },
 }
 
 /// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.
@@ -115,14 +124,18 @@ const BASE_ROOTS: usize = 4;
 /// the band it changes by at most 1.5e5 N·s/m × 1e-9 m/s = 1.5e-4 N.
 const BAND: [f64; 3] = [1e-12, 1e-9, 1e-9];
 
-/// Integrates the closed loop from `x0` at t = 0 and samples it every output interval.
-/// `progress` is called with the simulated time now and then.
+/// Integrates the closed loop from `x0` at t = 0 and samples it every output interval: the
+/// continuous loop of the thesis, or, when the closed loop has an implementation, the digital
+/// loop ([`super::digital`]). `progress` is called with the simulated time now and then.
 pub fn simulate(
     cl: &ClosedLoop,
     opts: &SolverOptions,
     x0: [f64; STATES],
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), SimError> {
+    if let Some(imp) = &cl.implementation {
+        return super::digital::simulate_digital(cl, imp, opts, x0, progress);
+    }
     let started = Instant::now();
     let ctx = Ctx {
         cl,
@@ -133,7 +146,6 @@ pub fn simulate(
         jvp_evals: Cell::new(0),
         singular_at: Cell::new(None),
         breaks: cl.edge.discontinuities(),
-        held: Cell::new(None),
         side: Cell::new([false; 3]),
     };
     let nroots = BASE_ROOTS + ctx.breaks.len();
@@ -211,16 +223,8 @@ struct Ctx<'a> {
     jvp_evals: Cell<usize>,
     singular_at: Cell<Option<f64>>,
     breaks: Vec<f64>,
-    /// Zero-order hold: the controller's output (τ, ż) held until the next sample.
-    held: Cell<Option<Held>>,
     /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
     side: Cell<[bool; 3]>,
-}
-
-#[derive(Debug, Clone, Copy)]
-struct Held {
-    tau: [f64; 2],
-    zdot: [f64; 4],
 }
 
 impl Ctx<'_> {
@@ -239,16 +243,6 @@ impl Ctx<'_> {
 
     fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         self.rhs_evals.set(self.rhs_evals.get() + 1);
-        if let Some(h) = self.held.get() {
-            let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
-            let (tau, zdot) = (h.tau, h.zdot);
-            let (dx, f) = self.cl.plant_with_torque(&s, tau);
-            y[..4].copy_from_slice(&dx);
-            y[4..IMPULSE].copy_from_slice(&zdot);
-            y[IMPULSE] = f[0];
-            y[IMPULSE + 1] = f[1];
-            return;
-        }
         match self.eval(t, x) {
             Some((dx, _)) => y.copy_from_slice(&dx),
             None => y.iter_mut().for_each(|v| *v = f64::NAN),
@@ -259,16 +253,6 @@ impl Ctx<'_> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
         self.jvp_evals.set(self.jvp_evals.get() + 1);
         let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
-        if let Some(h) = self.held.get() {
-            let (dx, f) = self.cl.plant_with_torque(&s, h.tau);
-            for i in 0..4 {
-                y[i] = dx[i].eps;
-            }
-            y[4..IMPULSE].iter_mut().for_each(|v| *v = 0.0);
-            y[IMPULSE] = f[0].eps;
-            y[IMPULSE + 1] = f[1].eps;
-            return;
-        }
         match self.cl.rhs(t, &s, self.mode.get()) {
             Ok((dx, _)) => {
                 for i in 0..STATES {
@@ -318,10 +302,7 @@ impl Ctx<'_> {
 
     fn sample(&self, t: f64, x: &[f64]) -> Option<Sample> {
         let (_, aux) = self.eval(t, x)?;
-        let tau = match self.held.get() {
-            Some(h) => h.tau,
-            None => [aux.tau[0], aux.tau[1]],
-        };
+        let tau = [aux.tau[0], aux.tau[1]];
         Some(Sample {
             t,
             x: aux.y[0],
@@ -341,6 +322,7 @@ impl Ctx<'_> {
             qd: [x[2], x[3]],
             impulse: [x[IMPULSE], x[IMPULSE + 1]],
             z: [x[4], x[5], x[6], x[7]],
+            f_sensor: [aux.f[0], aux.f[1]],
         })
     }
 
@@ -356,17 +338,6 @@ impl Ctx<'_> {
             aux.f[0],
             aux.e[0],
         )
-    }
-
-    /// Latches the controller's output for a zero-order hold.
-    fn latch(&self, t: f64, x: &[f64]) {
-        self.held.set(None);
-        if let Some((dx, aux)) = self.eval(t, x) {
-            self.held.set(Some(Held {
-                tau: [aux.tau[0], aux.tau[1]],
-                zdot: std::array::from_fn(|i| dx[4 + i]),
-            }));
-        }
     }
 }
 
@@ -403,18 +374,8 @@ where
     if let Some(m) = ctx.due_switch(0.0, &x0) {
         ctx.mode.set(m);
     }
-    let sample_period = opts.sample_period;
-    let mut next_tick = 0usize;
-    if sample_period.is_some() {
-        ctx.latch(0.0, &x0);
-        next_tick = 1;
-    }
-
-    let next_stop = |ctx: &Ctx<'_>, next_tick: usize, now: f64| -> f64 {
+    let next_stop = |ctx: &Ctx<'_>, now: f64| -> f64 {
         let mut stop = opts.t_end;
-        if let Some(h) = sample_period {
-            stop = stop.min(next_tick as f64 * h);
-        }
         if let Controller::Scheduled(s) = &ctx.cl.controller {
             if ctx.mode.get() == GainSchedule::FORCE {
                 let expiry = ctx.mode_since.get() + s.rule.min_dwell;
@@ -425,7 +386,7 @@ where
         }
         stop
     };
-    let mut stop = next_stop(ctx, next_tick, 0.0);
+    let mut stop = next_stop(ctx, 0.0);
     let t0 = solver.state().t;
     if stop > t0 {
         solver.set_stop_time(stop).map_err(|e| fail(t0, e))?;
@@ -491,15 +452,9 @@ where
             if let Some(m) = ctx.due_switch(t_now, &y) {
                 switch_mode(ctx, m, t_now, &mut stats);
             }
-            if let Some(h) = sample_period {
-                if (t_now - next_tick as f64 * h).abs() <= 1e-12 * opts.t_end.max(1.0) {
-                    ctx.latch(t_now, &y);
-                    next_tick += 1;
-                }
-            }
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
-            stop = next_stop(ctx, next_tick, t_now);
+            stop = next_stop(ctx, t_now);
             if stop > t_now {
                 solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;
             }

@@ -21,3 +21,55 @@ pub fn coulomb_friction<T: Scalar>(qd: T, tau_applied: T, th: f64) -> T {
         tau_applied
     }
 }
+
+/// Joint accelerations and friction torques of the arm with Coulomb friction and stiction,
+/// the joints that stick held by constraint: M q̈ = τ_net − F_s with, per joint i,
+///
+/// - slipping (`stuck[i]` false): F_si = [`coulomb_friction`](q̇_i, τ_net,i, th_i);
+/// - sticking (`stuck[i]` true): q̈_i = 0 and F_si is the torque that holds the joint, what
+///   row i of M q̈ = τ_net − F_s leaves once the other joint's q̈ is known.
+///
+/// With both joints stuck F_s = τ_net, as [`coulomb_friction`] gives at q̇ = 0. With one stuck
+/// the holding torque includes the inertial coupling M_ij q̈_j, which the per-joint law of
+/// (2.31) leaves out (docs/deployment.md, "Stick–slip"). The joint stays stuck while
+/// |F_si| ≤ th_i. `m` is M(q) (kg·m²), `tau_net` τ − C q̇ − Jᵀ F (N·m), `th` the magnitudes.
+/// Returns (q̈ in rad/s², F_s in N·m).
+pub fn stick_slip<T: Scalar>(
+    m: &nalgebra::Matrix2<T>,
+    tau_net: &nalgebra::Vector2<T>,
+    qd: &nalgebra::Vector2<T>,
+    stuck: [bool; 2],
+    th: [f64; 2],
+) -> (nalgebra::Vector2<T>, nalgebra::Vector2<T>) {
+    use nalgebra::Vector2;
+    let slip = |i: usize| coulomb_friction(qd[i], tau_net[i], th[i]);
+    match stuck {
+        [false, false] => {
+            let f = Vector2::new(slip(0), slip(1));
+            let b = tau_net - f;
+            let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+            let qdd = Vector2::new(
+                (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det,
+                (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det,
+            );
+            (qdd, f)
+        }
+        [true, true] => (Vector2::zeros(), *tau_net),
+        [true, false] => {
+            let f1 = slip(1);
+            let a1 = (tau_net[1] - f1) / m[(1, 1)];
+            (
+                Vector2::new(T::zero(), a1),
+                Vector2::new(tau_net[0] - m[(0, 1)] * a1, f1),
+            )
+        }
+        [false, true] => {
+            let f0 = slip(0);
+            let a0 = (tau_net[0] - f0) / m[(0, 0)];
+            (
+                Vector2::new(a0, T::zero()),
+                Vector2::new(f0, tau_net[1] - m[(1, 0)] * a0),
+            )
+        }
+    }
+}

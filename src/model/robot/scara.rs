@@ -39,6 +39,56 @@ impl Scara {
         Self::new(ScaraParams::berkeley())
     }
 
+    /// The arm as a controller's model of it (model error, docs/deployment.md): the payload
+    /// mass changed by `payload_kg` (kg; p1…p3 recomputed), then p̂_i = (1 + rel_p[i]) p_i and the
+    /// friction magnitudes tĥ_i = (1 + rel_friction) th_i. Fails if the payload or the friction
+    /// becomes negative or M̂(q) is not positive definite (p̂2² < p̂3 (p̂1 − p̂3), p̂3 > 0).
+    pub fn perturbed(
+        &self,
+        rel_p: [f64; 3],
+        rel_friction: f64,
+        payload_kg: f64,
+    ) -> Result<Scara, crate::error::ModelError> {
+        use crate::error::ModelError;
+        let mut params = self.params.clone();
+        params.mass.mp += payload_kg;
+        if !(params.mass.mp >= 0.0) {
+            return Err(ModelError::invalid(
+                "payload_kg",
+                payload_kg,
+                format!("the model's payload {} kg must be ≥ 0", params.mass.mp),
+            ));
+        }
+        params.friction.th1 *= 1.0 + rel_friction;
+        params.friction.th2 *= 1.0 + rel_friction;
+        if !(params.friction.th1 >= 0.0 && params.friction.th2 >= 0.0) {
+            return Err(ModelError::invalid(
+                "friction",
+                rel_friction,
+                "the relative friction error must be ≥ −1 (friction ≥ 0)",
+            ));
+        }
+        let base = Scara::new(params);
+        let (p1, p2, p3) = (
+            base.p1 * (1.0 + rel_p[0]),
+            base.p2 * (1.0 + rel_p[1]),
+            base.p3 * (1.0 + rel_p[2]),
+        );
+        if !(p3 > 0.0 && p2 * p2 < p3 * (p1 - p3)) {
+            return Err(ModelError::invalid(
+                "p1, p2, p3",
+                format!("{p1:.6}, {p2:.6}, {p3:.6} kg·m²"),
+                "the model's M(q) must be positive definite: p3 > 0 and p2² < p3 (p1 − p3)",
+            ));
+        }
+        Ok(Scara {
+            params: base.params,
+            p1,
+            p2,
+            p3,
+        })
+    }
+
     /// The parameters this arm was built from.
     pub fn params(&self) -> &ScaraParams {
         &self.params

@@ -1,0 +1,111 @@
+//! What a real implementation adds to the thesis' ideal loop (docs/deployment.md): digital
+//! control with a zero-order hold and a computation delay, force-sensor dynamics, measurement
+//! noise, encoder quantisation and an inner loop whose arm model differs from the plant.
+
+use crate::error::{require_non_negative, require_positive, ModelError};
+use crate::model::robot::Scara;
+use crate::model::sensor::SensorFilter;
+
+/// Gaussian white measurement noise, sampled once per controller sample (so its power spectral
+/// density is σ² T), deterministic for a seed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Standard deviation of the force reading, per direction (n, t), N.
+    pub force_std: f64,
+    /// Standard deviation of each joint angle, rad.
+    pub q_std: f64,
+    /// Standard deviation of each joint velocity, rad/s.
+    pub qd_std: f64,
+    /// Seed of the generator (ChaCha8): the same seed gives the same draws on every machine.
+    pub seed: u64,
+}
+
+impl Noise {
+    /// No noise.
+    pub const NONE: Noise = Noise {
+        force_std: 0.0,
+        q_std: 0.0,
+        qd_std: 0.0,
+        seed: 1,
+    };
+
+    /// Whether any standard deviation is non-zero.
+    pub fn is_some(&self) -> bool {
+        self.force_std > 0.0 || self.q_std > 0.0 || self.qd_std > 0.0
+    }
+}
+
+/// A digital implementation of the controller (constants only; validated by [`Implementation::new`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Implementation {
+    /// Sample period T of the controller, s: measurements are read and τ is computed at
+    /// t_k = kT and held (zero-order hold) until the next output.
+    pub sample_period: f64,
+    /// Computation delay in samples (0 or 1): with 1, the τ computed from the measurement at
+    /// t_k is applied from t_(k+1).
+    pub delay_samples: usize,
+    /// The force sensor's low-pass; `None`, an ideal sensor.
+    pub sensor: Option<SensorFilter>,
+    /// Measurement noise.
+    pub noise: Noise,
+    /// Encoder resolution (counts per revolution) quantising the measured joint angles;
+    /// `None`, exact angles.
+    pub encoder_counts: Option<u64>,
+    /// The arm model the inner loop (3.4) uses (p̂1…p̂3, friction, payload); `None`, the
+    /// plant's own parameters (an exact model).
+    pub model: Option<Scara>,
+}
+
+impl Implementation {
+    /// A validated implementation: T finite and > 0, delay 0 or 1, noise standard deviations
+    /// finite and ≥ 0, encoder counts ≥ 4. A sensor filter is validated where it is built.
+    pub fn new(
+        sample_period: f64,
+        delay_samples: usize,
+        sensor: Option<SensorFilter>,
+        noise: Noise,
+        encoder_counts: Option<u64>,
+        model: Option<Scara>,
+    ) -> Result<Self, ModelError> {
+        require_positive("sample_period", sample_period)?;
+        if delay_samples > 1 {
+            return Err(ModelError::invalid(
+                "delay_samples",
+                delay_samples,
+                "must be 0 or 1 (samples of computation delay)",
+            ));
+        }
+        require_non_negative("noise.force_std", noise.force_std)?;
+        require_non_negative("noise.q_std", noise.q_std)?;
+        require_non_negative("noise.qd_std", noise.qd_std)?;
+        if let Some(n) = encoder_counts {
+            if n < 4 {
+                return Err(ModelError::invalid(
+                    "encoder_counts_per_rev",
+                    n,
+                    "must be at least 4",
+                ));
+            }
+        }
+        Ok(Implementation {
+            sample_period,
+            delay_samples,
+            sensor,
+            noise,
+            encoder_counts,
+            model,
+        })
+    }
+
+    /// Sampling alone: a zero-order hold at period T with an ideal sensor, no noise, no delay
+    /// and an exact model.
+    pub fn sampled(sample_period: f64) -> Result<Self, ModelError> {
+        Self::new(sample_period, 0, None, Noise::NONE, None, None)
+    }
+
+    /// Encoder quantisation step Δ = 2π / counts (rad), if any.
+    pub fn encoder_step(&self) -> Option<f64> {
+        self.encoder_counts
+            .map(|n| 2.0 * std::f64::consts::PI / n as f64)
+    }
+}

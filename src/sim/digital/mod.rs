@@ -1,0 +1,17 @@
+//! The digital loop: the controller sampled with a zero-order hold and an optional one-sample
+//! computation delay, a force sensor with dynamics, measurement noise, encoder quantisation and
+//! an inner loop with its own arm model (docs/deployment.md).
+//!
+//! The plant between samples is its own ODE ([`plant`]), integrated by an adaptive
+//! Dormand–Prince method generic over the scalar type ([`integrate`]), so one sampling period
+//! runs on dual numbers too; stick–slip of the joints under a held torque is located as an
+//! event ([`run`]).
+
+pub mod implementation;
+pub mod integrate;
+pub mod noise;
+pub mod plant;
+pub mod run;
+
+pub use implementation::{Implementation, Noise};
+pub use run::{simulate_digital, DIVERGENCE_BOUND};

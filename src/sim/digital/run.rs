@@ -1,0 +1,354 @@
+//! The digital loop in time: at each sample t_k = kT the controller reads the (filtered, noisy,
+//! quantised) measurements, switches gain mode if its rule says so, computes τ with its own arm
+//! model, and the plant runs under the held τ until the next sample.
+
+use std::time::Instant;
+
+use nalgebra::Vector2;
+
+use super::integrate::{integrate, Outcome, StepControl, StepFailure, StepStats};
+use super::noise::{quantise, NoiseSource};
+use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR};
+use super::Implementation;
+use crate::control::Controller;
+use crate::model::contour::{task_state, TaskMap};
+use crate::model::robot::Manipulator;
+use crate::model::sensor::SensorFilter;
+use crate::sim::trace::{Sample, Trace};
+use crate::sim::{ClosedLoop, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
+
+/// A sampled run whose tracking error exceeds this (m) in n or t has left the edge for good: it
+/// is reported as diverged ([`SimError::Unstable`]), not integrated further.
+pub const DIVERGENCE_BOUND: f64 = 0.05;
+
+/// Step location of the stick–slip events, s.
+const LOCATE: f64 = 1e-10;
+
+/// A slipping joint whose speed falls to this (rad/s) has reached q̇ = 0: the solver, facing
+/// friction that points back at the surface from both sides (a Filippov sliding motion), would
+/// approach it without ever crossing.
+const STILL: f64 = 1e-9;
+
+/// Integrates the digital loop from `x0` (the continuous loop's state layout; its integrator
+/// states are the controller's initial z) for `opts.t_end` seconds.
+pub fn simulate_digital(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Trace, SolverStats), SimError> {
+    let started = Instant::now();
+    let model = imp.model.as_ref().unwrap_or(&cl.arm);
+    let sensor = imp.sensor.as_ref();
+    let period = imp.sample_period;
+    let th = cl.arm.params().friction;
+    let th = [th.th1, th.th2];
+    let q_step = imp.encoder_step();
+
+    let mut p = [0.0; PLANT];
+    p[..4].copy_from_slice(&x0[..4]);
+    p[PLANT_IMPULSE..PLANT_IMPULSE + 2].copy_from_slice(&x0[IMPULSE..]);
+    let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
+    let mut stuck = [p[2] == 0.0, p[3] == 0.0];
+    let at_rest = cl.plant_response(
+        &Vector2::new(p[0], p[1]),
+        &Vector2::new(p[2], p[3]),
+        &Vector2::zeros(),
+        stuck,
+    );
+    if sensor.is_some() {
+        p[PLANT_SENSOR..].copy_from_slice(&SensorFilter::steady(&at_rest.measured));
+    }
+    let mut noise = NoiseSource::new(imp);
+    let mut mode = 0usize;
+    let mut mode_since = 0.0;
+    let mut pending: Option<(Vector2<f64>, Vector2<f64>)> = None;
+
+    let ctl = StepControl {
+        rtol: opts.rtol,
+        max_steps: opts.max_steps,
+        locate: LOCATE,
+    };
+    let mut st = StepStats::default();
+    let mut stats = SolverStats::default();
+    let n_out = (opts.t_end / opts.output_interval).round() as usize;
+    let mut samples = Vec::with_capacity(n_out + 1);
+    let mut next_out = 0usize;
+    let mut h = period.min(1e-4);
+    let mut last_progress = 0.0;
+    let fail = |e: StepFailure| match e {
+        StepFailure::Underflow { t } => SimError::Solver {
+            t,
+            message: "step size underflow between samples".into(),
+        },
+        StepFailure::TooManySteps { t } => SimError::Solver {
+            t,
+            message: format!("more than {} steps between two samples", opts.max_steps),
+        },
+        StepFailure::NotFinite { t } => SimError::Solver {
+            t,
+            message: "the plant's right-hand side is not finite".into(),
+        },
+    };
+
+    let mut k = 0usize;
+    loop {
+        let tk = k as f64 * period;
+        if tk > opts.t_end * (1.0 - 1e-12) && k > 0 {
+            break;
+        }
+        let t_next = ((k + 1) as f64 * period).min(opts.t_end);
+
+        // Measure: encoder angles, velocities, the force reading, each with its noise.
+        let n = noise.draw();
+        let qm = Vector2::new(quantise(p[0] + n[0], q_step), quantise(p[1] + n[1], q_step));
+        let qdm = Vector2::new(p[2] + n[2], p[3] + n[3]);
+        let reading = match sensor {
+            Some(_) => SensorFilter::output(&sensor_states(&p)),
+            None => {
+                cl.plant_response(
+                    &Vector2::new(p[0], p[1]),
+                    &Vector2::new(p[2], p[3]),
+                    &Vector2::zeros(),
+                    stuck,
+                )
+                .measured
+            }
+        };
+        let fm = reading + Vector2::new(n[4], n[5]);
+        let meas = task_state(model, &cl.control_map, &qm, &qdm);
+
+        // The gain schedule decides on what it measures, at samples.
+        if let Controller::Scheduled(s) = &cl.controller {
+            let e_n = cl.reference::<f64>(tk).x[0] - meas.x[0];
+            if let Some(m) = s.next_mode(mode, tk - mode_since, fm[0], e_n) {
+                mode = m;
+                mode_since = tk;
+                stats.mode_switches += 1;
+                if s.rule.reset_integrators {
+                    z = [0.0; 4];
+                }
+            }
+        }
+
+        // Command: the outer loop and the inner loop (3.4) with the controller's model.
+        let (nc, tc) = cl.control_map.frame(&meas.y);
+        let contact_torque = meas.j_c.transpose() * (nc * fm[0] + tc * fm[1]);
+        let m_hat = model.mass_matrix(&qm);
+        let c_hat = model.coriolis(&qm, &qdm);
+        let cmd = cl
+            .command(
+                model,
+                tk,
+                &qdm,
+                &meas,
+                &fm,
+                &contact_torque,
+                &m_hat,
+                &c_hat,
+                &z,
+                mode,
+            )
+            .map_err(|_| SimError::Singular { t: tk })?;
+        let (tau_cmd, tau) = if imp.delay_samples == 1 {
+            let now = (cmd.tau_cmd, cmd.tau);
+            // Before the first computation completes, the output computed at t = 0 holds.
+            pending.replace(now).unwrap_or(now)
+        } else {
+            (cmd.tau_cmd, cmd.tau)
+        };
+
+        // The plant under the held τ, with outputs on the output grid.
+        let mut t = tk;
+        loop {
+            let t_out = next_out as f64 * opts.output_interval;
+            let last_interval = t_next >= opts.t_end * (1.0 - 1e-12);
+            let due = next_out <= n_out
+                && (t_out < t_next - 1e-12 * period || (last_interval && t_out <= t_next + 1e-9));
+            let target = if due { t_out.max(t) } else { t_next };
+            advance(
+                cl, sensor, &tau, th, &mut p, &mut stuck, t, target, &mut h, &ctl, &mut st,
+                &mut stats, opts,
+            )
+            .map_err(|e| e.unwrap_or_else(|f| fail(f)))?;
+            t = target;
+            if !due {
+                break;
+            }
+            let s = sample(cl, sensor, &p, stuck, t_out, &tau, &tau_cmd, mode, &z);
+            if !(s.e_n.abs() <= DIVERGENCE_BOUND && s.e_t.abs() <= DIVERGENCE_BOUND) {
+                return Err(SimError::Unstable {
+                    t: t_out,
+                    e_n: s.e_n,
+                    e_t: s.e_t,
+                    bound: DIVERGENCE_BOUND,
+                });
+            }
+            samples.push(s);
+            next_out += 1;
+        }
+        // The controller's integrators: rectangular rule over the sample, z += T ż.
+        for (zi, dz) in z.iter_mut().zip(cmd.zdot) {
+            *zi += (t_next - tk) * dz;
+        }
+        if t_next - last_progress >= 0.1 {
+            progress(t_next);
+            last_progress = t_next;
+        }
+        k += 1;
+        if t_next >= opts.t_end * (1.0 - 1e-12) {
+            break;
+        }
+    }
+    stats.steps = st.steps;
+    stats.rejected_steps = st.rejected;
+    stats.rhs_evaluations = st.rhs_evaluations;
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    let trace = Trace {
+        mode_names: cl
+            .controller
+            .mode_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        samples,
+    };
+    Ok((trace, stats))
+}
+
+fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
+    std::array::from_fn(|i| p[PLANT_SENSOR + i])
+}
+
+/// Integrates the plant from t to `target` under τ, acting on each stick–slip event: a
+/// slipping joint whose velocity reaches zero sticks if stiction can hold it (else it reverses),
+/// a stuck joint whose holding torque exceeds th_i breaks away.
+#[allow(clippy::too_many_arguments)]
+fn advance(
+    cl: &ClosedLoop,
+    sensor: Option<&SensorFilter>,
+    tau: &Vector2<f64>,
+    th: [f64; 2],
+    p: &mut [f64; PLANT],
+    stuck: &mut [bool; 2],
+    mut t: f64,
+    target: f64,
+    h: &mut f64,
+    ctl: &StepControl,
+    st: &mut StepStats,
+    stats: &mut SolverStats,
+    opts: &SolverOptions,
+) -> Result<(), Result<SimError, StepFailure>> {
+    while target > t {
+        let s = *stuck;
+        let mut f = |_t: f64, x: &[f64; PLANT]| plant_rates(cl, sensor, x, tau, s);
+        // Which joints the last step checked crossed their surface.
+        let hit = std::cell::Cell::new([false; 2]);
+        let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
+            let flags: [bool; 2] = std::array::from_fn(|i| {
+                if s[i] {
+                    holding(cl, new, tau, s)[i].abs() > th[i]
+                } else {
+                    let (a, b) = (old[2 + i], new[2 + i]);
+                    a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0))
+                }
+            });
+            hit.set(flags);
+            flags[0] || flags[1]
+        };
+        let res = integrate(&mut f, t, target, p, h, &PLANT_SCALE, ctl, st, &mut crossed);
+        match res.map_err(Err)? {
+            Outcome::Reached => return Ok(()),
+            Outcome::Crossed { t: tc } => {
+                t = tc;
+                stats.events += 1;
+                if stats.events > opts.max_events {
+                    return Err(Ok(SimError::EventStorm {
+                        t,
+                        max: opts.max_events,
+                    }));
+                }
+                let flags = hit.get();
+                for i in (0..2).filter(|&i| flags[i]) {
+                    if s[i] {
+                        // The holding torque passed th_i: the joint breaks away.
+                        stuck[i] = false;
+                    } else {
+                        // The velocity reached zero: stick if stiction holds the joint there.
+                        let mut trial = *stuck;
+                        trial[i] = true;
+                        let mut x = *p;
+                        x[2 + i] = 0.0;
+                        if holding(cl, &x, tau, trial)[i].abs() <= th[i] {
+                            stuck[i] = true;
+                        }
+                        // Stuck, or reversing from rest: either way it leaves q̇ = 0.
+                        *p = x;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The friction torques at plant state `x` with the joints in `stuck` held (N·m).
+fn holding(
+    cl: &ClosedLoop,
+    x: &[f64; PLANT],
+    tau: &Vector2<f64>,
+    stuck: [bool; 2],
+) -> Vector2<f64> {
+    cl.plant_response(
+        &Vector2::new(x[0], x[1]),
+        &Vector2::new(x[2], x[3]),
+        tau,
+        stuck,
+    )
+    .friction
+}
+
+/// One output sample of the plant state at time t.
+#[allow(clippy::too_many_arguments)]
+fn sample(
+    cl: &ClosedLoop,
+    sensor: Option<&SensorFilter>,
+    p: &[f64; PLANT],
+    stuck: [bool; 2],
+    t: f64,
+    tau: &Vector2<f64>,
+    tau_cmd: &Vector2<f64>,
+    mode: usize,
+    z: &[f64; 4],
+) -> Sample {
+    let q = Vector2::new(p[0], p[1]);
+    let qd = Vector2::new(p[2], p[3]);
+    let r = cl.plant_response(&q, &qd, tau, stuck);
+    let e = cl.reference::<f64>(t).x - r.x;
+    let f_sensor = match sensor {
+        Some(_) => SensorFilter::output(&sensor_states(p)),
+        None => r.measured,
+    };
+    Sample {
+        t,
+        x: r.y[0],
+        y: r.y[1],
+        e_n: e[0],
+        e_t: e[1],
+        f_n: r.f[0],
+        f_t: r.f[1],
+        tau1: tau[0],
+        tau2: tau[1],
+        mode,
+        depth: r.depth,
+        v_n: r.v_n,
+        v_t: r.v_t,
+        saturated: tau_cmd != tau,
+        q: [p[0], p[1]],
+        qd: [p[2], p[3]],
+        impulse: [p[PLANT_IMPULSE], p[PLANT_IMPULSE + 1]],
+        z: *z,
+        f_sensor: [f_sensor[0], f_sensor[1]],
+    }
+}

@@ -1,0 +1,246 @@
+//! The digital loop (docs/deployment.md): every thesis scenario sampled at 0.1, 1 and 5 ms runs
+//! to the end or to a reported divergence; the ideal loop is untouched by an absent
+//! `[implementation]`; the zero-order hold, the delay, the sensor filter, noise, quantisation
+//! and model error do what their equations say.
+
+use deburr::model::sensor::SensorFilter;
+use deburr::scenario::{self, Scenario};
+use deburr::sim::{simulate, Implementation, Noise, SimError, Trace};
+
+fn load(name: &str) -> Scenario {
+    scenario::load(name).unwrap()
+}
+
+fn run(sc: &Scenario) -> Result<Trace, SimError> {
+    simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).map(|(t, _)| t)
+}
+
+fn max_abs_after(tr: &Trace, t0: f64, f: impl Fn(&deburr::sim::Sample) -> f64) -> f64 {
+    tr.samples
+        .iter()
+        .filter(|s| s.t >= t0)
+        .map(|s| f(s).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Item 0 of the deployable loop: sampled at 0.1, 1 and 5 ms every thesis scenario runs to its
+/// end, or stops with [`SimError::Unstable`] (the tracking error past 50 mm), never with a
+/// solver failure. Simulation 4 (hybrid impedance) is the one that diverges, at every period:
+/// its continuous loop is already unstable while retracting (0.178 ± 8.36i 1/s,
+/// docs/stability.md), and it drifts off the path along t.
+#[test]
+fn every_scenario_sampled_runs_to_the_end_or_diverges() {
+    let names = [
+        "sim1", "sim2", "sim3", "sim4", "sim5", "sim6", "sim7", "sim8", "sim9", "sim10",
+    ];
+    let mut outcomes = Vec::new();
+    for name in names {
+        for period in [1e-4, 1e-3, 5e-3] {
+            let mut sc = load(name);
+            sc.closed_loop.implementation = Some(Implementation::sampled(period).unwrap());
+            match run(&sc) {
+                Ok(tr) => {
+                    let last = tr.samples.last().unwrap();
+                    assert!(
+                        (last.t - sc.options.t_end).abs() < 1e-9,
+                        "{name} at T = {period}: ends at {}",
+                        last.t
+                    );
+                    assert_eq!(tr.samples.len(), 10_001, "{name} at T = {period}");
+                    outcomes.push((name, period, "completed".to_string()));
+                }
+                Err(SimError::Unstable { t, e_t, .. }) => {
+                    assert_eq!(name, "sim4", "{name} at T = {period} diverged at {t} s");
+                    assert!(e_t.abs() >= 0.05);
+                    outcomes.push((name, period, format!("unstable at {t:.3} s")));
+                }
+                Err(e) => panic!("{name} at T = {period}: {e}"),
+            }
+        }
+    }
+    assert_eq!(outcomes.len(), 30);
+}
+
+/// An absent `[implementation]` is the thesis' continuous loop, and an empty table is the
+/// same: the same trace, bit for bit.
+#[test]
+fn empty_implementation_is_the_ideal_loop() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let text = std::fs::read_to_string(dir.join("sim6.toml")).unwrap();
+    let plain = Scenario::from_toml(&text, "sim6", &dir).unwrap();
+    let with = Scenario::from_toml(&format!("{text}\n[implementation]\n"), "sim6", &dir).unwrap();
+    assert!(with.closed_loop.implementation.is_none());
+    assert_eq!(run(&plain).unwrap().to_csv(), run(&with).unwrap().to_csv());
+}
+
+/// The zero-order hold: the applied torque is constant between samples (1 kHz control, outputs
+/// every 0.25 ms), and the sampled loop tracks simulation 5 to within 10 µm but visibly worse
+/// than the continuous loop's 1e-10 m.
+#[test]
+fn zero_order_hold_holds_the_torque() {
+    let mut sc = load("sim5");
+    sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
+    sc.options.output_interval = 2.5e-4;
+    let tr = run(&sc).unwrap();
+    let worst = max_abs_after(&tr, 1.0, |s| s.e_n);
+    assert!(worst < 1e-5 && worst > 1e-7, "max |e_n| = {worst:e} m");
+    for w in tr.samples.chunks(4).take(2000) {
+        for s in &w[1..] {
+            assert_eq!((s.tau1, s.tau2), (w[0].tau1, w[0].tau2), "t = {}", s.t);
+        }
+    }
+}
+
+/// A one-sample delay applies at t_(k+1) the torque the undelayed loop computes at t_k: over
+/// the first samples, before the two runs part, the delayed torques are the undelayed ones
+/// shifted by one sample (exactly at the first step, where both start from the same state).
+#[test]
+fn one_sample_delay_shifts_the_torque() {
+    let mut a = load("sim5");
+    a.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
+    let mut b = a.clone();
+    b.closed_loop.implementation =
+        Some(Implementation::new(1e-3, 1, None, Noise::NONE, None, None).unwrap());
+    let (ta, tb) = (run(&a).unwrap(), run(&b).unwrap());
+    // Both hold τ(t = 0) over the first sample; the delayed loop holds it over the second too.
+    assert_eq!(ta.samples[0].tau1, tb.samples[0].tau1);
+    assert_eq!(tb.samples[1].tau1, ta.samples[0].tau1);
+    assert_ne!(ta.samples[1].tau1, ta.samples[0].tau1);
+}
+
+/// The sensor filter: its reading obeys ṡ = ω_c (F − s). Over a run with a 50 Hz first-order
+/// sensor, s(t_(k+1)) − s(t_k) equals the integral of ω_c (F − s) by the trapezoidal rule on a
+/// 10 µs output grid to within the rule's error, and the reading lags the force.
+#[test]
+fn first_order_sensor_follows_its_equation() {
+    let mut sc = load("sim6");
+    let filter = SensorFilter::first_order(50.0).unwrap();
+    sc.closed_loop.implementation =
+        Some(Implementation::new(1e-3, 0, Some(filter), Noise::NONE, None, None).unwrap());
+    sc.options.output_interval = 1e-5;
+    sc.options.t_end = 0.5;
+    let tr = run(&sc).unwrap();
+    let w = filter.omega();
+    let mut worst: f64 = 0.0;
+    for p in tr.samples.windows(2).skip(20_000) {
+        let (a, b) = (&p[0], &p[1]);
+        let lhs = b.f_sensor[0] - a.f_sensor[0];
+        let rhs = 0.5 * (b.t - a.t) * w * ((a.f_n - a.f_sensor[0]) + (b.f_n - b.f_sensor[0]));
+        worst = worst.max((lhs - rhs).abs());
+    }
+    // Trapezoidal error h³/12 · ω_c |F̈|: F changes on the contact's 0.1 ms time scale after
+    // each new torque; at h = 10 µs the residual is ~100× below the 0.1 ms grid's 2.6e-2 N.
+    assert!(worst < 1e-3, "largest residual {worst:e} N");
+    let diff = max_abs_after(&tr, 0.2, |s| s.f_n - s.f_sensor[0]);
+    assert!(diff > 1e-3, "the reading must lag the force: {diff:e} N");
+}
+
+/// Noise is deterministic for a seed, differs between seeds, and a noisy run of simulation 5
+/// stays on the contour (errors grow with the noise, by orders of magnitude less than 1 mm).
+#[test]
+fn noise_is_seeded_and_deterministic() {
+    let noisy = |seed: u64| {
+        let mut sc = load("sim5");
+        let noise = Noise {
+            force_std: 0.5,
+            q_std: 1e-6,
+            qd_std: 1e-5,
+            seed,
+        };
+        sc.closed_loop.implementation =
+            Some(Implementation::new(1e-3, 0, None, noise, Some(1 << 20), None).unwrap());
+        run(&sc).unwrap()
+    };
+    let (a, b, c) = (noisy(7), noisy(7), noisy(8));
+    assert_eq!(a.to_csv(), b.to_csv());
+    assert_ne!(a.to_csv(), c.to_csv());
+    let worst = max_abs_after(&a, 1.0, |s| s.e_n);
+    assert!(worst > 1e-6 && worst < 1e-4, "max |e_n| = {worst:e} m");
+}
+
+/// Model error: an inner loop whose p̂1…p̂3 are all 10 % too large computes M̂ = 1.1 M and
+/// Ĉ = 1.1 C in (3.4), so at t = 0 (at rest, out of force: τ = M J⁻¹(v − J̇q̇)) its torque is
+/// exactly 1.1 times the exact model's; the run differs from the exact one; a model equal to the
+/// plant's gives the same trace as no model error.
+#[test]
+fn model_error_scales_the_inner_loop() {
+    let base = load("sim5");
+    let with_model = |model| {
+        let mut sc = base.clone();
+        sc.closed_loop.implementation =
+            Some(Implementation::new(1e-3, 0, None, Noise::NONE, None, model).unwrap());
+        run(&sc).unwrap()
+    };
+    let exact = with_model(None);
+    let same = with_model(Some(
+        base.closed_loop.arm.perturbed([0.0; 3], 0.0, 0.0).unwrap(),
+    ));
+    assert_eq!(exact.to_csv(), same.to_csv());
+    let off = with_model(Some(
+        base.closed_loop
+            .arm
+            .perturbed([0.1, 0.1, 0.1], 0.0, 0.0)
+            .unwrap(),
+    ));
+    let (a, b) = (&exact.samples[0], &off.samples[0]);
+    assert_eq!(a.f_n, 0.0);
+    for (t0, t1) in [(a.tau1, b.tau1), (a.tau2, b.tau2)] {
+        assert!(
+            (t1 - 1.1 * t0).abs() <= 1e-12 * t0.abs(),
+            "{t1} vs 1.1 × {t0}"
+        );
+    }
+    assert_ne!(exact.to_csv(), off.to_csv());
+}
+
+/// Encoder quantisation: Δ·round(q/Δ) is the nearest count.
+#[test]
+fn quantisation_is_the_nearest_count() {
+    use deburr::sim::digital::noise::quantise;
+    let d = 2.0 * std::f64::consts::PI / 4096.0;
+    for q in [0.0, 0.3, -1.2345, 1.6704] {
+        let r = quantise(q, Some(d));
+        assert!((r - q).abs() <= 0.5 * d + 1e-15);
+        assert!(((r / d) - (r / d).round()).abs() < 1e-9);
+    }
+    assert_eq!(quantise(0.3, None), 0.3);
+}
+
+/// Bad implementation fields are errors naming the field, the value and the rule.
+#[test]
+fn bad_implementation_fields_are_named() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let text = std::fs::read_to_string(dir.join("sim5.toml")).unwrap();
+    let cases = [
+        ("sample_period = 0.0", "implementation.sample_period"),
+        ("sample_period = -1e-3", "implementation.sample_period"),
+        ("sample_period = 1e-3\ndelay_samples = 2", "delay_samples"),
+        (
+            "sample_period = 1e-3\n[implementation.noise]\nforce_std = -1.0",
+            "force_std",
+        ),
+        (
+            "sample_period = 1e-3\n[implementation.force_sensor]\norder = 3\ncutoff_hz = 100.0",
+            "order",
+        ),
+        (
+            "sample_period = 1e-3\n[implementation.force_sensor]\norder = 1\ncutoff_hz = 0.0",
+            "cutoff_hz",
+        ),
+        (
+            "[implementation.force_sensor]\norder = 1\ncutoff_hz = 100.0",
+            "implementation.sample_period",
+        ),
+        (
+            "sample_period = 1e-3\n[implementation.model_error]\np2 = 5.0",
+            "p1, p2, p3",
+        ),
+    ];
+    for (table, field) in cases {
+        let src = format!("{text}\n[implementation]\n{table}\n");
+        let err = Scenario::from_toml(&src, "bad.toml", &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(field), "{table:?}: {err}");
+    }
+}
