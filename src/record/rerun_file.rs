@@ -53,6 +53,8 @@ pub mod entity {
     pub const F_N: &str = "forces/f_n";
     pub const F_T: &str = "forces/f_t";
     pub const F_LIMIT: &str = "forces/limit";
+    /// The force sensor's filtered reading of F_n (digital loop with a sensor filter only).
+    pub const F_N_SENSOR: &str = "forces/f_n_sensor";
     pub const TAU1: &str = "torques/tau1";
     pub const TAU2: &str = "torques/tau2";
     pub const TAU1_LIMIT: &str = "torques/tau1_limit";
@@ -156,6 +158,10 @@ fn write(
 
     let lim = cl.arm.torque_limits();
     let l1 = cl.arm.params().length.l1;
+    let has_sensor = cl
+        .implementation
+        .as_ref()
+        .is_some_and(|imp| imp.sensor.is_some());
     let mut trail: Vec<(f64, f64)> = Vec::with_capacity(trace.samples.len() / ARM_EVERY + 1);
     for (i, p) in trace.samples.iter().enumerate() {
         rec.set_duration_secs("sim_time", p.t);
@@ -163,6 +169,10 @@ fn write(
         rec.log(E_T, &Scalars::new([p.e_t])).map_err(err)?;
         rec.log(F_N, &Scalars::new([p.f_n])).map_err(err)?;
         rec.log(F_T, &Scalars::new([p.f_t])).map_err(err)?;
+        if has_sensor {
+            rec.log(F_N_SENSOR, &Scalars::new([p.f_sensor[0]]))
+                .map_err(err)?;
+        }
         if let Some(l) = force_limit {
             rec.log(F_LIMIT, &Scalars::new([l])).map_err(err)?;
         }

@@ -19,6 +19,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../scenarios/sim4-approach.toml"),
     ),
     ("sim5", include_str!("../../scenarios/sim5.toml")),
+    (
+        "sim5-deployed",
+        include_str!("../../scenarios/sim5-deployed.toml"),
+    ),
     ("sim6", include_str!("../../scenarios/sim6.toml")),
     ("sim7", include_str!("../../scenarios/sim7.toml")),
     ("sim8", include_str!("../../scenarios/sim8.toml")),

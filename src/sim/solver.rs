@@ -467,17 +467,7 @@ where
     let st = solver.get_statistics();
     stats.steps = st.number_of_steps;
     stats.rejected_steps = st.number_of_error_test_failures;
-    let trace = Trace {
-        mode_names: ctx
-            .cl
-            .controller
-            .mode_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-        samples,
-    };
-    Ok((trace, stats))
+    Ok((Trace::new(&ctx.cl.controller, samples), stats))
 }
 
 fn switch_mode(ctx: &Ctx<'_>, mode: usize, t: f64, stats: &mut SolverStats) {

@@ -46,6 +46,18 @@ pub struct Trace {
 }
 
 impl Trace {
+    /// The trace of a run of `controller` (its mode names) with these samples.
+    pub fn new(controller: &crate::control::Controller, samples: Vec<Sample>) -> Self {
+        Trace {
+            mode_names: controller
+                .mode_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            samples,
+        }
+    }
+
     /// The CSV header (SPEC.md's columns first).
     pub const CSV_HEADER: &'static str =
         "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2";

@@ -205,16 +205,7 @@ pub fn simulate_digital(
     stats.rejected_steps = st.rejected;
     stats.rhs_evaluations = st.rhs_evaluations;
     stats.wall_time_s = started.elapsed().as_secs_f64();
-    let trace = Trace {
-        mode_names: cl
-            .controller
-            .mode_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-        samples,
-    };
-    Ok((trace, stats))
+    Ok((Trace::new(&cl.controller, samples), stats))
 }
 
 fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
