@@ -244,3 +244,33 @@ fn bad_implementation_fields_are_named() {
         assert!(err.contains(field), "{table:?}: {err}");
     }
 }
+
+/// The sensor filters' frequency responses: first order |H(jω_c)| = 1/√2 at −45°; second
+/// order H(jω_c) = 1/(2jζ); both with unit DC gain. The second order's state equation gives
+/// the same response: the steady sinusoid of s̈ = ω_c²(F − s) − 2ζω_c ṡ, checked by evaluating
+/// the rates on s = Re(H e^{jωt}) for a unit force cos ωt.
+#[test]
+fn sensor_filter_responses() {
+    let f1 = SensorFilter::first_order(100.0).unwrap();
+    let w = f1.omega();
+    let (re, im) = f1.response(w);
+    assert!((re - 0.5).abs() < 1e-15 && (im + 0.5).abs() < 1e-15);
+    assert!((f1.response(0.0).0 - 1.0).abs() < 1e-15);
+    let zeta = 0.3;
+    let f2 = SensorFilter::second_order(100.0, zeta).unwrap();
+    let (re, im) = f2.response(w);
+    assert!(re.abs() < 1e-12 && (im + 1.0 / (2.0 * zeta)).abs() < 1e-12);
+    let om = 0.37 * w;
+    let (hr, hi) = f2.response(om);
+    for t in [0.0, 1e-4, 3.3e-3] {
+        let (c, s) = ((om * t).cos(), (om * t).sin());
+        let y = hr * c - hi * s;
+        let yd = -om * (hr * s + hi * c);
+        let ydd = -om * om * y;
+        let f = nalgebra::Vector2::new(c, 0.0);
+        let r = f2.rates(&[y, 0.0, yd, 0.0], &f);
+        assert!((r[0] - yd).abs() < 1e-9 && (r[2] - ydd).abs() < 1e-6 * om * om);
+    }
+    assert!(SensorFilter::first_order(0.0).is_err());
+    assert!(SensorFilter::second_order(100.0, -1.0).is_err());
+}
