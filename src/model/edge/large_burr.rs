@@ -1,4 +1,4 @@
-//! The large burrs of simulations 7 and 8 (SPEC.md).
+//! The large burrs of simulations 7 and 8 (docs/edges.md).
 
 use crate::error::{require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};

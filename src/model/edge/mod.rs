@@ -1,4 +1,4 @@
-//! Rough edges: the burrs that stand on the desired cut (chapter IV, figure 4.2; SPEC.md).
+//! Rough edges: the burrs that stand on the desired cut (chapter IV, figure 4.2; docs/edges.md).
 //!
 //! Position along the edge is s (m): x on the straight edge, arc length from the start on the
 //! ellipse. An [`Edge`] is a layer h_c above the desired contour plus the sum of its components'

@@ -1,4 +1,4 @@
-//! The Park–Miller "minimal standard" generator (SPEC.md).
+//! The Park–Miller "minimal standard" generator (docs/edges.md).
 
 use crate::error::ModelError;
 

@@ -1,4 +1,4 @@
-//! Random half-sine burrs (figure 4.2a, c; SPEC.md).
+//! Random half-sine burrs (figure 4.2a, c; docs/edges.md).
 
 use super::ParkMiller;
 use crate::error::{require_finite, require_non_negative, require_positive, ModelError};

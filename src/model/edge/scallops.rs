@@ -1,4 +1,4 @@
-//! Periodic scallops (figure 4.2b, simulation 9; SPEC.md).
+//! Periodic scallops (figure 4.2b, simulation 9; docs/edges.md).
 
 use crate::error::{require_finite, require_positive, ModelError};
 use crate::model::scalar::{c, re, Scalar};

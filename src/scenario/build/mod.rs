@@ -1,14 +1,15 @@
 //! From a parsed scenario file to a validated closed loop, solver options and initial state.
 
+mod controller;
+mod implementation;
+
 use std::path::Path;
 
 use nalgebra::Vector2;
 
 use super::schema::*;
 use super::ScenarioError;
-use crate::control::{
-    Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
-};
+use crate::control::Controller;
 use crate::error::ModelError;
 use crate::model::contour::{
     Contour, Ellipse, EllipseNormalMap, EllipseThesisMap, StraightEdge, TaskMap,
@@ -16,12 +17,11 @@ use crate::model::contour::{
 use crate::model::edge::{Edge, EdgeComponent, LargeBurr, MeasuredProfile, RandomBurrs, Scallops};
 use crate::model::grinding::{GrindingParams, KGF};
 use crate::model::robot::{ElbowBranch, Manipulator, Scara, ScaraParams};
-use crate::model::sensor::SensorFilter;
 use crate::model::trajectory::{
     ConstantSpeed, EllipseConstantSpeed, EllipseConstantVx, Lspb, LspbLine, Path as PathKind,
     Trajectory,
 };
-use crate::sim::{ClosedLoop, Implementation, Noise, SolverOptions, STATES};
+use crate::sim::{ClosedLoop, SolverOptions, STATES};
 
 /// A validated scenario, ready to run.
 #[derive(Debug, Clone)]
@@ -347,133 +347,6 @@ impl Builder<'_> {
             .map_err(self.section("grinding"))
     }
 
-    fn force_pair(
-        &self,
-        field: &str,
-        kgf: Option<[f64; 2]>,
-        newton: Option<[f64; 2]>,
-    ) -> Result<Vector2<f64>, ScenarioError> {
-        let v = match (kgf, newton) {
-            (Some(_), Some(_)) => {
-                return Err(self.invalid(field, "both _kgf and N values", "give one of them"))
-            }
-            (Some(k), None) => Vector2::new(k[0] * KGF, k[1] * KGF),
-            (None, Some(n)) => Vector2::from(n),
-            (None, None) => Vector2::zeros(),
-        };
-        if !v.iter().all(|x| x.is_finite()) {
-            return Err(self.invalid(field, format!("{v:?}"), "must be finite"));
-        }
-        Ok(v)
-    }
-
-    fn pair(
-        &self,
-        field: &str,
-        v: [f64; 2],
-        positive: bool,
-    ) -> Result<Vector2<f64>, ScenarioError> {
-        for (i, x) in v.iter().enumerate() {
-            let f = format!("{field}[{i}]");
-            if positive {
-                self.positive(&f, *x)?;
-            } else {
-                self.non_negative(&f, *x)?;
-            }
-        }
-        Ok(Vector2::from(v))
-    }
-
-    fn gains(&self, sec: &str, g: &GainsSpec) -> Result<SimultaneousPF, ScenarioError> {
-        Ok(SimultaneousPF {
-            kp: self.pair(&format!("{sec}.kp"), g.kp, false)?,
-            kd: self.pair(&format!("{sec}.kd"), g.kd, false)?,
-            ki: self.pair(&format!("{sec}.ki"), g.ki, false)?,
-            kf: self.pair(&format!("{sec}.kf"), g.kf, false)?,
-            kfi: self.pair(&format!("{sec}.kfi"), g.kfi, false)?,
-            desired_force: self.force_pair(
-                &format!("{sec}.desired_force"),
-                g.desired_force_kgf,
-                g.desired_force,
-            )?,
-        })
-    }
-
-    fn controller(&self, c: &ControllerSpec) -> Result<Controller, ScenarioError> {
-        Ok(match c {
-            ControllerSpec::Impedance {
-                mass,
-                damping,
-                stiffness,
-                desired_force_kgf,
-                desired_force,
-            } => Controller::Impedance(Impedance {
-                mass: self.pair("controller.mass", *mass, true)?,
-                damping: self.pair("controller.damping", *damping, false)?,
-                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
-                desired_force: self.force_pair(
-                    "controller.desired_force",
-                    *desired_force_kgf,
-                    *desired_force,
-                )?,
-            }),
-            ControllerSpec::HybridImpedance {
-                mass,
-                damping,
-                stiffness,
-                position_controlled,
-                desired_force_kgf,
-                desired_force,
-            } => Controller::HybridImpedance(HybridImpedance {
-                mass: self.pair("controller.mass", *mass, true)?,
-                damping: self.pair("controller.damping", *damping, false)?,
-                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
-                position_controlled: *position_controlled,
-                desired_force: self.force_pair(
-                    "controller.desired_force",
-                    *desired_force_kgf,
-                    *desired_force,
-                )?,
-            }),
-            ControllerSpec::Simultaneous(g) => {
-                Controller::Simultaneous(self.gains("controller", g)?)
-            }
-            ControllerSpec::Scheduled {
-                position,
-                force,
-                schedule,
-            } => {
-                let limit = match (schedule.force_limit_kgf, schedule.force_limit) {
-                    (Some(k), None) => k * KGF,
-                    (None, Some(n)) => n,
-                    _ => {
-                        return Err(self.invalid(
-                            "controller.schedule.force_limit",
-                            "none or both of force_limit and force_limit_kgf",
-                            "give exactly one of them",
-                        ))
-                    }
-                };
-                let rule = ScheduleRule {
-                    force_limit: limit,
-                    switch_fraction: schedule.switch_fraction,
-                    setpoint_fraction: schedule.setpoint_fraction,
-                    min_dwell: schedule.min_dwell,
-                    return_error: schedule.return_error,
-                    reset_integrators: schedule.reset_integrators,
-                };
-                Controller::Scheduled(
-                    GainSchedule::new(
-                        self.gains("controller.position", position)?,
-                        self.gains("controller.force", force)?,
-                        rule,
-                    )
-                    .map_err(self.section("controller.schedule"))?,
-                )
-            }
-        })
-    }
-
     fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {
         if !(s.rtol > 1e-14 && s.rtol < 0.1) {
             return Err(self.invalid("solver.rtol", s.rtol, "must lie in (1e-14, 0.1)"));
@@ -489,149 +362,6 @@ impl Builder<'_> {
             output_interval: dt,
             ..SolverOptions::default()
         })
-    }
-
-    /// `[implementation]` (and the older `solver.sample_period`, a zero-order hold alone).
-    fn implementation(
-        &self,
-        f: &ScenarioFile,
-        arm: &Scara,
-    ) -> Result<Option<Implementation>, ScenarioError> {
-        let spec = match (&f.implementation, f.solver.sample_period) {
-            (None, None) => return Ok(None),
-            (Some(_), Some(_)) => {
-                return Err(self.invalid(
-                    "solver.sample_period",
-                    f.solver.sample_period.unwrap_or_default(),
-                    "give the sample period once, as implementation.sample_period",
-                ))
-            }
-            (None, Some(h)) => ImplementationSpec {
-                sample_period: Some(h),
-                ..ImplementationSpec::default()
-            },
-            (Some(s), None) => s.clone(),
-        };
-        let field = |name: &str| {
-            if f.implementation.is_some() {
-                format!("implementation.{name}")
-            } else {
-                format!("solver.{name}")
-            }
-        };
-        let model = match &spec.model_error {
-            None => None,
-            Some(m) => {
-                let base = match &m.parameters {
-                    None => arm.clone(),
-                    Some(file) => self
-                        .robot(&RobotSpec {
-                            parameters: file.clone(),
-                            friction_compensation: true,
-                        })
-                        .map_err(|e| match e {
-                            ScenarioError::Invalid { value, rule, .. } => {
-                                self.invalid("implementation.model_error.parameters", value, &rule)
-                            }
-                            other => other,
-                        })?,
-                };
-                for (name, v) in [
-                    ("p1", m.p1),
-                    ("p2", m.p2),
-                    ("p3", m.p3),
-                    ("friction", m.friction),
-                    ("payload_kg", m.payload_kg),
-                ] {
-                    crate::error::require_finite(name, v)
-                        .map_err(self.section("implementation.model_error"))?;
-                }
-                Some(
-                    base.perturbed([m.p1, m.p2, m.p3], m.friction, m.payload_kg)
-                        .map_err(self.section("implementation.model_error"))?,
-                )
-            }
-        };
-        let Some(period) = spec.sample_period else {
-            if spec.force_sensor.is_some()
-                || spec.noise.is_some()
-                || spec.encoder_counts_per_rev.is_some()
-                || spec.delay_samples != 0
-            {
-                return Err(self.invalid(
-                    "implementation.sample_period",
-                    "absent",
-                    "a force sensor, noise, quantisation or delay belongs to a digital \
-                     controller: give its sample period (s)",
-                ));
-            }
-            // Continuous control with a model error: the continuous loop has no such field yet.
-            return match model {
-                None => Ok(None),
-                Some(_) => Err(self.invalid(
-                    "implementation.sample_period",
-                    "absent",
-                    "model error is simulated in the digital loop: give a sample period (s)",
-                )),
-            };
-        };
-        self.positive(&field("sample_period"), period)?;
-        if period > f.duration {
-            return Err(self.invalid(&field("sample_period"), period, "must not exceed duration"));
-        }
-        if period < 1e-6 {
-            return Err(self.invalid(
-                &field("sample_period"),
-                period,
-                "must be at least 1e-6 s (1 MHz): faster control is continuous for this plant",
-            ));
-        }
-        let sensor = match &spec.force_sensor {
-            None => None,
-            Some(fs) => {
-                let sec = self.section("implementation.force_sensor");
-                Some(match (fs.order, fs.damping) {
-                    (1, None) => SensorFilter::first_order(fs.cutoff_hz).map_err(sec)?,
-                    (1, Some(d)) => {
-                        return Err(self.invalid(
-                            "implementation.force_sensor.damping",
-                            d,
-                            "a first-order filter has no damping ratio",
-                        ))
-                    }
-                    (2, d) => {
-                        SensorFilter::second_order(fs.cutoff_hz, d.unwrap_or(0.7071067811865476))
-                            .map_err(sec)?
-                    }
-                    (o, _) => {
-                        return Err(self.invalid(
-                            "implementation.force_sensor.order",
-                            o,
-                            "must be 1 or 2",
-                        ))
-                    }
-                })
-            }
-        };
-        let noise = match &spec.noise {
-            None => Noise::NONE,
-            Some(n) => Noise {
-                force_std: n.force_std,
-                q_std: n.q_std,
-                qd_std: n.qd_std,
-                seed: n.seed,
-            },
-        };
-        Implementation::new(
-            period,
-            spec.delay_samples,
-            sensor,
-            noise,
-            spec.encoder_counts_per_rev,
-            model,
-        )
-        .map(Some)
-        .map_err(self.section("implementation"))
     }
 
     /// Every point of the desired path must be reachable on the q2 > 0 branch and away from the

@@ -1,0 +1,141 @@
+//! The `[controller]` table: impedance, hybrid impedance, simultaneous P/F and the gain
+//! schedule, with their gains and desired forces validated.
+
+use nalgebra::Vector2;
+
+use super::Builder;
+use crate::control::{
+    Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
+};
+use crate::model::grinding::KGF;
+use crate::scenario::schema::*;
+use crate::scenario::ScenarioError;
+
+impl Builder<'_> {
+    pub(super) fn force_pair(
+        &self,
+        field: &str,
+        kgf: Option<[f64; 2]>,
+        newton: Option<[f64; 2]>,
+    ) -> Result<Vector2<f64>, ScenarioError> {
+        let v = match (kgf, newton) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(field, "both _kgf and N values", "give one of them"))
+            }
+            (Some(k), None) => Vector2::new(k[0] * KGF, k[1] * KGF),
+            (None, Some(n)) => Vector2::from(n),
+            (None, None) => Vector2::zeros(),
+        };
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(self.invalid(field, format!("{v:?}"), "must be finite"));
+        }
+        Ok(v)
+    }
+
+    fn pair(
+        &self,
+        field: &str,
+        v: [f64; 2],
+        positive: bool,
+    ) -> Result<Vector2<f64>, ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            let f = format!("{field}[{i}]");
+            if positive {
+                self.positive(&f, *x)?;
+            } else {
+                self.non_negative(&f, *x)?;
+            }
+        }
+        Ok(Vector2::from(v))
+    }
+
+    fn gains(&self, sec: &str, g: &GainsSpec) -> Result<SimultaneousPF, ScenarioError> {
+        Ok(SimultaneousPF {
+            kp: self.pair(&format!("{sec}.kp"), g.kp, false)?,
+            kd: self.pair(&format!("{sec}.kd"), g.kd, false)?,
+            ki: self.pair(&format!("{sec}.ki"), g.ki, false)?,
+            kf: self.pair(&format!("{sec}.kf"), g.kf, false)?,
+            kfi: self.pair(&format!("{sec}.kfi"), g.kfi, false)?,
+            desired_force: self.force_pair(
+                &format!("{sec}.desired_force"),
+                g.desired_force_kgf,
+                g.desired_force,
+            )?,
+        })
+    }
+
+    pub(super) fn controller(&self, c: &ControllerSpec) -> Result<Controller, ScenarioError> {
+        Ok(match c {
+            ControllerSpec::Impedance {
+                mass,
+                damping,
+                stiffness,
+                desired_force_kgf,
+                desired_force,
+            } => Controller::Impedance(Impedance {
+                mass: self.pair("controller.mass", *mass, true)?,
+                damping: self.pair("controller.damping", *damping, false)?,
+                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
+                desired_force: self.force_pair(
+                    "controller.desired_force",
+                    *desired_force_kgf,
+                    *desired_force,
+                )?,
+            }),
+            ControllerSpec::HybridImpedance {
+                mass,
+                damping,
+                stiffness,
+                position_controlled,
+                desired_force_kgf,
+                desired_force,
+            } => Controller::HybridImpedance(HybridImpedance {
+                mass: self.pair("controller.mass", *mass, true)?,
+                damping: self.pair("controller.damping", *damping, false)?,
+                stiffness: self.pair("controller.stiffness", *stiffness, false)?,
+                position_controlled: *position_controlled,
+                desired_force: self.force_pair(
+                    "controller.desired_force",
+                    *desired_force_kgf,
+                    *desired_force,
+                )?,
+            }),
+            ControllerSpec::Simultaneous(g) => {
+                Controller::Simultaneous(self.gains("controller", g)?)
+            }
+            ControllerSpec::Scheduled {
+                position,
+                force,
+                schedule,
+            } => {
+                let limit = match (schedule.force_limit_kgf, schedule.force_limit) {
+                    (Some(k), None) => k * KGF,
+                    (None, Some(n)) => n,
+                    _ => {
+                        return Err(self.invalid(
+                            "controller.schedule.force_limit",
+                            "none or both of force_limit and force_limit_kgf",
+                            "give exactly one of them",
+                        ))
+                    }
+                };
+                let rule = ScheduleRule {
+                    force_limit: limit,
+                    switch_fraction: schedule.switch_fraction,
+                    setpoint_fraction: schedule.setpoint_fraction,
+                    min_dwell: schedule.min_dwell,
+                    return_error: schedule.return_error,
+                    reset_integrators: schedule.reset_integrators,
+                };
+                Controller::Scheduled(
+                    GainSchedule::new(
+                        self.gains("controller.position", position)?,
+                        self.gains("controller.force", force)?,
+                        rule,
+                    )
+                    .map_err(self.section("controller.schedule"))?,
+                )
+            }
+        })
+    }
+}
