@@ -146,20 +146,21 @@ impl ClosedLoop {
         }
     }
 
-    /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ.
+    /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ, with the
+    /// joints in `stuck` held by stiction ([`stick_slip`]; none in the continuous loop), and
+    /// the friction torques F_s (N·m).
     fn plant<T: Scalar>(
         &self,
-        q: &Vector2<T>,
         qd: &Vector2<T>,
         m: &Matrix2<T>,
         cor: &Matrix2<T>,
         tau: &Vector2<T>,
         contact_torque: &Vector2<T>,
-    ) -> Vector2<T> {
-        let _ = q;
+        stuck: [bool; 2],
+    ) -> (Vector2<T>, Vector2<T>) {
         let tau_net = tau - cor * qd - contact_torque;
-        let f_s = self.arm.friction(qd, &tau_net);
-        solve2(m, &(tau_net - f_s))
+        let th = self.arm.params().friction;
+        stick_slip(m, &tau_net, qd, stuck, [th.th1, th.th2])
     }
 
     /// ẋ = f(t, x) in the given controller mode, and the auxiliary quantities.
@@ -202,7 +203,7 @@ impl ClosedLoop {
             mode,
         )?;
         let (v, zdot, tau_cmd, tau, r) = (cmd.v, cmd.zdot, cmd.tau_cmd, cmd.tau, cmd.reference);
-        let qdd = self.plant(&q, &qd, &m, &cor, &tau, &k.torque);
+        let (qdd, _) = self.plant(&qd, &m, &cor, &tau, &k.torque, [false; 2]);
 
         let mut dx = [T::zero(); STATES];
         dx[0] = qd[0];
@@ -291,9 +292,7 @@ impl ClosedLoop {
         let k = self.contact(q, qd, &Vector2::zeros());
         let m = self.arm.mass_matrix(q);
         let cor = self.arm.coriolis(q, qd);
-        let tau_net = tau - cor * qd - k.torque;
-        let th = self.arm.params().friction;
-        let (qdd, friction) = stick_slip(&m, &tau_net, qd, stuck, [th.th1, th.th2]);
+        let (qdd, friction) = self.plant(qd, &m, &cor, tau, &k.torque, stuck);
         PlantResponse {
             qdd,
             friction,
@@ -306,6 +305,12 @@ impl ClosedLoop {
             v_n: k.v_n,
             v_t: k.v_t,
         }
+    }
+
+    /// The contact force resolved in the controller's frame (n̂, t̂) at (q, q̇), N: what an ideal
+    /// force sensor on the tool reads.
+    pub fn sensed_force<T: Scalar>(&self, q: &Vector2<T>, qd: &Vector2<T>) -> Vector2<T> {
+        self.contact(q, qd, &Vector2::zeros()).measured
     }
 
     /// Position s along the edge where the desired path starts, m.
@@ -368,13 +373,4 @@ struct Contact<T: Scalar> {
     f: Vector2<T>,
     torque: Vector2<T>,
     measured: Vector2<T>,
-}
-
-/// M⁻¹ b for a symmetric positive definite 2×2 M (Cramer's rule).
-fn solve2<T: Scalar>(m: &Matrix2<T>, b: &Vector2<T>) -> Vector2<T> {
-    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-    Vector2::new(
-        (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det,
-        (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det,
-    )
 }

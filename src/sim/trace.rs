@@ -33,8 +33,9 @@ pub struct Sample {
     pub impulse: [f64; 2],
     /// Controller integrator states [∫e_pn, ∫e_pt, ∫e_fn, ∫e_ft].
     pub z: [f64; 4],
-    /// The force sensor's output [F̃_n, F̃_t] in the controller's frame, N, before noise: the
-    /// filtered force in a digital loop with a sensor filter, else the force itself.
+    /// The force sensor's output [F̃_n, F̃_t], N, before noise: in a digital loop the filtered
+    /// (or, without a filter, the unfiltered) contact force in the controller's frame; in the
+    /// continuous loop the grinding force [F_n, F_t] itself.
     pub f_sensor: [f64; 2],
 }
 

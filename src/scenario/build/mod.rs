@@ -96,13 +96,13 @@ impl Builder<'_> {
     fn build(&self, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
         let duration = self.positive("duration", f.duration)?;
         let arm = self.robot(&f.robot)?;
-        let arm_for_model = arm.clone();
         let (control_map, physics_map, n_contour, ellipse) = self.contour(&f)?;
         let (path, s0) = self.trajectory(&f.trajectory, ellipse, duration, &physics_map)?;
         let edge = self.edge(&f.edge, s0)?;
         let grinding = self.grinding(&f.grinding)?;
         let controller = self.controller(&f.controller)?;
         let options = self.solver(&f.solver, duration)?;
+        let implementation = self.implementation(&f, &arm)?;
         let closed_loop = ClosedLoop {
             arm,
             control_map,
@@ -114,7 +114,7 @@ impl Builder<'_> {
             controller,
             friction_compensation: f.robot.friction_compensation,
             forced_branch: None,
-            implementation: self.implementation(&f, &arm_for_model)?,
+            implementation,
         };
         self.check_workspace(&closed_loop, duration)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;

@@ -51,14 +51,9 @@ pub fn simulate_digital(
     p[PLANT_IMPULSE..PLANT_IMPULSE + 2].copy_from_slice(&x0[IMPULSE..]);
     let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
     let mut stuck = [p[2] == 0.0, p[3] == 0.0];
-    let at_rest = cl.plant_response(
-        &Vector2::new(p[0], p[1]),
-        &Vector2::new(p[2], p[3]),
-        &Vector2::zeros(),
-        stuck,
-    );
     if sensor.is_some() {
-        p[PLANT_SENSOR..].copy_from_slice(&SensorFilter::steady(&at_rest.measured));
+        let f0 = cl.sensed_force(&Vector2::new(p[0], p[1]), &Vector2::new(p[2], p[3]));
+        p[PLANT_SENSOR..].copy_from_slice(&SensorFilter::steady(&f0));
     }
     let mut noise = NoiseSource::new(imp);
     let mut mode = 0usize;
@@ -95,9 +90,6 @@ pub fn simulate_digital(
     let mut k = 0usize;
     loop {
         let tk = k as f64 * period;
-        if tk > opts.t_end * (1.0 - 1e-12) && k > 0 {
-            break;
-        }
         let t_next = ((k + 1) as f64 * period).min(opts.t_end);
 
         // Measure: encoder angles, velocities, the force reading, each with its noise.
@@ -106,15 +98,7 @@ pub fn simulate_digital(
         let qdm = Vector2::new(p[2] + n[2], p[3] + n[3]);
         let reading = match sensor {
             Some(_) => SensorFilter::output(&sensor_states(&p)),
-            None => {
-                cl.plant_response(
-                    &Vector2::new(p[0], p[1]),
-                    &Vector2::new(p[2], p[3]),
-                    &Vector2::zeros(),
-                    stuck,
-                )
-                .measured
-            }
+            None => cl.sensed_force(&Vector2::new(p[0], p[1]), &Vector2::new(p[2], p[3])),
         };
         let fm = reading + Vector2::new(n[4], n[5]);
         let meas = task_state(model, &cl.control_map, &qm, &qdm);
