@@ -3,6 +3,7 @@
 pub mod claims;
 mod convergence;
 mod metrics;
+pub mod sampled;
 pub mod stability;
 mod summary;
 

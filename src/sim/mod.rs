@@ -7,6 +7,7 @@ pub(crate) mod dopri5;
 mod solver;
 mod trace;
 
+pub(crate) use closed_loop::Command;
 pub use closed_loop::{Aux, ClosedLoop, PlantResponse, RhsError, IMPULSE, STATES};
 pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;

@@ -31,12 +31,12 @@ pub enum CertificateError {
     Parse(String),
 }
 
-pub(super) fn rat(x: f64) -> BigRational {
+pub(crate) fn rat(x: f64) -> BigRational {
     BigRational::from_f64(x).expect("finite")
 }
 
 /// Rounds to `bits` significant bits, so the certificate's numbers stay short.
-pub(super) fn round_bits(x: f64, bits: i32) -> f64 {
+pub(crate) fn round_bits(x: f64, bits: i32) -> f64 {
     if x == 0.0 || bits >= 52 {
         return x;
     }
@@ -100,7 +100,7 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
 
 /// LDLᵀ by exact Gaussian elimination: the index of the first pivot ≤ 0, or `None` if the
 /// symmetric matrix is positive definite.
-pub(super) fn first_nonpositive_pivot(m: &[Vec<BigRational>]) -> Option<usize> {
+pub(crate) fn first_nonpositive_pivot(m: &[Vec<BigRational>]) -> Option<usize> {
     let n = m.len();
     let mut w: Vec<Vec<BigRational>> = m.to_vec();
     for k in 0..n {
@@ -159,7 +159,7 @@ pub fn verify_certificate(c: &Certificate) -> Result<(), CertificateError> {
 }
 
 /// A rational matrix as JSON rows of "p/q" strings.
-pub(super) fn rationals_to_json(x: &[Vec<BigRational>]) -> serde_json::Value {
+pub(crate) fn rationals_to_json(x: &[Vec<BigRational>]) -> serde_json::Value {
     serde_json::json!(x
         .iter()
         .map(|r| r.iter().map(|v| v.to_string()).collect::<Vec<_>>())
@@ -167,7 +167,7 @@ pub(super) fn rationals_to_json(x: &[Vec<BigRational>]) -> serde_json::Value {
 }
 
 /// A rational from a JSON "p/q" string.
-pub(super) fn rational_from_json(s: &serde_json::Value) -> Result<BigRational, CertificateError> {
+pub(crate) fn rational_from_json(s: &serde_json::Value) -> Result<BigRational, CertificateError> {
     let t = s
         .as_str()
         .ok_or_else(|| CertificateError::Parse(s.to_string()))?;
@@ -176,7 +176,7 @@ pub(super) fn rational_from_json(s: &serde_json::Value) -> Result<BigRational, C
 }
 
 /// A rational matrix from JSON rows of "p/q" strings.
-pub(super) fn rationals_from_json(
+pub(crate) fn rationals_from_json(
     x: &serde_json::Value,
 ) -> Result<Vec<Vec<BigRational>>, CertificateError> {
     x.as_array()

@@ -120,28 +120,10 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     u: &nalgebra::Vector2<T>,
 ) -> Result<([T; IMPULSE], [T; 2]), crate::sim::RhsError> {
     use crate::model::contour::{task_state, TaskMap};
-    use crate::model::robot::Manipulator;
-    use crate::model::scalar::c;
     use nalgebra::Vector2;
     let x = Vector2::new(xi[0], xi[1]);
     let xd = Vector2::new(xi[2], xi[3]);
-    let mut q = Vector2::new(c::<T>(op.state[0]), c::<T>(op.state[1]));
-    for _ in 0..8 {
-        let y = cl.arm.forward_kinematics(&q);
-        let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
-        let r = cl.control_map.task_coords(&y) - x;
-        let step = j
-            .try_inverse()
-            .ok_or(crate::sim::RhsError::SingularJacobian)?
-            * r;
-        q -= step;
-    }
-    let y = cl.arm.forward_kinematics(&q);
-    let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
-    let qd = j
-        .try_inverse()
-        .ok_or(crate::sim::RhsError::SingularJacobian)?
-        * xd;
+    let (q, qd) = joint_state(cl, [op.state[0], op.state[1]], &x, &xd)?;
     let mut state = [T::zero(); STATES];
     state[0] = q[0];
     state[1] = q[1];
@@ -159,6 +141,38 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     f[4..IMPULSE].copy_from_slice(&dx[4..IMPULSE]);
     let (n_hat, t_hat) = cl.control_map.frame(&st.y);
     Ok((f, [n_hat.dot(&st.yd), t_hat.dot(&st.yd)]))
+}
+
+/// The joint state (q, q̇) of the task state (X, Ẋ) in the controller's coordinates: q by
+/// Newton's method on L_ct(L(q)) = X from `q0` (8 steps; for dual numbers the first already
+/// carries the exact derivative), q̇ = J⁻¹ Ẋ (rad, rad/s).
+pub fn joint_state<T: crate::model::Scalar>(
+    cl: &ClosedLoop,
+    q0: [f64; 2],
+    x: &nalgebra::Vector2<T>,
+    xd: &nalgebra::Vector2<T>,
+) -> Result<(nalgebra::Vector2<T>, nalgebra::Vector2<T>), crate::sim::RhsError> {
+    use crate::model::contour::TaskMap;
+    use crate::model::robot::Manipulator;
+    use crate::model::scalar::c;
+    let mut q = nalgebra::Vector2::new(c::<T>(q0[0]), c::<T>(q0[1]));
+    for _ in 0..8 {
+        let y = cl.arm.forward_kinematics(&q);
+        let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
+        let r = cl.control_map.task_coords(&y) - x;
+        let step = j
+            .try_inverse()
+            .ok_or(crate::sim::RhsError::SingularJacobian)?
+            * r;
+        q -= step;
+    }
+    let y = cl.arm.forward_kinematics(&q);
+    let j = cl.control_map.jacobian(&y) * cl.arm.jacobian(&q);
+    let qd = j
+        .try_inverse()
+        .ok_or(crate::sim::RhsError::SingularJacobian)?
+        * xd;
+    Ok((q, qd))
 }
 
 /// The operating point in task coordinates, ξ* = [X*, Ẋ*, z*].

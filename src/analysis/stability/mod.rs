@@ -12,6 +12,14 @@ mod linearise;
 mod passivity;
 mod robustness;
 
+/// Exact rational arithmetic shared with the sampled-data certificates.
+pub(crate) mod exact {
+    pub(crate) use super::certificate::{
+        first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
+        round_bits,
+    };
+}
+
 pub use assess::{
     assess, rebalanced, Analysis, AssessSettings, Certificates, CommonReport, CriticalGain,
     ModeReport, CONTACT_MODES,
@@ -21,8 +29,8 @@ pub use common::{common_lyapunov, dwell_time, verify_common, Common};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
 pub use linearise::{
-    flat_edge, linearise, operating_point, reduce, task_point, task_rhs, task_rhs_port,
-    LinearModel, OperatingPoint, STATE_NAMES,
+    flat_edge, joint_state, linearise, operating_point, reduce, task_point, task_rhs,
+    task_rhs_port, LinearModel, OperatingPoint, STATE_NAMES,
 };
 pub use passivity::{
     environment_passivity, impedance_floor, kyp, passivity, port_force_at, port_model, sweep,

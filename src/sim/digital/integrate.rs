@@ -72,6 +72,30 @@ pub fn integrate<T: Scalar, const N: usize>(
     stats: &mut StepStats,
     crossed: &mut impl FnMut(&[T; N], &[T; N]) -> bool,
 ) -> Result<Outcome, StepFailure> {
+    integrate_measured(f, t0, t1, x, h, scale, ctl, stats, crossed, &|v: &T| {
+        re(*v).abs()
+    })
+}
+
+/// [`integrate`] with the error measured by `magnitude` instead of the real part's modulus.
+/// For dual numbers, a magnitude that includes the derivative parts puts them under error
+/// control too: with the steps chosen on real parts alone, a stiff mode that the real solution
+/// no longer excites (it has decayed) is integrated at the edge of the method's stability
+/// region, and the derivative of the numerical flow, though exact for that flow, misses the
+/// true flow's derivative in that mode.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_measured<T: Scalar, const N: usize>(
+    f: &mut impl FnMut(f64, &[T; N]) -> [T; N],
+    t0: f64,
+    t1: f64,
+    x: &mut [T; N],
+    h: &mut f64,
+    scale: &[f64; N],
+    ctl: &StepControl,
+    stats: &mut StepStats,
+    crossed: &mut impl FnMut(&[T; N], &[T; N]) -> bool,
+    magnitude: &impl Fn(&T) -> f64,
+) -> Result<Outcome, StepFailure> {
     let mut t = t0;
     let span = t1 - t0;
     if span <= 0.0 {
@@ -116,18 +140,17 @@ pub fn integrate<T: Scalar, const N: usize>(
         let mut finite = true;
         for i in 0..N {
             let mut incr = T::zero();
-            let mut e = 0.0;
+            let mut e = T::zero();
             for s in 0..7 {
                 if B[s] != 0.0 {
                     incr += c::<T>(B[s]) * k[s][i];
                 }
-                e += (B[s] - B_HAT[s]) * re(k[s][i]);
+                e += c::<T>(B[s] - B_HAT[s]) * k[s][i];
             }
             x_new[i] += hs * incr;
-            let xi = re(x_new[i]);
-            finite &= xi.is_finite();
-            let tol = ctl.rtol * (scale[i] + xi.abs());
-            err = err.max((step * e).abs() / tol);
+            finite &= re(x_new[i]).is_finite();
+            let tol = ctl.rtol * (scale[i] + magnitude(&x_new[i]));
+            err = err.max(step * magnitude(&e) / tol);
         }
         steps += 1;
         if steps > ctl.max_steps {

@@ -7,6 +7,7 @@
 //! runs on dual numbers too; stick–slip of the joints under a held torque is located as an
 //! event ([`run`]).
 
+pub(crate) mod controller;
 pub mod implementation;
 pub mod integrate;
 pub mod noise;

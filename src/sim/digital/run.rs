@@ -6,13 +6,13 @@ use std::time::Instant;
 
 use nalgebra::Vector2;
 
+use super::controller::sample_command;
 use super::integrate::{integrate, Outcome, StepControl, StepFailure, StepStats};
 use super::noise::{quantise, NoiseSource};
 use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR};
 use super::Implementation;
 use crate::control::Controller;
-use crate::model::contour::{task_state, TaskMap};
-use crate::model::robot::Manipulator;
+use crate::model::contour::task_state;
 use crate::model::sensor::SensorFilter;
 use crate::sim::trace::{Sample, Trace};
 use crate::sim::{ClosedLoop, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
@@ -117,23 +117,7 @@ pub fn simulate_digital(
         }
 
         // Command: the outer loop and the inner loop (3.4) with the controller's model.
-        let (nc, tc) = cl.control_map.frame(&meas.y);
-        let contact_torque = meas.j_c.transpose() * (nc * fm[0] + tc * fm[1]);
-        let m_hat = model.mass_matrix(&qm);
-        let c_hat = model.coriolis(&qm, &qdm);
-        let cmd = cl
-            .command(
-                model,
-                tk,
-                &qdm,
-                &meas,
-                &fm,
-                &contact_torque,
-                &m_hat,
-                &c_hat,
-                &z,
-                mode,
-            )
+        let cmd = sample_command(cl, model, tk, &qm, &qdm, &fm, &z, mode)
             .map_err(|_| SimError::Singular { t: tk })?;
         let (tau_cmd, tau) = if imp.delay_samples == 1 {
             let now = (cmd.tau_cmd, cmd.tau);

@@ -1,0 +1,170 @@
+//! The whole sampled-data assessment of one implementation: per contact and gain mode, A_d, its
+//! z-plane poles, a discrete Lyapunov certificate, the stability limits and the noise gains,
+//! gathered in [`SampledAnalysis`].
+
+use serde::Serialize;
+
+use super::certificate::{discrete_certificate, DiscreteCertificate};
+use super::discretise::{discrete_model, sampled_parts};
+use super::layout::SAMPLED_NAMES;
+use super::limits::{kept_matrix, largest_period, lowest_cutoff, model_error_margin, Limit};
+use super::noise::{noise_gain, output_rows, NoiseGain};
+use super::period::sampled_point;
+use super::poles::{z_poles, ZPole};
+use crate::analysis::stability::{operating_point, OperatingPoint, CONTACT_MODES};
+use crate::model::sensor::SensorFilter;
+use crate::sim::{ClosedLoop, Implementation, SimError, SolverOptions, STATES};
+
+/// One contact and gain mode of the sampled loop.
+#[derive(Debug, Clone, Serialize)]
+pub struct SampledModeReport {
+    pub name: String,
+    /// The states of w kept (those that influence the others).
+    pub states: Vec<&'static str>,
+    pub a_d: Vec<Vec<f64>>,
+    pub poles: Vec<ZPole>,
+    /// max |z|.
+    pub spectral_radius: f64,
+    pub stable: bool,
+    /// ρ with A_dᵀ P A_d ≺ ρ² P, verified exactly.
+    pub certified_contraction: Option<f64>,
+    /// The largest stable sample period (s), without and with the one-sample delay, the rest
+    /// of the implementation as given.
+    pub largest_period_s: Limit,
+    pub largest_period_delayed_s: Limit,
+    /// The lowest force-sensor cut-off (Hz) that keeps it stable.
+    pub lowest_cutoff_hz: Limit,
+    /// The largest uniform error on p̂ (fraction): over-estimated, under-estimated.
+    pub model_error_over: Limit,
+    pub model_error_under: Limit,
+    /// Stationary noise RMS at the samples; `None` if unstable.
+    pub noise: Option<NoiseGain>,
+}
+
+/// The implementation analysed, in words and numbers.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImplementationSummary {
+    pub sample_period_s: f64,
+    pub delay_samples: usize,
+    /// "ideal", or the filter with its cut-off (Hz) and damping.
+    pub sensor: String,
+    pub force_std_n: f64,
+    pub q_std_rad: f64,
+    pub qd_std_rad_s: f64,
+    pub model_error: bool,
+}
+
+/// The sampled-data assessment.
+#[derive(Debug, Clone, Serialize)]
+pub struct SampledAnalysis {
+    pub scenario: String,
+    pub implementation: ImplementationSummary,
+    pub operating_point: OperatingPoint,
+    pub modes: Vec<SampledModeReport>,
+}
+
+fn summary(imp: &Implementation) -> ImplementationSummary {
+    ImplementationSummary {
+        sample_period_s: imp.sample_period,
+        delay_samples: imp.delay_samples,
+        sensor: match imp.sensor {
+            None => "ideal".into(),
+            Some(SensorFilter::FirstOrder { cutoff_hz }) => {
+                format!("first order, {cutoff_hz} Hz")
+            }
+            Some(SensorFilter::SecondOrder { cutoff_hz, damping }) => {
+                format!("second order, {cutoff_hz} Hz, ζ = {damping}")
+            }
+        },
+        force_std_n: imp.noise.force_std,
+        q_std_rad: imp.noise.q_std,
+        qd_std_rad_s: imp.noise.qd_std,
+        model_error: imp.model.is_some(),
+    }
+}
+
+/// Assesses the implementation `imp` of the closed loop `cl` at the operating point of the
+/// continuous loop (its state at `time` s on the flat edge, as [`crate::analysis::stability::assess`]),
+/// per contact mode of (2.17) and gain mode. Returns the analysis and the verified discrete
+/// certificates by mode name.
+pub fn assess_sampled(
+    name: &str,
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    time: f64,
+) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), SimError> {
+    let mut continuous = cl.clone();
+    continuous.implementation = None;
+    let s0 = continuous.physics_map_start();
+    let (flat, op) = operating_point(&continuous, opts, x0, time.min(opts.t_end), (s0, s0 + 0.1))?;
+    let singular = |_| SimError::Singular { t: op.t };
+    let gain_modes = cl.controller.mode_names();
+    let mut modes = Vec::new();
+    let mut certs = Vec::new();
+    for (gm, gname) in gain_modes.iter().enumerate() {
+        for (cname, branch) in CONTACT_MODES {
+            let name = if gain_modes.len() > 1 {
+                format!("{gname}/{cname}")
+            } else {
+                cname.to_string()
+            };
+            let mut c = flat.clone();
+            c.forced_branch = Some(branch);
+            let w0 = sampled_point(&c, imp, &op, gm).map_err(singular)?;
+            let parts = sampled_parts(&c, imp, &op, &w0, gm).map_err(singular)?;
+            let (a_full, b_full) = discrete_model(&parts, imp.sample_period, imp.delay_samples);
+            let (kept, a) = kept_matrix(&a_full);
+            let b =
+                nalgebra::DMatrix::from_fn(kept.len(), b_full.ncols(), |i, j| b_full[(kept[i], j)]);
+            let poles = z_poles(&a, imp.sample_period);
+            let radius = poles.first().map_or(0.0, |p| p.modulus);
+            let stable = radius < 1.0;
+            let cert = if stable {
+                discrete_certificate(&a)
+            } else {
+                None
+            };
+            let certified_contraction = cert
+                .as_ref()
+                .and_then(|c| num_traits::ToPrimitive::to_f64(&c.rho));
+            if let Some(cert) = cert {
+                certs.push((format!("sampled-{}", name.replace('/', "-")), cert));
+            }
+            let rows = output_rows(&c, &op, &w0).map_err(singular)?;
+            let noise = if stable {
+                noise_gain(&a, &b, &kept, &rows, &imp.noise)
+            } else {
+                None
+            };
+            let (over, under) = model_error_margin(&c, imp, &op, gm).map_err(singular)?;
+            modes.push(SampledModeReport {
+                name,
+                states: kept.iter().map(|&k| SAMPLED_NAMES[k]).collect(),
+                a_d: (0..a.nrows())
+                    .map(|i| (0..a.ncols()).map(|j| a[(i, j)]).collect())
+                    .collect(),
+                spectral_radius: radius,
+                stable,
+                certified_contraction,
+                largest_period_s: largest_period(&parts, 0),
+                largest_period_delayed_s: largest_period(&parts, 1),
+                lowest_cutoff_hz: lowest_cutoff(&c, imp, &op, gm).map_err(singular)?,
+                model_error_over: over,
+                model_error_under: under,
+                noise,
+                poles,
+            });
+        }
+    }
+    Ok((
+        SampledAnalysis {
+            scenario: name.to_string(),
+            implementation: summary(imp),
+            operating_point: op,
+            modes,
+        },
+        certs,
+    ))
+}

@@ -1,0 +1,174 @@
+//! Discrete-time Lyapunov certificates: P = Pᵀ ≻ 0 with A_dᵀ P A_d ≺ ρ² P (contraction ρ < 1 per
+//! period), found in floating point and verified in exact rational arithmetic
+//! (proofs/sampled_data.md).
+
+use nalgebra::{DMatrix, DVector};
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use super::poles::spectral_radius;
+use crate::analysis::stability::exact::{
+    first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
+    round_bits,
+};
+
+/// A discrete certificate: the (rational) matrix A_d it speaks of, P, and the certified
+/// contraction ρ: ‖w_(k+1)‖_P ≤ ρ ‖w_k‖_P.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteCertificate {
+    pub a: Vec<Vec<BigRational>>,
+    pub p: Vec<Vec<BigRational>>,
+    pub rho: BigRational,
+}
+
+/// Why a discrete certificate does not verify.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DiscreteCertificateError {
+    #[error("the matrices are not square of one size")]
+    Shape,
+    #[error("P is not symmetric")]
+    NotSymmetric,
+    #[error("ρ = {0} is not in (0, 1)")]
+    NotContracting(String),
+    #[error("P is not positive definite (pivot {0} ≤ 0)")]
+    PNotPositive(usize),
+    #[error("ρ²P − A_dᵀ P A_d is not positive definite (pivot {0} ≤ 0)")]
+    NotDecreasing(usize),
+    #[error("a number is not a rational \"p/q\": {0}")]
+    Parse(String),
+}
+
+/// Finds and verifies a certificate for a Schur-stable A_d (max |z| < 1), or `None`. The
+/// certified contraction is the smallest of ρ = r + f (1 − r) for f = 0.01, 0.05, 0.1, 0.25, ½,
+/// 0.9, 0.99 (r = max |z|, its infimum) whose rounded P verifies exactly; P solves
+/// (A_d/ρ)ᵀ P (A_d/ρ) − P = −I by the Kronecker form.
+pub fn discrete_certificate(a: &DMatrix<f64>) -> Option<DiscreteCertificate> {
+    let n = a.nrows();
+    let r = spectral_radius(a);
+    if !(r < 1.0) {
+        return None;
+    }
+    let a_rat: Vec<Vec<BigRational>> = (0..n)
+        .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
+        .collect();
+    for f in [0.01, 0.05, 0.1, 0.25, 0.5, 0.9, 0.99] {
+        let rho = round_bits(r + f * (1.0 - r), 30).min(1.0 - 1e-12);
+        let s = a / rho;
+        // vec(Sᵀ P S) = (Sᵀ ⊗ Sᵀ) vec(P), column-major: (SᵀPS)_ij = Σ_kl S_ki P_kl S_lj.
+        let mut k = DMatrix::zeros(n * n, n * n);
+        for i in 0..n {
+            for j in 0..n {
+                for kk in 0..n {
+                    for l in 0..n {
+                        k[(i + j * n, kk + l * n)] += s[(kk, i)] * s[(l, j)];
+                    }
+                }
+                k[(i + j * n, i + j * n)] -= 1.0;
+            }
+        }
+        let rhs = DVector::from_fn(n * n, |idx, _| if idx % n == idx / n { -1.0 } else { 0.0 });
+        let Some(v) = k.lu().solve(&rhs) else {
+            continue;
+        };
+        for bits in [30, 40, 52] {
+            let p = DMatrix::from_fn(n, n, |i, j| {
+                round_bits(0.5 * (v[i + j * n] + v[j + i * n]), bits)
+            });
+            let cert = DiscreteCertificate {
+                a: a_rat.clone(),
+                p: (0..n)
+                    .map(|i| (0..n).map(|j| rat(p[(i, j)])).collect())
+                    .collect(),
+                rho: rat(rho),
+            };
+            if verify_discrete(&cert).is_ok() {
+                return Some(cert);
+            }
+        }
+    }
+    None
+}
+
+/// Verifies P = Pᵀ ≻ 0, 0 < ρ < 1 and ρ²P − A_dᵀ P A_d ≻ 0 exactly.
+pub fn verify_discrete(c: &DiscreteCertificate) -> Result<(), DiscreteCertificateError> {
+    let n = c.p.len();
+    if c.a.len() != n || c.a.iter().chain(c.p.iter()).any(|r| r.len() != n) {
+        return Err(DiscreteCertificateError::Shape);
+    }
+    for i in 0..n {
+        for j in 0..i {
+            if c.p[i][j] != c.p[j][i] {
+                return Err(DiscreteCertificateError::NotSymmetric);
+            }
+        }
+    }
+    if !(c.rho.is_positive() && c.rho < BigRational::one()) {
+        return Err(DiscreteCertificateError::NotContracting(c.rho.to_string()));
+    }
+    if let Some(k) = first_nonpositive_pivot(&c.p) {
+        return Err(DiscreteCertificateError::PNotPositive(k));
+    }
+    // PA = P A_d, then Q = ρ² P − A_dᵀ (P A_d).
+    let pa: Vec<Vec<BigRational>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let mut s = BigRational::zero();
+                    for l in 0..n {
+                        if !c.a[l][j].is_zero() {
+                            s += &c.p[i][l] * &c.a[l][j];
+                        }
+                    }
+                    s
+                })
+                .collect()
+        })
+        .collect();
+    let rho2 = &c.rho * &c.rho;
+    let q: Vec<Vec<BigRational>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let mut s = &rho2 * &c.p[i][j];
+                    for l in 0..n {
+                        if !c.a[l][i].is_zero() {
+                            s -= &c.a[l][i] * &pa[l][j];
+                        }
+                    }
+                    s
+                })
+                .collect()
+        })
+        .collect();
+    if let Some(k) = first_nonpositive_pivot(&q) {
+        return Err(DiscreteCertificateError::NotDecreasing(k));
+    }
+    Ok(())
+}
+
+impl DiscreteCertificate {
+    /// As JSON: rationals as "p/q" strings, rows of matrices.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "kind": "discrete_lyapunov",
+            "a_d": rationals_to_json(&self.a),
+            "p": rationals_to_json(&self.p),
+            "rho": self.rho.to_string(),
+        })
+    }
+
+    /// From the JSON of [`DiscreteCertificate::to_json`].
+    pub fn from_json(v: &serde_json::Value) -> Result<Self, DiscreteCertificateError> {
+        let parse = |e| match e {
+            crate::analysis::stability::CertificateError::Parse(s) => {
+                DiscreteCertificateError::Parse(s)
+            }
+            _ => DiscreteCertificateError::Shape,
+        };
+        Ok(DiscreteCertificate {
+            a: rationals_from_json(&v["a_d"]).map_err(parse)?,
+            p: rationals_from_json(&v["p"]).map_err(parse)?,
+            rho: rational_from_json(&v["rho"]).map_err(parse)?,
+        })
+    }
+}

@@ -1,0 +1,194 @@
+//! The sampled-data loop by the matrix-exponential route: the continuous plant linearised at
+//! the operating point (A_p, B_p), discretised under the zero-order hold by Van Loan's block
+//! exponential, closed by the linearised sampled controller and the delay (proofs/sampled_data.md).
+//! The simulator's route, [`super::period::linearise_period`], must agree with it.
+
+use nalgebra::{DMatrix, Vector2};
+use num_dual::DualSVec64;
+
+use super::layout::{NOISE, PLANT_PART, SAMPLED, W_U, W_Z};
+use super::period::sample_output;
+use super::SampledError;
+use crate::analysis::stability::{joint_state, OperatingPoint};
+use crate::control::INTEGRATORS;
+use crate::model::contour::task_state;
+use crate::model::scalar::Scalar;
+use crate::model::sensor::SensorFilter;
+use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SENSOR};
+use crate::sim::{ClosedLoop, Implementation};
+
+/// The linearised parts of the sampled-data loop at one operating point, contact and gain mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledParts {
+    /// ẋ_p = A_p x_p + B_p τ for the plant part x_p = [X, Ẋ, s] of w ([`PLANT_PART`]), 8 × 8.
+    pub a_p: DMatrix<f64>,
+    /// 8 × 2, per N·m.
+    pub b_p: DMatrix<f64>,
+    /// [τ_k; ż_k] = K_w w_k + K_n n_k: the sampled controller, (2 + INTEGRATORS) × SAMPLED.
+    pub k_w: DMatrix<f64>,
+    /// (2 + INTEGRATORS) × NOISE.
+    pub k_n: DMatrix<f64>,
+}
+
+/// ẋ_p of the plant part x_p = [X, Ẋ, s] (m, m/s, N, N/s) under the held torque τ (N·m), both
+/// joints slipping: [`plant_rates`] at the joint state of (X, Ẋ), Ẍ = J q̈ + J̇ q̇ (2.45).
+pub fn plant_task_rates<T: Scalar>(
+    cl: &ClosedLoop,
+    sensor: Option<&SensorFilter>,
+    q0: [f64; 2],
+    xp: &[T; 8],
+    tau: &Vector2<T>,
+) -> Result<[T; 8], SampledError> {
+    let x = Vector2::new(xp[0], xp[1]);
+    let xd = Vector2::new(xp[2], xp[3]);
+    let (q, qd) = joint_state(cl, q0, &x, &xd).map_err(|_| SampledError::Singular)?;
+    let mut p = [T::zero(); PLANT];
+    p[0] = q[0];
+    p[1] = q[1];
+    p[2] = qd[0];
+    p[3] = qd[1];
+    p[PLANT_SENSOR..].copy_from_slice(&xp[4..]);
+    let dp = plant_rates(cl, sensor, &p, tau, [false; 2]);
+    let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
+    let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
+    let mut f = [T::zero(); 8];
+    f[0] = xd[0];
+    f[1] = xd[1];
+    f[2] = xdd[0];
+    f[3] = xdd[1];
+    f[4..].copy_from_slice(&dp[PLANT_SENSOR..]);
+    Ok(f)
+}
+
+/// A_p, B_p and K_w, K_n at the sampled operating point `w0`, by dual numbers through
+/// [`plant_task_rates`] and [`sample_output`] (the simulator's plant and controller code).
+pub fn sampled_parts(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    op: &OperatingPoint,
+    w0: &[f64; SAMPLED],
+    mode: usize,
+) -> Result<SampledParts, SampledError> {
+    let q0 = [op.state[0], op.state[1]];
+    let sensor = imp.sensor.as_ref();
+    // Plant: 8 states and 2 torques.
+    type P = DualSVec64<10>;
+    let xp: [P; 8] = std::array::from_fn(|i| P::from_re(w0[PLANT_PART[i]]).derivative(i));
+    let tau = Vector2::new(
+        P::from_re(w0[W_U]).derivative(8),
+        P::from_re(w0[W_U + 1]).derivative(9),
+    );
+    let dp = plant_task_rates(cl, sensor, q0, &xp, &tau)?;
+    let dpe = |i: usize, j: usize| {
+        dp[i]
+            .eps
+            .unwrap_generic(nalgebra::Const::<10>, nalgebra::U1)[j]
+    };
+    let a_p = DMatrix::from_fn(8, 8, dpe);
+    let b_p = DMatrix::from_fn(8, 2, |i, j| dpe(i, 8 + j));
+    // Controller: w (SAMPLED) and noise (NOISE).
+    const K: usize = SAMPLED + NOISE;
+    type Q = DualSVec64<K>;
+    let w: [Q; SAMPLED] = std::array::from_fn(|i| Q::from_re(w0[i]).derivative(i));
+    let n: [Q; NOISE] = std::array::from_fn(|i| Q::from_re(0.0).derivative(SAMPLED + i));
+    let (tau_k, zdot, _, _) = sample_output(cl, imp, op.t, q0, &w, &n, mode)?;
+    let out: Vec<Q> = tau_k.iter().copied().chain(zdot).collect();
+    let ke = |i: usize, j: usize| {
+        out[i]
+            .eps
+            .unwrap_generic(nalgebra::Const::<K>, nalgebra::U1)[j]
+    };
+    Ok(SampledParts {
+        a_p,
+        b_p,
+        k_w: DMatrix::from_fn(2 + INTEGRATORS, SAMPLED, ke),
+        k_n: DMatrix::from_fn(2 + INTEGRATORS, NOISE, |i, j| ke(i, SAMPLED + j)),
+    })
+}
+
+/// The zero-order-hold discretisation of ẋ = A x + B u over T (Van Loan 1978): the block
+/// exponential exp([[A, B], [0, 0]] T) = [[Φ, Γ], [0, I]], Φ = e^(AT), Γ = ∫₀ᵀ e^(As) ds B.
+pub fn van_loan(a: &DMatrix<f64>, b: &DMatrix<f64>, period: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (n, m) = (a.nrows(), b.ncols());
+    let mut blk = DMatrix::zeros(n + m, n + m);
+    blk.view_mut((0, 0), (n, n)).copy_from(&(a * period));
+    blk.view_mut((0, n), (n, m)).copy_from(&(b * period));
+    let e = blk.exp();
+    (
+        e.view((0, 0), (n, n)).into_owned(),
+        e.view((0, n), (n, m)).into_owned(),
+    )
+}
+
+/// The closed sampled-data loop over one period T (s): A_d (SAMPLED × SAMPLED) and B_w
+/// (SAMPLED × NOISE) with w_(k+1) = A_d w_k + B_w n_k, from the parts, with a computation
+/// delay of `delay` samples (0 or 1):
+/// x_p' = Φ x_p + Γ τ_applied, z' = z + T ż, τ_prev' = τ_k, τ_applied = τ_k or τ_prev.
+pub fn discrete_model(
+    parts: &SampledParts,
+    period: f64,
+    delay: usize,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (phi, gamma) = van_loan(&parts.a_p, &parts.b_p, period);
+    let k_tau_w = parts.k_w.rows(0, 2);
+    let k_tau_n = parts.k_n.rows(0, 2);
+    let mut a = DMatrix::zeros(SAMPLED, SAMPLED);
+    let mut b = DMatrix::zeros(SAMPLED, NOISE);
+    for (i, &pi) in PLANT_PART.iter().enumerate() {
+        for (j, &pj) in PLANT_PART.iter().enumerate() {
+            a[(pi, pj)] = phi[(i, j)];
+        }
+        for u in 0..2 {
+            if delay == 1 {
+                a[(pi, W_U + u)] += gamma[(i, u)];
+            } else {
+                for j in 0..SAMPLED {
+                    a[(pi, j)] += gamma[(i, u)] * k_tau_w[(u, j)];
+                }
+                for j in 0..NOISE {
+                    b[(pi, j)] += gamma[(i, u)] * k_tau_n[(u, j)];
+                }
+            }
+        }
+    }
+    for i in 0..INTEGRATORS {
+        a[(W_Z + i, W_Z + i)] += 1.0;
+        for j in 0..SAMPLED {
+            a[(W_Z + i, j)] += period * parts.k_w[(2 + i, j)];
+        }
+        for j in 0..NOISE {
+            b[(W_Z + i, j)] += period * parts.k_n[(2 + i, j)];
+        }
+    }
+    for u in 0..2 {
+        for j in 0..SAMPLED {
+            a[(W_U + u, j)] = k_tau_w[(u, j)];
+        }
+        for j in 0..NOISE {
+            b[(W_U + u, j)] = k_tau_n[(u, j)];
+        }
+    }
+    (a, b)
+}
+
+/// The states of w that matter: drop, repeatedly, a state j ≥ 4 whose column among the kept
+/// rows is zero (nothing depends on it and it forgets itself: τ_prev without a delay) or the
+/// unit vector e_j (nothing depends on it and it holds: an integrator no gain feeds back, the
+/// sensor states of an ideal sensor), an eigenvalue 0 or 1 that is neither controllable nor
+/// observable in the loop.
+pub fn reduce_sampled(a: &DMatrix<f64>) -> Vec<usize> {
+    let mut kept: Vec<usize> = (0..a.nrows()).collect();
+    loop {
+        let drop = kept.iter().copied().find(|&j| {
+            j >= 4
+                && (kept.iter().all(|&i| a[(i, j)] == 0.0)
+                    || kept
+                        .iter()
+                        .all(|&i| a[(i, j)] == if i == j { 1.0 } else { 0.0 }))
+        });
+        match drop {
+            Some(j) => kept.retain(|&k| k != j),
+            None => return kept,
+        }
+    }
+}

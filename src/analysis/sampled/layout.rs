@@ -1,0 +1,42 @@
+//! The state of the sampled-data loop at a sample instant, in the controller's task coordinates,
+//! and the measurement noise that enters it.
+
+use crate::control::INTEGRATORS;
+use crate::model::sensor::SENSOR_STATES;
+
+/// Index of X = [n, t] (m) in the sampled state w.
+pub const W_X: usize = 0;
+/// Index of Ẋ (m/s).
+pub const W_XD: usize = 2;
+/// Index of the controller's integrators z.
+pub const W_Z: usize = 4;
+/// Index of the sensor filter's states [s_n, s_t, ṡ_n, ṡ_t] (N, N/s).
+pub const W_S: usize = W_Z + INTEGRATORS;
+/// Index of the torque computed at the previous sample (N·m), applied now under a one-sample
+/// delay.
+pub const W_U: usize = W_S + SENSOR_STATES;
+/// Dimension of w = [X, Ẋ, z, s, τ_prev].
+pub const SAMPLED: usize = W_U + 2;
+/// Measurement noise inputs: joint angles (2, rad), velocities (2, rad/s), force reading
+/// [F_n, F_t] (2, N).
+pub const NOISE: usize = 6;
+/// The plant's part of w (the states that evolve between samples): X, Ẋ and the sensor.
+pub const PLANT_PART: [usize; 8] = [0, 1, 2, 3, W_S, W_S + 1, W_S + 2, W_S + 3];
+
+/// Names of the states of w.
+pub const SAMPLED_NAMES: [&str; SAMPLED] = [
+    "n",
+    "t",
+    "n_dot",
+    "t_dot",
+    "int_e_pn",
+    "int_e_pt",
+    "int_e_fn",
+    "int_e_ft",
+    "s_n",
+    "s_t",
+    "s_n_dot",
+    "s_t_dot",
+    "tau_prev_1",
+    "tau_prev_2",
+];

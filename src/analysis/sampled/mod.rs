@@ -1,0 +1,45 @@
+//! Stability of the sampled-data loop (docs/deployment.md, proofs/sampled_data.md): one sampling
+//! period of the digital controller, its delay, the held torque and the continuous plant with
+//! its sensor filter, linearised exactly into w_(k+1) = A_d w_k + B_w n_k; z-plane poles,
+//! discrete Lyapunov certificates verified in exact rationals, the largest stable sample period,
+//! the lowest sensor cut-off, the largest model error, and the noise-to-error gain.
+//!
+//! A_d is found two ways that must agree: by dual numbers through one period of the
+//! simulator's own code ([`linearise_period`]), and by the zero-order-hold matrix exponential of
+//! the continuous plant's linearisation closed by the linearised controller ([`discrete_model`]),
+//! which the limits' bisections use because it is cheap.
+
+mod assess;
+mod certificate;
+mod discretise;
+mod layout;
+mod limits;
+mod noise;
+mod period;
+mod poles;
+
+pub use assess::{assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport};
+pub use certificate::{
+    discrete_certificate, verify_discrete, DiscreteCertificate, DiscreteCertificateError,
+};
+pub use discretise::{
+    discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
+};
+pub use layout::{NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_S, W_U, W_X, W_XD, W_Z};
+pub use limits::{
+    kept_matrix, largest_period, lowest_cutoff, model_error_margin, radius, stable_with, Limit,
+};
+pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
+pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
+pub use poles::{spectral_radius, z_poles, ZPole};
+
+/// Why the sampled loop could not be linearised.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SampledError {
+    /// The task Jacobian is singular at the operating point.
+    #[error("the task Jacobian is singular at the operating point")]
+    Singular,
+    /// One sampling period could not be integrated.
+    #[error("one sampling period could not be integrated: {0}")]
+    Integration(String),
+}
