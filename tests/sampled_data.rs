@@ -163,3 +163,145 @@ fn simulator_route_matches_exponential_route() {
         }
     }
 }
+
+/// As T → 0 the sampled loop approaches the continuous one (the exact linearisation of
+/// `ClosedLoop::rhs`, tests/stability.rs): (A_d − I)/T → A at first order (the ZOH and the
+/// rectangular rule of the integrators are first-order accurate), on the same states; and the
+/// poles z → e^(λT), the equivalent poles s = ln(z)/T → λ, at first order for simple poles and
+/// at order ½ where λ is a double pole (simulation 5's pair at −20 1/s, split by 2.8e-6: a
+/// perturbation ε of a Jordan block moves its eigenvalues by √ε). Measured (relative to |λ|max,
+/// T = 1 µs → 0.1 µs): matrices sim1 plunging 2.3e-2 → 2.2e-3, poles sim5 plunging 3.1e-3 →
+/// 9.9e-4 (order ½).
+#[test]
+fn discrete_poles_approach_exp_lambda_t() {
+    for name in ["sim1", "sim5", "sim6", "sim9"] {
+        let (_, flat, op) = setup(name);
+        for branch in [Branch::PLUNGING, Branch::RETRACTING] {
+            let lin = linearise(&flat, &op, branch, 0).unwrap();
+            let lambda = eigen_analysis(&lin.a);
+            let scale = lambda.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
+            let cl = forced(&flat, branch);
+            let (mut matrix, mut poles) = (Vec::new(), Vec::new());
+            let mut fastest = max_abs(&(&lin.a * &lin.a));
+            for period in [1e-6, 1e-7] {
+                let imp = implementation(period, 0, None);
+                let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
+                let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+                let (a_d, _) = discrete_model(&parts, period, 0);
+                fastest = fastest.max(max_abs(&(&parts.a_p * &parts.a_p)));
+                let (kept, a) = kept_matrix(&a_d);
+                assert_eq!(kept, lin.kept, "{name} {branch:?}: states kept");
+                let rate = (&a - DMatrix::identity(a.nrows(), a.ncols())) / period;
+                matrix.push(max_abs(&(&rate - &lin.a)) / max_abs(&lin.a));
+                let z = z_poles(&a, period);
+                let worst = lambda
+                    .iter()
+                    .map(|l| {
+                        z.iter()
+                            .map(|p| (p.s_re - l.re).hypot(p.s_im - l.im))
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                    .fold(0.0, f64::max);
+                poles.push(worst / scale);
+            }
+            let what = format!("{name} {branch:?}: matrix {matrix:?}, poles {poles:?}");
+            let order = (matrix[0] / matrix[1]).log10();
+            assert!((0.9..1.1).contains(&order), "{what}: matrix order {order}");
+            // First order with a unit constant: ‖(A_d − I)/T − A‖ ≤ max(‖A²‖, ‖A_p²‖) T (e^(AT)
+            // = I + AT + A²T²/2 + …; the open plant A_p holds the contact's fast modes that the
+            // continuous loop's force compensation cancels and the held torque does not), norms
+            // the largest entry.
+            let a2 = fastest / max_abs(&lin.a);
+            assert!(matrix[1] <= a2 * 1e-7, "{what}: bound {}", a2 * 1e-7);
+            let order = (poles[0] / poles[1]).log10();
+            assert!((0.45..1.1).contains(&order), "{what}: pole order {order}");
+            assert!(poles[1] <= (scale * 1e-7).sqrt(), "{what}");
+        }
+    }
+}
+
+/// Discrete certificates: found for every Schur-stable mode tried and verified exactly; none for
+/// an unstable one; a tampered certificate (P made asymmetric, P made indefinite, ρ raised to 1,
+/// a certificate carried over to an unstable A_d) is rejected, each for its own reason; the
+/// JSON round trip keeps it valid.
+#[test]
+fn discrete_certificates_verify_and_tampered_ones_fail() {
+    use deburr::analysis::sampled::{DiscreteCertificate, DiscreteCertificateError as E};
+    use num_rational::BigRational;
+    let (_, flat, op) = setup("sim5");
+    let cl = forced(&flat, Branch::PLUNGING);
+    let model = |imp: &Implementation| {
+        let w0 = sampled_point(&cl, imp, &op, 0).unwrap();
+        let parts = sampled_parts(&cl, imp, &op, &w0, 0).unwrap();
+        kept_matrix(&discrete_model(&parts, imp.sample_period, imp.delay_samples).0).1
+    };
+    let stable = model(&implementation(1e-3, 1, second_order_200()));
+    let r = spectral_radius(&stable);
+    assert!(r < 1.0);
+    let cert = discrete_certificate(&stable).expect("a certificate for a stable A_d");
+    assert_eq!(verify_discrete(&cert), Ok(()));
+    let rho: f64 = num_traits::ToPrimitive::to_f64(&cert.rho).unwrap();
+    assert!(rho >= r && rho < 1.0, "ρ = {rho}, max |z| = {r}");
+    let back = DiscreteCertificate::from_json(&cert.to_json()).unwrap();
+    assert_eq!(back, cert);
+
+    // Unstable: simulation 5 sampled at 60 ms (beyond its 50 ms limit).
+    let unstable = model(&implementation(6e-2, 0, None));
+    assert!(spectral_radius(&unstable) > 1.0);
+    assert!(discrete_certificate(&unstable).is_none());
+
+    let mut t = cert.clone();
+    t.p[0][1] += BigRational::new(1.into(), 1_000_000.into());
+    assert_eq!(verify_discrete(&t), Err(E::NotSymmetric));
+    let mut t = cert.clone();
+    t.p[0][0] = -t.p[0][0].clone();
+    assert_eq!(verify_discrete(&t), Err(E::PNotPositive(0)));
+    let mut t = cert.clone();
+    t.rho = BigRational::from_integer(1.into());
+    assert!(matches!(verify_discrete(&t), Err(E::NotContracting(_))));
+    let mut t = cert.clone();
+    t.rho = BigRational::new(1.into(), 2.into());
+    assert!(
+        matches!(verify_discrete(&t), Err(E::NotDecreasing(_))),
+        "ρ below max |z|"
+    );
+    // The same P for another loop of the same size: the 60 ms one.
+    let other = model(&implementation(6e-2, 1, second_order_200()));
+    assert_eq!(other.nrows(), stable.nrows());
+    let mut t = cert.clone();
+    t.a = (0..other.nrows())
+        .map(|i| {
+            (0..other.ncols())
+                .map(|j| BigRational::from_float(other[(i, j)]).unwrap())
+                .collect()
+        })
+        .collect();
+    assert!(matches!(verify_discrete(&t), Err(E::NotDecreasing(_))));
+}
+
+/// The discrete Lyapunov equation Σ = AΣAᵀ + Q: the scalar case Σ = q/(1 − a²), and the residual
+/// of a 4 × 4 case against the series Σ_k A^k Q A^kᵀ summed to convergence.
+#[test]
+fn discrete_lyapunov_solves_its_equation() {
+    let a = DMatrix::from_element(1, 1, 0.9);
+    let q = DMatrix::from_element(1, 1, 2.0);
+    let s = discrete_lyapunov(&a, &q).unwrap();
+    assert!((s[(0, 0)] - 2.0 / (1.0 - 0.81)).abs() < 1e-12);
+    let a = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            0.5, 0.2, 0.0, 0.1, -0.3, 0.6, 0.1, 0.0, 0.0, 0.2, 0.7, -0.2, 0.1, 0.0, 0.3, 0.4,
+        ],
+    );
+    let b = DMatrix::from_row_slice(4, 2, &[1.0, 0.0, 0.5, 1.0, 0.0, -1.0, 0.2, 0.3]);
+    let q = &b * b.transpose();
+    let s = discrete_lyapunov(&a, &q).unwrap();
+    let mut series = DMatrix::zeros(4, 4);
+    let mut ak = DMatrix::identity(4, 4);
+    for _ in 0..400 {
+        series += &ak * &q * ak.transpose();
+        ak = &a * ak;
+    }
+    assert!(max_abs(&(&s - &series)) < 1e-12 * max_abs(&series));
+}
