@@ -305,3 +305,73 @@ fn discrete_lyapunov_solves_its_equation() {
     }
     assert!(max_abs(&(&s - &series)) < 1e-12 * max_abs(&series));
 }
+
+/// The growth and decay rates of a sampled simulation near its stability boundary match |z| of
+/// A_d. Simulation 5 with a 200 Hz sensor and a one-sample delay has its boundary at T_max ≈ 2.76
+/// ms, where a real pole crosses z = −1 (the torque alternates from sample to sample). Sampled at
+/// 0.98, 1.02 and 1.05 T_max (the force law held on the plunging branch, as the linearisation,
+/// so that the simulated loop is smooth), the alternating part of τ₁, |τ_k − 2τ_(k−1) + τ_(k−2)|/4,
+/// is that mode alone; its envelope over blocks of 100 samples, from sample 100 to 300 (after
+/// the start's transient, before the torque saturates and bounds the growth), gives the rate
+/// per sample, ln|z| of the mode. The operating point is the state at 1 s, where the blocks
+/// lie (linearised at 5 s instead, 30 mm further along the edge, the predicted rate is 13 %
+/// off at 1.02 T_max: the boundary moves with the arm's configuration). Measured vs predicted
+/// ln|z|: −0.00883 vs −0.00870 (0.98), 0.00694 vs 0.00715 (1.02), 0.01629 vs 0.01651 (1.05).
+#[test]
+fn growth_rate_matches_largest_z() {
+    use deburr::analysis::sampled::radius;
+    let sc = scenario::load("sim5").unwrap();
+    let s0 = sc.closed_loop.physics_map_start();
+    let (flat, op) =
+        operating_point(&sc.closed_loop, &sc.options, sc.x0, 1.0, (s0, s0 + 0.1)).unwrap();
+    let cl = forced(&flat, Branch::PLUNGING);
+    let base = implementation(1e-3, 1, second_order_200());
+    let w0 = sampled_point(&cl, &base, &op, 0).unwrap();
+    let parts = sampled_parts(&cl, &base, &op, &w0, 0).unwrap();
+    let Limit::Found(t_max) = largest_period(&parts, 1) else {
+        panic!("a boundary")
+    };
+    for f in [0.98, 1.02, 1.05] {
+        let period = t_max * f;
+        let (a_d, _) = discrete_model(&parts, period, 1);
+        let poles = z_poles(&kept_matrix(&a_d).1, period);
+        // The alternating mode: the real pole on the negative axis of largest modulus.
+        let alternating = poles
+            .iter()
+            .filter(|p| p.re < 0.0 && p.im == 0.0)
+            .map(|p| p.modulus)
+            .fold(0.0, f64::max);
+        if f > 1.0 {
+            assert_eq!(
+                alternating,
+                radius(&parts, period, 1),
+                "the mode that destabilises"
+            );
+        }
+        let predicted = alternating.ln();
+        let mut c = cl.clone();
+        c.implementation = Some(implementation(period, 1, second_order_200()));
+        let mut opts = sc.options;
+        opts.output_interval = period;
+        opts.t_end = period * 600.0;
+        let (tr, _) = deburr::sim::simulate(&c, &opts, sc.x0, &mut |_| {}).unwrap();
+        let alt: Vec<f64> = tr
+            .samples
+            .windows(3)
+            .map(|w| ((w[2].tau1 - 2.0 * w[1].tau1 + w[0].tau1) / 4.0).abs())
+            .collect();
+        assert!(
+            tr.samples[..300].iter().all(|s| !s.saturated),
+            "T = {period}"
+        );
+        let env: Vec<f64> = alt
+            .chunks(100)
+            .map(|c| c.iter().cloned().fold(0.0, f64::max))
+            .collect();
+        let measured = (env[3] / env[1]).ln() / 200.0;
+        assert!(
+            (measured - predicted).abs() <= 0.05 * predicted.abs(),
+            "T = {f} T_max: ln|z| measured {measured}, predicted {predicted}"
+        );
+    }
+}
