@@ -375,3 +375,64 @@ fn growth_rate_matches_largest_z() {
         );
     }
 }
+
+/// The predicted noise RMS (the discrete Lyapunov equation's stationary covariance) against the
+/// RMS of (noisy − noise-free) sampled simulations of simulation 5 at 1 kHz, force noise 0.5 N,
+/// angle noise 1e-5 rad, velocity noise 1e-4 rad/s, the force law held on the plunging branch
+/// (the linearisation's), pooled over six seeds from 2 s to 10 s. The outputs are dominated by
+/// the slow poles (time constants up to 1.3 s), so each seed's RMS scatters by ±25 %; pooled, the
+/// expected scatter is about ±10 %, and the bound is 20 %. Measured: with a 200 Hz sensor and a
+/// one-sample delay e_n 4.42 vs 4.91 µm, F_n 2.65 vs 2.62 N; ideal sensor without delay e_n
+/// 5.78 vs 5.57 µm, F_n 5.30 vs 4.80 N.
+#[test]
+fn predicted_noise_rms_matches_simulation() {
+    use deburr::analysis::sampled::{noise_gain, output_rows};
+    let (sc, flat, op) = setup("sim5");
+    let cl = forced(&flat, Branch::PLUNGING);
+    let noise = Noise {
+        force_std: 0.5,
+        q_std: 1e-5,
+        qd_std: 1e-4,
+        seed: 1,
+    };
+    for (delay, sensor) in [(1, second_order_200()), (0, None)] {
+        let imp = Implementation::new(1e-3, delay, sensor, noise, None, None).unwrap();
+        let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
+        let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+        let (a_d, b_d) = discrete_model(&parts, 1e-3, delay);
+        let (kept, a) = kept_matrix(&a_d);
+        let b = DMatrix::from_fn(kept.len(), b_d.ncols(), |i, j| b_d[(kept[i], j)]);
+        let rows = output_rows(&cl, &op, &w0).unwrap();
+        let predicted = noise_gain(&a, &b, &kept, &rows, &noise).unwrap();
+
+        let mut c = cl.clone();
+        let mut quiet = imp.clone();
+        quiet.noise = Noise::NONE;
+        c.implementation = Some(quiet);
+        let (clean, _) = deburr::sim::simulate(&c, &sc.options, sc.x0, &mut |_| {}).unwrap();
+        let (mut se, mut sf, mut n) = (0.0, 0.0, 0.0);
+        for seed in 1..=6 {
+            let mut noisy = imp.clone();
+            noisy.noise.seed = seed;
+            c.implementation = Some(noisy);
+            let (tr, _) = deburr::sim::simulate(&c, &sc.options, sc.x0, &mut |_| {}).unwrap();
+            for (a, b) in tr
+                .samples
+                .iter()
+                .zip(&clean.samples)
+                .filter(|(s, _)| s.t >= 2.0)
+            {
+                se += (a.e_n - b.e_n).powi(2);
+                sf += (a.f_n - b.f_n).powi(2);
+                n += 1.0;
+            }
+        }
+        let (e_n, f_n) = ((se / n).sqrt(), (sf / n).sqrt());
+        let what = format!(
+            "delay {delay}: e_n {e_n:e} vs {:e} m, F_n {f_n} vs {} N",
+            predicted.e_n_rms_m, predicted.f_n_rms_n
+        );
+        assert!((e_n / predicted.e_n_rms_m - 1.0).abs() <= 0.2, "{what}");
+        assert!((f_n / predicted.f_n_rms_n - 1.0).abs() <= 0.2, "{what}");
+    }
+}
