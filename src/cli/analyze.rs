@@ -1,13 +1,20 @@
 //! `deburr analyze`: the stability assessment of a scenario's closed loop
 //! ([`crate::analysis::stability::assess`]) as a summary, JSON, certificates and a Markdown report
-//! with SVG pole, passivity and robustness maps.
+//! with SVG pole, passivity and robustness maps; and, for a digital implementation (the
+//! scenario's `[implementation]`, or flags), the sampled-data assessment
+//! ([`crate::analysis::sampled::assess_sampled`]) with its deployment table.
 
 use std::path::{Path, PathBuf};
 
+use super::implementation_flags::ImplementationFlags;
 use super::CliError;
+use crate::analysis::sampled::{
+    assess_sampled, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
+};
 use crate::analysis::stability::{assess, Analysis, AssessSettings, Certificates};
 use crate::record::{
-    passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary, write_atomic,
+    deployment_row, passivity_svg, pole_map_svg, robustness_svg, sampled_report, sampled_summary,
+    stability_report, stability_summary, write_atomic, DEPLOYMENT_HEADER,
 };
 use crate::scenario::{self, Scenario};
 
@@ -33,6 +40,67 @@ pub struct AnalyzeArgs {
     /// 0 skips the maps.
     #[arg(long, default_value_t = 8)]
     grid: usize,
+    #[command(flatten)]
+    implementation: ImplementationFlags,
+}
+
+/// The sampled-data assessment of one scenario, its certificates and the measured noise.
+pub struct SampledResult {
+    pub analysis: SampledAnalysis,
+    pub certificates: Vec<(String, DiscreteCertificate)>,
+    pub simulated: Option<SimulatedNoise>,
+    /// Why the noise was not measured in simulation, if it was sought and not measured.
+    pub simulation_note: Option<String>,
+}
+
+/// The JSON of one scenario: the continuous analysis, and the sampled one if any.
+#[derive(serde::Serialize)]
+struct Json<'a> {
+    #[serde(flatten)]
+    continuous: &'a Analysis,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sampled: Option<&'a SampledAnalysis>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sampled_noise_simulated: Option<&'a SimulatedNoise>,
+}
+
+/// Assesses the sampled-data loop of a scenario with the implementation `imp`; with noise, and
+/// stable while cutting, also measures the noise RMS in simulation (from 2 s on).
+pub fn analyze_sampled(
+    sc: &Scenario,
+    imp: &crate::sim::Implementation,
+    t: f64,
+) -> Result<SampledResult, CliError> {
+    let err = |e| CliError::Simulation {
+        scenario: sc.name().to_string(),
+        source: e,
+    };
+    let (analysis, certificates) =
+        assess_sampled(sc.name(), &sc.closed_loop, imp, &sc.options, sc.x0, t).map_err(err)?;
+    let cutting_stable = analysis
+        .modes
+        .iter()
+        .filter(|m| m.name.ends_with("plunging") || m.name.ends_with("retracting"))
+        .all(|m| m.stable);
+    let (simulated, simulation_note) = if !imp.noise.is_some() || sc.options.t_end <= 2.0 {
+        (None, None)
+    } else if !cutting_stable {
+        (
+            None,
+            Some("noise not simulated: the linearised loop is unstable while cutting".into()),
+        )
+    } else {
+        match simulated_noise(&sc.closed_loop, imp, &sc.options, sc.x0, 2.0) {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(format!("noise not measured: {e}"))),
+        }
+    };
+    Ok(SampledResult {
+        analysis,
+        certificates,
+        simulated,
+        simulation_note,
+    })
 }
 
 /// Analyses a scenario (no files written), with robustness maps of `grid` points per axis.
@@ -174,19 +242,45 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     let per = 3 * args.grid * args.grid;
     let bar = super::progress_bar((per * scenarios.len()) as u64, "robustness grid points");
     let mut results = Vec::new();
+    let mut sampled = Vec::new();
     for sc in &scenarios {
         let tick = || bar.inc(1);
         results.push(analyze_scenario(sc, args.time, args.grid, &tick)?);
+        let imp = args
+            .implementation
+            .resolve(sc.closed_loop.implementation.as_ref())?;
+        sampled.push(match imp {
+            Some(imp) => Some(analyze_sampled(sc, &imp, args.time)?),
+            None => None,
+        });
     }
     bar.finish_and_clear();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut out = String::new();
-    for (a, certs) in &results {
+    let mut table = String::new();
+    for ((a, certs), (sc, sr)) in results.iter().zip(scenarios.iter().zip(&sampled)) {
         out += &stability_summary(a);
         out += "\n";
+        if let Some(r) = sr {
+            out += &sampled_summary(&r.analysis, r.simulated.as_ref());
+            if let Some(note) = &r.simulation_note {
+                out += &format!("{note}\n");
+            }
+            out += "\n";
+            table += &deployment_row(
+                &r.analysis,
+                sc.closed_loop.controller.mode_names()[0],
+                r.simulated.as_ref(),
+            );
+        }
         if let Some(path) = &args.json {
+            let json = Json {
+                continuous: a,
+                sampled: sr.as_ref().map(|r| &r.analysis),
+                sampled_noise_simulated: sr.as_ref().and_then(|r| r.simulated.as_ref()),
+            };
             let bytes =
-                (serde_json::to_string_pretty(a).expect("serialisable") + "\n").into_bytes();
+                (serde_json::to_string_pretty(&json).expect("serialisable") + "\n").into_bytes();
             let p = if all {
                 path.join(format!("{}.json", a.scenario))
             } else {
@@ -198,12 +292,38 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
             for (f, b) in report_files(a, certs)? {
                 files.push((dir.join(f), b));
             }
+            if let Some(r) = sr {
+                let names: Vec<String> = r
+                    .certificates
+                    .iter()
+                    .map(|(m, _)| format!("{}__{m}.json", a.scenario))
+                    .collect();
+                files.push((
+                    dir.join(format!("{}_sampled.md", a.scenario)),
+                    sampled_report(&r.analysis, r.simulated.as_ref(), &names).into_bytes(),
+                ));
+            }
         }
         if let Some(dir) = &args.certificates {
             for (f, b) in certificate_files(&a.scenario, certs) {
                 files.push((dir.join(f), b));
             }
+            for (mode, c) in sr.iter().flat_map(|r| &r.certificates) {
+                let mut v = c.to_json();
+                v["scenario"] = serde_json::json!(a.scenario);
+                v["mode"] = serde_json::json!(mode);
+                files.push((
+                    dir.join(format!("{}__{mode}.json", a.scenario)),
+                    (serde_json::to_string_pretty(&v).expect("serialisable") + "\n").into_bytes(),
+                ));
+            }
         }
+    }
+    if let (Some(dir), false) = (&args.out, table.is_empty()) {
+        files.push((
+            dir.join("deployment.md"),
+            format!("{DEPLOYMENT_HEADER}{table}").into_bytes(),
+        ));
     }
     for dir in [&args.out, &args.certificates].into_iter().flatten() {
         create_dir(dir)?;

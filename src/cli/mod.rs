@@ -1,6 +1,7 @@
 //! The `deburr` command line.
 
 pub mod analyze;
+mod implementation_flags;
 mod model;
 mod recording;
 pub mod reproduce;

@@ -6,6 +6,7 @@ mod geometry;
 mod plots;
 mod report;
 mod rerun_file;
+mod sampled;
 mod stability;
 
 pub use files::{with_temp_file, write_atomic};
@@ -13,6 +14,9 @@ pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_forces};
 pub use report::reproduce_report;
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
+pub use sampled::{
+    deployment_row, sampled_report, sampled_summary, sampled_verdict, DEPLOYMENT_HEADER,
+};
 pub use stability::{
     passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary,
 };

@@ -7,7 +7,10 @@ use serde::Serialize;
 use super::certificate::{discrete_certificate, DiscreteCertificate};
 use super::discretise::{discrete_model, sampled_parts};
 use super::layout::SAMPLED_NAMES;
-use super::limits::{kept_matrix, largest_period, lowest_cutoff, model_error_margin, Limit};
+use super::limits::{
+    cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, Band,
+    Limit,
+};
 use super::noise::{noise_gain, output_rows, NoiseGain};
 use super::period::sampled_point;
 use super::poles::{z_poles, ZPole};
@@ -26,14 +29,22 @@ pub struct SampledModeReport {
     /// max |z|.
     pub spectral_radius: f64,
     pub stable: bool,
+    /// max |z| at the implementation's T without and with the one-sample delay (the rest as
+    /// given).
+    pub radius_no_delay: f64,
+    pub radius_delayed: f64,
     /// ρ with A_dᵀ P A_d ≺ ρ² P, verified exactly.
     pub certified_contraction: Option<f64>,
     /// The largest stable sample period (s), without and with the one-sample delay, the rest
     /// of the implementation as given.
     pub largest_period_s: Limit,
     pub largest_period_delayed_s: Limit,
-    /// The lowest force-sensor cut-off (Hz) that keeps it stable.
-    pub lowest_cutoff_hz: Limit,
+    /// All the sample periods (s) at which it is stable, as bands over 10 µs … 0.5 s, without and
+    /// with the delay.
+    pub period_bands: Vec<Band>,
+    pub period_bands_delayed: Vec<Band>,
+    /// The force-sensor cut-offs (Hz) that keep it stable, as bands over 1 Hz … 10 kHz.
+    pub cutoff_bands: Vec<Band>,
     /// The largest uniform error on p̂ (fraction): over-estimated, under-estimated.
     pub model_error_over: Limit,
     pub model_error_under: Limit,
@@ -120,7 +131,7 @@ pub fn assess_sampled(
                 nalgebra::DMatrix::from_fn(kept.len(), b_full.ncols(), |i, j| b_full[(kept[i], j)]);
             let poles = z_poles(&a, imp.sample_period);
             let radius = poles.first().map_or(0.0, |p| p.modulus);
-            let stable = radius < 1.0;
+            let stable = is_stable(radius);
             let cert = if stable {
                 discrete_certificate(&a)
             } else {
@@ -147,10 +158,14 @@ pub fn assess_sampled(
                     .collect(),
                 spectral_radius: radius,
                 stable,
+                radius_no_delay: super::limits::radius(&parts, imp.sample_period, 0),
+                radius_delayed: super::limits::radius(&parts, imp.sample_period, 1),
                 certified_contraction,
                 largest_period_s: largest_period(&parts, 0),
                 largest_period_delayed_s: largest_period(&parts, 1),
-                lowest_cutoff_hz: lowest_cutoff(&c, imp, &op, gm).map_err(singular)?,
+                period_bands: period_bands(&parts, 0),
+                period_bands_delayed: period_bands(&parts, 1),
+                cutoff_bands: cutoff_bands(&c, imp, &op, gm).map_err(singular)?,
                 model_error_over: over,
                 model_error_under: under,
                 noise,

@@ -1,6 +1,6 @@
 //! The limits of a sampled implementation, each by a scan and a bisection on the spectral
-//! radius of A_d: the largest stable sample period, the lowest force-sensor cut-off and the
-//! largest uniform error on the inner loop's p̂ (proofs/sampled_data.md).
+//! radius of A_d: the largest stable sample period, the bands of stable force-sensor cut-offs and
+//! the largest uniform error on the inner loop's p̂ (proofs/sampled_data.md).
 
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -32,6 +32,17 @@ impl Limit {
             Limit::Found(v) | Limit::BeyondRange(v) | Limit::Never(v) => v,
         }
     }
+}
+
+/// A sampled loop is asymptotically stable if max |z| < 1 − STABLE_MARGIN. A pole within 1e-9 of
+/// the unit circle (at 1 kHz, a time constant beyond 11 days) is taken as marginal, not stable:
+/// it is the discrete image of the continuous analysis' λ = 0 (an integrator that winds up,
+/// such as a force-error integrator out of contact), which rounding puts on either side of 1.
+pub const STABLE_MARGIN: f64 = 1e-9;
+
+/// Whether a spectral radius is that of an asymptotically stable loop.
+pub fn is_stable(radius: f64) -> bool {
+    radius < 1.0 - STABLE_MARGIN
 }
 
 /// A_d on its kept states.
@@ -77,43 +88,122 @@ fn scan(start: f64, step: f64, n: usize, stable: &mut dyn FnMut(f64) -> bool) ->
 /// The largest stable sample period (s) with `delay` samples of delay, scanned from 10 µs up
 /// by factors of 1.25 to 0.5 s.
 pub fn largest_period(parts: &SampledParts, delay: usize) -> Limit {
-    scan(1e-5, 1.25, 50, &mut |t| radius(parts, t, delay) < 1.0)
+    scan(1e-5, 1.25, 50, &mut |t| is_stable(radius(parts, t, delay)))
 }
 
-/// The lowest force-sensor cut-off (Hz) that keeps the implementation stable: the
-/// implementation's filter (order and damping; first order if it has an ideal sensor) scanned
-/// from 10 kHz down by factors of 0.8 to about 1 Hz.
-pub fn lowest_cutoff(
+/// A band of a scanned quantity (sample period in s, cut-off in Hz) over which the loop is
+/// stable; an end at the scanned range's edge is open (the band may extend beyond it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Band {
+    pub lo: f64,
+    pub hi: f64,
+    pub lo_open: bool,
+    pub hi_open: bool,
+}
+
+/// The stable bands of `stable` over a geometric grid from `lo` to `hi` (factor `step`), each
+/// boundary refined by geometric bisection to 1e-3 relative.
+fn bands_on_grid<E>(
+    lo: f64,
+    hi: f64,
+    step: f64,
+    stable: &mut dyn FnMut(f64) -> Result<bool, E>,
+) -> Result<Vec<Band>, E> {
+    let n = ((hi / lo).ln() / step.ln()).ceil() as usize;
+    let grid: Vec<f64> = (0..=n)
+        .map(|k| (lo * step.powi(k as i32)).min(hi))
+        .collect();
+    let mut flags = Vec::with_capacity(grid.len());
+    for &x in &grid {
+        flags.push(stable(x)?);
+    }
+    let mut boundary = |mut good: f64, mut bad: f64| -> Result<f64, E> {
+        while (bad / good).ln().abs() > 1e-3 {
+            let mid = (good * bad).sqrt();
+            if stable(mid)? {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        Ok(good)
+    };
+    let mut bands = Vec::new();
+    let mut k = 0;
+    while k < grid.len() {
+        if !flags[k] {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k + 1 < grid.len() && flags[k + 1] {
+            k += 1;
+        }
+        let (lo_open, hi_open) = (start == 0, k + 1 == grid.len());
+        let lo = if lo_open {
+            grid[0]
+        } else {
+            boundary(grid[start], grid[start - 1])?
+        };
+        let hi = if hi_open {
+            grid[k]
+        } else {
+            boundary(grid[k], grid[k + 1])?
+        };
+        bands.push(Band {
+            lo,
+            hi,
+            lo_open,
+            hi_open,
+        });
+        k += 1;
+    }
+    Ok(bands)
+}
+
+/// Sample-period scan range, s.
+pub const PERIOD_RANGE: (f64, f64) = (1e-5, 0.5);
+
+/// The sample periods (s) at which the loop is stable with `delay` samples of delay, as bands
+/// over 10 µs … 0.5 s (grid factor 1.25). Stability need not be monotone in T: a delay can damp a
+/// mode that the continuous loop leaves unstable.
+pub fn period_bands(parts: &SampledParts, delay: usize) -> Vec<Band> {
+    let (lo, hi) = PERIOD_RANGE;
+    bands_on_grid::<std::convert::Infallible>(lo, hi, 1.25, &mut |t| {
+        Ok(is_stable(radius(parts, t, delay)))
+    })
+    .unwrap_or_default()
+}
+
+/// Cut-off scan range, Hz.
+pub const CUTOFF_RANGE: (f64, f64) = (1.0, 1e4);
+
+/// The force-sensor cut-offs (Hz) that keep the implementation stable, as bands: the
+/// implementation's filter (order and damping; first order if it has an ideal sensor) on a
+/// geometric grid from 1 Hz to 10 kHz (factor 1.25). Stability need not be monotone in the
+/// cut-off (a sensor can be slow enough to filter the contact's fast dynamics out, or fast
+/// enough not to add lag, and unstable between).
+pub fn cutoff_bands(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
     mode: usize,
-) -> Result<Limit, SampledError> {
-    let mut err = None;
+) -> Result<Vec<Band>, SampledError> {
     let filter = |hz: f64| match imp.sensor {
         Some(SensorFilter::SecondOrder { damping, .. }) => SensorFilter::second_order(hz, damping),
         _ => SensorFilter::first_order(hz),
     };
-    let limit = scan(1e4, 0.8, 42, &mut |hz| {
+    let (lo, hi) = CUTOFF_RANGE;
+    bands_on_grid(lo, hi, 1.25, &mut |hz| {
         let mut trial = imp.clone();
         trial.sensor = filter(hz).ok();
-        match stable_with(cl, &trial, op, mode) {
-            Ok(s) => s,
-            Err(e) => {
-                err = Some(e);
-                false
-            }
-        }
-    });
-    match err {
-        Some(e) => Err(e),
-        None => Ok(limit),
-    }
+        stable_with(cl, &trial, op, mode)
+    })
 }
 
 /// The largest uniform relative error ε on p̂1…p̂3 (p̂ = (1 + ε) p for ε > 0, and (1 − ε) p)
 /// that keeps the implementation stable, each sign scanned from 1 % by factors of 1.15 to
-/// 90 %; friction and payload of the model exact. Returns (over-estimate, under-estimate).
+/// 87.5 %; friction and payload of the model exact. Returns (over-estimate, under-estimate).
 pub fn model_error_margin(
     cl: &ClosedLoop,
     imp: &Implementation,
@@ -123,10 +213,7 @@ pub fn model_error_margin(
     let mut out = [Limit::Never(0.0); 2];
     for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
         let mut err = None;
-        let limit = scan(0.01, 1.15, 29, &mut |eps| {
-            if eps > 0.9 {
-                return false;
-            }
+        let limit = scan(0.01, 1.15, 33, &mut |eps| {
             let e = sign * eps;
             let mut trial = imp.clone();
             match cl.arm.perturbed([e; 3], 0.0, 0.0) {
@@ -158,5 +245,9 @@ pub fn stable_with(
 ) -> Result<bool, SampledError> {
     let w0 = sampled_point(cl, imp, op, mode)?;
     let parts = sampled_parts(cl, imp, op, &w0, mode)?;
-    Ok(radius(&parts, imp.sample_period, imp.delay_samples) < 1.0)
+    Ok(is_stable(radius(
+        &parts,
+        imp.sample_period,
+        imp.delay_samples,
+    )))
 }

@@ -15,6 +15,7 @@ mod discretise;
 mod layout;
 mod limits;
 mod noise;
+mod noise_check;
 mod period;
 mod poles;
 
@@ -27,9 +28,11 @@ pub use discretise::{
 };
 pub use layout::{NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_S, W_U, W_X, W_XD, W_Z};
 pub use limits::{
-    kept_matrix, largest_period, lowest_cutoff, model_error_margin, radius, stable_with, Limit,
+    cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
+    stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
 };
 pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
+pub use noise_check::{simulated_noise, SimulatedNoise};
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
 pub use poles::{spectral_radius, z_poles, ZPole};
 

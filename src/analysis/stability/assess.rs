@@ -275,7 +275,9 @@ impl Default for AssessSettings {
 }
 
 /// Assesses the stability of a closed loop started at `x0` and integrated with `opts` (no files
-/// written). `name` labels the analysis.
+/// written). `name` labels the analysis. This is the continuous, ideal loop of the thesis: a
+/// digital implementation the loop may carry is left out here (it is assessed by
+/// [`crate::analysis::sampled::assess_sampled`]).
 pub fn assess(
     name: &str,
     cl: &ClosedLoop,
@@ -284,6 +286,9 @@ pub fn assess(
     settings: &AssessSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Analysis, Certificates), SimError> {
+    let mut ideal = cl.clone();
+    ideal.implementation = None;
+    let cl = &ideal;
     let s0 = cl.physics_map_start();
     let s_range = (s0, s0 + 0.1);
     let t = settings.time.min(opts.t_end);
