@@ -3,6 +3,7 @@
 
 use std::process::Command;
 
+use deburr::analysis::sampled::{verify_discrete, DiscreteCertificate};
 use deburr::analysis::stability::{
     verify_certificate, verify_passivity, Certificate, PassivityCertificate,
 };
@@ -98,6 +99,49 @@ fn analyze_rejects_bad_arguments() {
         (vec!["--grid", "1"], "--grid"),
         (vec!["--grid", "65"], "--grid"),
         (vec!["--time", "-1"], "--time"),
+        (vec!["--sample-rate", "0"], "--sample-rate"),
+        (vec!["--sample-rate", "-1000"], "--sample-rate"),
+        (vec!["--sample-rate", "NaN"], "--sample-rate"),
+        (vec!["--delay", "1"], "--sample-rate"),
+        (vec!["--sample-rate", "1000", "--delay", "2"], "--delay"),
+        (
+            vec!["--sample-rate", "1000", "--sensor-cutoff", "-5"],
+            "--sensor-cutoff",
+        ),
+        (
+            vec![
+                "--sample-rate",
+                "1000",
+                "--sensor-order",
+                "3",
+                "--sensor-cutoff",
+                "200",
+            ],
+            "--sensor-order",
+        ),
+        (
+            vec!["--sample-rate", "1000", "--sensor-order", "1"],
+            "--sensor-cutoff",
+        ),
+        (
+            vec![
+                "--sample-rate",
+                "1000",
+                "--sensor-cutoff",
+                "200",
+                "--sensor-damping",
+                "0",
+            ],
+            "--sensor-damping",
+        ),
+        (
+            vec!["--sample-rate", "1000", "--force-noise", "-0.5"],
+            "--force-noise",
+        ),
+        (
+            vec!["--sample-rate", "1000", "--velocity-noise", "inf"],
+            "--velocity-noise",
+        ),
     ] {
         let mut all = vec!["analyze", "sim5", "--out", d.to_str().unwrap()];
         all.extend(args.iter().copied());
@@ -109,4 +153,79 @@ fn analyze_rejects_bad_arguments() {
     }
     let o = deburr(&["analyze", "no-such-scenario"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// The sampled-data assessment from flags: simulation 5 at 1 kHz with a one-sample delay and a
+/// 200 Hz sensor is stable in every mode, and the verdict comes first; the JSON carries the
+/// sampled analysis beside the continuous one; the report directory holds the sampled report and
+/// the deployment table; every discrete certificate written verifies exactly. Simulation 1 at
+/// 1 kHz is unstable while plunging, by a pole named in the verdict.
+#[test]
+fn analyze_sampled_from_flags() {
+    let d = scratch("sampled");
+    let (json, out, certs) = (d.join("a.json"), d.join("report"), d.join("certs"));
+    let o = deburr(&[
+        "analyze",
+        "sim5",
+        "--grid",
+        "0",
+        "--sample-rate",
+        "1000",
+        "--delay",
+        "1",
+        "--sensor-cutoff",
+        "200",
+        "--json",
+        json.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--certificates",
+        certs.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("sampled-data loop of sim5"))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(line.contains("STABLE in all 3 modes"), "{line}");
+    assert!(stdout.contains("1000 Hz (T = 1 ms), delay 1 sample, sensor second order, 200 Hz"));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["scenario"], "sim5");
+    let modes = v["sampled"]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    for m in modes {
+        assert_eq!(m["stable"], true);
+        assert!(m["spectral_radius"].as_f64().unwrap() < 1.0);
+        let n = m["a_d"].as_array().unwrap().len();
+        assert_eq!(m["poles"].as_array().unwrap().len(), n);
+    }
+    assert_eq!(v["sampled"]["implementation"]["delay_samples"], 1);
+    let report = std::fs::read_to_string(out.join("sim5_sampled.md")).unwrap();
+    assert!(report.starts_with("# Sampled-data stability of sim5\n\n**STABLE"));
+    let table = std::fs::read_to_string(out.join("deployment.md")).unwrap();
+    assert_eq!(table.lines().count(), 3, "header, rule, one row");
+    let mut discrete = 0;
+    for e in std::fs::read_dir(&certs).unwrap() {
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(e.unwrap().path()).unwrap()).unwrap();
+        if v["kind"] == "discrete_lyapunov" {
+            verify_discrete(&DiscreteCertificate::from_json(&v).unwrap()).unwrap();
+            discrete += 1;
+        }
+    }
+    assert_eq!(discrete, 3, "one per contact mode");
+
+    let o = deburr(&["analyze", "sim1", "--grid", "0", "--sample-rate", "1000"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("sampled-data loop of sim1"))
+        .unwrap();
+    assert!(
+        line.contains("UNSTABLE in 1 of 3 modes; plunging: z = "),
+        "{line}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -241,16 +241,21 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     // Everything is computed before anything is written.
     let per = 3 * args.grid * args.grid;
     let bar = super::progress_bar((per * scenarios.len()) as u64, "robustness grid points");
+    // Every flag is validated before anything is computed.
+    let implementations: Vec<_> = scenarios
+        .iter()
+        .map(|sc| {
+            args.implementation
+                .resolve(sc.closed_loop.implementation.as_ref())
+        })
+        .collect::<Result<_, _>>()?;
     let mut results = Vec::new();
     let mut sampled = Vec::new();
-    for sc in &scenarios {
+    for (sc, imp) in scenarios.iter().zip(&implementations) {
         let tick = || bar.inc(1);
         results.push(analyze_scenario(sc, args.time, args.grid, &tick)?);
-        let imp = args
-            .implementation
-            .resolve(sc.closed_loop.implementation.as_ref())?;
         sampled.push(match imp {
-            Some(imp) => Some(analyze_sampled(sc, &imp, args.time)?),
+            Some(imp) => Some(analyze_sampled(sc, imp, args.time)?),
             None => None,
         });
     }
@@ -356,6 +361,12 @@ pub fn claim_facts(
             continue;
         }
         let sc = scenario::load(&name)?;
+        if claims.claim.iter().any(|c| {
+            matches!(&c.check, crate::analysis::Check::Fact { key, .. }
+                if key.starts_with(&format!("{name}/sampled/")))
+        }) {
+            sampled_facts(&sc, &mut facts)?;
+        }
         let (a, _) = analyze_scenario(&sc, 5.0, 0, &|| {})?;
         for m in &a.modes {
             let abscissa = m
@@ -384,4 +395,41 @@ pub fn claim_facts(
         }
     }
     Ok(facts)
+}
+
+/// The implementation the claims' sampled facts refer to: 1 kHz, a one-sample delay, an ideal
+/// sensor, no noise, an exact model.
+pub fn claims_implementation() -> crate::sim::Implementation {
+    crate::sim::Implementation::new(1e-3, 1, None, crate::sim::Noise::NONE, None, None)
+        .expect("a valid implementation")
+}
+
+/// The sampled facts of a scenario at [`claims_implementation`], per mode: `radius` (max |z|),
+/// `period_max` and `period_max_delayed` (s; the largest T with every shorter one stable, 0 if
+/// none), `lowest_cutoff` (Hz; the lowest stable sensor cut-off, 1 Hz if stable to the scan's
+/// end, infinite if none).
+fn sampled_facts(
+    sc: &Scenario,
+    facts: &mut std::collections::BTreeMap<String, f64>,
+) -> Result<(), CliError> {
+    use crate::analysis::sampled::Limit;
+    let r = analyze_sampled(sc, &claims_implementation(), 5.0)?;
+    let value = |l: &Limit| match *l {
+        Limit::Never(_) => 0.0,
+        Limit::Found(v) | Limit::BeyondRange(v) => v,
+    };
+    for m in &r.analysis.modes {
+        let key = |what: &str| format!("{}/sampled/{}/{what}", sc.name(), m.name);
+        facts.insert(key("radius"), m.spectral_radius);
+        facts.insert(key("period_max"), value(&m.largest_period_s));
+        facts.insert(
+            key("period_max_delayed"),
+            value(&m.largest_period_delayed_s),
+        );
+        facts.insert(
+            key("lowest_cutoff"),
+            m.cutoff_bands.first().map_or(f64::INFINITY, |b| b.lo),
+        );
+    }
+    Ok(())
 }
