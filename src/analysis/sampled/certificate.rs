@@ -8,9 +8,10 @@ use num_traits::{One, Signed, Zero};
 
 use super::poles::spectral_radius;
 use crate::analysis::stability::exact::{
-    first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
-    round_bits,
+    common_denominator, first_nonpositive_minor, rat, rational_from_json, rationals_from_json,
+    rationals_to_json, round_bits,
 };
+use num_bigint::BigInt;
 
 /// A discrete certificate: the (rational) matrix A_d it speaks of, P, and the certified
 /// contraction ρ: ‖w_(k+1)‖_P ≤ ρ ‖w_k‖_P.
@@ -105,18 +106,23 @@ pub fn verify_discrete(c: &DiscreteCertificate) -> Result<(), DiscreteCertificat
     if !(c.rho.is_positive() && c.rho < BigRational::one()) {
         return Err(DiscreteCertificateError::NotContracting(c.rho.to_string()));
     }
-    if let Some(k) = first_nonpositive_pivot(&c.p) {
+    // In integers: A = Ā/a, P = P̄/p, ρ = r̄/r, so that
+    // (ρ²P − AᵀPA) · p a² r² = r̄² a² P̄ − r² Āᵀ P̄ Ā, a positive multiple.
+    let (pn, _) = common_denominator(&c.p);
+    if let Some(k) = first_nonpositive_minor(&pn) {
         return Err(DiscreteCertificateError::PNotPositive(k));
     }
-    // PA = P A_d, then Q = ρ² P − A_dᵀ (P A_d).
-    let pa: Vec<Vec<BigRational>> = (0..n)
+    let (an, ad) = common_denominator(&c.a);
+    let (rn, rd) = (c.rho.numer().clone(), c.rho.denom().clone());
+    // P̄ Ā.
+    let pa: Vec<Vec<BigInt>> = (0..n)
         .map(|i| {
             (0..n)
                 .map(|j| {
-                    let mut s = BigRational::zero();
+                    let mut s = BigInt::zero();
                     for l in 0..n {
-                        if !c.a[l][j].is_zero() {
-                            s += &c.p[i][l] * &c.a[l][j];
+                        if !an[l][j].is_zero() {
+                            s += &pn[i][l] * &an[l][j];
                         }
                     }
                     s
@@ -124,23 +130,24 @@ pub fn verify_discrete(c: &DiscreteCertificate) -> Result<(), DiscreteCertificat
                 .collect()
         })
         .collect();
-    let rho2 = &c.rho * &c.rho;
-    let q: Vec<Vec<BigRational>> = (0..n)
+    let lead = &rn * &rn * &ad * &ad;
+    let tail = &rd * &rd;
+    let q: Vec<Vec<BigInt>> = (0..n)
         .map(|i| {
             (0..n)
                 .map(|j| {
-                    let mut s = &rho2 * &c.p[i][j];
+                    let mut s = BigInt::zero();
                     for l in 0..n {
-                        if !c.a[l][i].is_zero() {
-                            s -= &c.a[l][i] * &pa[l][j];
+                        if !an[l][i].is_zero() {
+                            s += &an[l][i] * &pa[l][j];
                         }
                     }
-                    s
+                    &lead * &pn[i][j] - &tail * s
                 })
                 .collect()
         })
         .collect();
-    if let Some(k) = first_nonpositive_pivot(&q) {
+    if let Some(k) = first_nonpositive_minor(&q) {
         return Err(DiscreteCertificateError::NotDecreasing(k));
     }
     Ok(())

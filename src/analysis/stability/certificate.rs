@@ -121,6 +121,43 @@ pub(crate) fn first_nonpositive_pivot(m: &[Vec<BigRational>]) -> Option<usize> {
     None
 }
 
+/// The first leading principal minor ≤ 0 of a symmetric integer matrix (so `None` if it is
+/// positive definite, by Sylvester's criterion), by Bareiss' fraction-free elimination: the k-th
+/// pivot is the k-th leading principal minor, every division is exact, and no gcd is taken.
+pub(crate) fn first_nonpositive_minor(m: &[Vec<BigInt>]) -> Option<usize> {
+    let n = m.len();
+    let mut w: Vec<Vec<BigInt>> = m.to_vec();
+    let mut prev = BigInt::from(1);
+    for k in 0..n {
+        if !w[k][k].is_positive() {
+            return Some(k);
+        }
+        for i in k + 1..n {
+            for j in k + 1..n {
+                let v = (&w[k][k] * &w[i][j] - &w[i][k] * &w[k][j]) / &prev;
+                w[i][j] = v;
+            }
+        }
+        prev = w[k][k].clone();
+    }
+    None
+}
+
+/// A rational matrix as integers over one common denominator (the least common multiple of its
+/// entries' denominators): (N, d) with m = N / d, d > 0.
+pub(crate) fn common_denominator(m: &[Vec<BigRational>]) -> (Vec<Vec<BigInt>>, BigInt) {
+    use num_integer::Integer;
+    let mut d = BigInt::from(1);
+    for v in m.iter().flatten() {
+        d = d.lcm(v.denom());
+    }
+    let n = m
+        .iter()
+        .map(|r| r.iter().map(|v| v.numer() * (&d / v.denom())).collect())
+        .collect();
+    (n, d)
+}
+
 /// Verifies P = Pᵀ ≻ 0 and −(AᵀP + PA + 2αP) ≻ 0 exactly.
 pub fn verify_certificate(c: &Certificate) -> Result<(), CertificateError> {
     let n = c.p.len();
@@ -209,5 +246,34 @@ impl Certificate {
             p: rationals_from_json(&v["p"])?,
             alpha: rational_from_json(&v["alpha"])?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bareiss' leading minors and the rational LDLᵀ pivots find the same first non-positive
+    /// index (both are Sylvester's criterion), on definite, semidefinite and indefinite matrices.
+    #[test]
+    fn bareiss_minors_agree_with_ldlt_pivots() {
+        let cases: [[f64; 9]; 5] = [
+            [4.0, 1.0, 0.5, 1.0, 3.0, 0.25, 0.5, 0.25, 2.0],
+            [1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+            [2.0, -1.0, 0.0, -1.0, 2.0, -1.0, 0.0, -1.0, 1e-9],
+            [-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        ];
+        for c in cases {
+            let m: Vec<Vec<BigRational>> = (0..3)
+                .map(|i| (0..3).map(|j| rat(c[3 * i + j] * 0.3)).collect())
+                .collect();
+            let (ints, _) = common_denominator(&m);
+            assert_eq!(
+                first_nonpositive_minor(&ints),
+                first_nonpositive_pivot(&m),
+                "{c:?}"
+            );
+        }
     }
 }

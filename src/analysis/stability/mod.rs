@@ -15,8 +15,8 @@ mod robustness;
 /// Exact rational arithmetic shared with the sampled-data certificates.
 pub(crate) mod exact {
     pub(crate) use super::certificate::{
-        first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
-        round_bits,
+        common_denominator, first_nonpositive_minor, first_nonpositive_pivot, rat,
+        rational_from_json, rationals_from_json, rationals_to_json, round_bits,
     };
 }
 
