@@ -436,3 +436,67 @@ fn predicted_noise_rms_matches_simulation() {
         assert!((f_n / predicted.f_n_rms_n - 1.0).abs() <= 0.2, "{what}");
     }
 }
+
+/// The discrete common-Lyapunov SDP: two diagonal contractions share P = I (found); two
+/// nilpotent matrices (each with max |z| = 0) whose product has |z| = 3.24 can share no quadratic
+/// Lyapunov function (it would make every product of them a contraction): infeasible.
+#[test]
+fn common_discrete_lyapunov_feasible_and_infeasible() {
+    use deburr::analysis::stability::{common_discrete_lyapunov, Common};
+    let a1 = DMatrix::from_row_slice(2, 2, &[0.5, 0.0, 0.0, 0.5]);
+    let a2 = DMatrix::from_row_slice(2, 2, &[0.3, 0.0, 0.0, 0.8]);
+    match common_discrete_lyapunov(&[a1.clone(), a2.clone()]) {
+        Common::Found(p) => {
+            for a in [&a1, &a2] {
+                let q = &p - a.transpose() * &p * a;
+                assert!(q.symmetric_eigenvalues().min() > 0.99, "{q}");
+            }
+        }
+        other => panic!("{other:?}"),
+    }
+    let n1 = DMatrix::from_row_slice(2, 2, &[0.0, 1.8, 0.0, 0.0]);
+    let n2 = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.8, 0.0]);
+    assert!(spectral_radius(&(&n1 * &n2)) > 3.2);
+    assert_eq!(common_discrete_lyapunov(&[n1, n2]), Common::Infeasible);
+}
+
+/// The robust box of simulation 1 at 1 kHz behind a 5 Hz first-order sensor (stable there) while
+/// plunging: a common P over the vertices of p̂ ± 10 % × Λm ×/÷ 2, verified exactly at every
+/// vertex and grid point; with an ideal sensor the vertices are unstable and none is claimed.
+#[test]
+fn robust_box_verifies_or_names_the_unstable_vertex() {
+    use deburr::analysis::sampled::robust_box;
+    use deburr::analysis::stability::OperatingPointSpec;
+    let sc = scenario::load("sim1").unwrap();
+    let s0 = sc.closed_loop.physics_map_start();
+    let spec = OperatingPointSpec {
+        options: &sc.options,
+        x0: sc.x0,
+        t: 5.0,
+        s_range: (s0, s0 + 0.1),
+        gain_mode: 0,
+    };
+    let filtered = implementation(1e-3, 0, Some(SensorFilter::first_order(5.0).unwrap()));
+    let b = robust_box(
+        &sc.closed_loop,
+        &filtered,
+        &spec,
+        ("plunging", Branch::PLUNGING),
+        0.1,
+        2.0,
+    );
+    assert!(b.common_verified, "{b:?}");
+    assert_eq!((b.grid_verified, b.grid_points), (9, 9), "{b:?}");
+    assert!(b.vertex_radii.iter().all(|r| *r < 1.0));
+    let ideal = implementation(1e-3, 0, None);
+    let b = robust_box(
+        &sc.closed_loop,
+        &ideal,
+        &spec,
+        ("plunging", Branch::PLUNGING),
+        0.1,
+        2.0,
+    );
+    assert!(!b.common_verified);
+    assert!(b.note.contains("is unstable"), "{}", b.note);
+}

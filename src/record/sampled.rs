@@ -233,6 +233,20 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
             );
         }
     }
+    for b in &a.robust {
+        s += &format!(
+            "\nrobust box {} (p̂ ± {:.0} %, Λm ×/÷ {}): vertices max |z| = [{}]; {}\n",
+            b.mode,
+            b.model_error * 100.0,
+            b.lambda_factor,
+            b.vertex_radii
+                .iter()
+                .map(|r| format!("{r:.6}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            b.note
+        );
+    }
     if let Some(sim) = simulated {
         s += &format!(
             "\nnoise measured in simulation (noisy − noise-free, t ≥ {} s, seed {}): e_n RMS {:.4} µm, F_n RMS {:.4} N\n",

@@ -14,7 +14,10 @@ use super::limits::{
 use super::noise::{noise_gain, output_rows, NoiseGain};
 use super::period::sampled_point;
 use super::poles::{z_poles, ZPole};
-use crate::analysis::stability::{operating_point, OperatingPoint, CONTACT_MODES};
+use super::robust::{robust_box, RobustBox};
+use crate::analysis::stability::{
+    operating_point, OperatingPoint, OperatingPointSpec, CONTACT_MODES,
+};
 use crate::model::sensor::SensorFilter;
 use crate::sim::{ClosedLoop, Implementation, SimError, SolverOptions, STATES};
 
@@ -72,7 +75,15 @@ pub struct SampledAnalysis {
     pub implementation: ImplementationSummary,
     pub operating_point: OperatingPoint,
     pub modes: Vec<SampledModeReport>,
+    /// Robust stability over p̂ error ±[`BOX_MODEL_ERROR`] × Λm ×/÷ [`BOX_LAMBDA_FACTOR`], per
+    /// gain mode and cutting branch.
+    pub robust: Vec<RobustBox>,
 }
+
+/// The robust box's half-width in relative p̂ error.
+pub const BOX_MODEL_ERROR: f64 = 0.1;
+/// The robust box's factor on Λm.
+pub const BOX_LAMBDA_FACTOR: f64 = 2.0;
 
 fn summary(imp: &Implementation) -> ImplementationSummary {
     ImplementationSummary {
@@ -109,7 +120,8 @@ pub fn assess_sampled(
     let mut continuous = cl.clone();
     continuous.implementation = None;
     let s0 = continuous.physics_map_start();
-    let (flat, op) = operating_point(&continuous, opts, x0, time.min(opts.t_end), (s0, s0 + 0.1))?;
+    let t_op = time.min(opts.t_end);
+    let (flat, op) = operating_point(&continuous, opts, x0, t_op, (s0, s0 + 0.1))?;
     let singular = |_| SimError::Singular { t: op.t };
     let gain_modes = cl.controller.mode_names();
     let mut modes = Vec::new();
@@ -173,12 +185,37 @@ pub fn assess_sampled(
             });
         }
     }
+    let mut robust = Vec::new();
+    for gm in 0..gain_modes.len() {
+        let spec = OperatingPointSpec {
+            options: opts,
+            x0,
+            t: t_op,
+            s_range: (s0, s0 + 0.1),
+            gain_mode: gm,
+        };
+        for (cname, branch) in CONTACT_MODES.iter().take(2) {
+            let mut b = robust_box(
+                cl,
+                imp,
+                &spec,
+                (cname, *branch),
+                BOX_MODEL_ERROR,
+                BOX_LAMBDA_FACTOR,
+            );
+            if gain_modes.len() > 1 {
+                b.mode = format!("{}/{cname}", gain_modes[gm]);
+            }
+            robust.push(b);
+        }
+    }
     Ok((
         SampledAnalysis {
             scenario: name.to_string(),
             implementation: summary(imp),
             operating_point: op,
             modes,
+            robust,
         },
         certs,
     ))

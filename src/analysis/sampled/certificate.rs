@@ -106,6 +106,13 @@ pub fn verify_discrete(c: &DiscreteCertificate) -> Result<(), DiscreteCertificat
     if !(c.rho.is_positive() && c.rho < BigRational::one()) {
         return Err(DiscreteCertificateError::NotContracting(c.rho.to_string()));
     }
+    decreases(c)
+}
+
+/// P = Pᵀ ≻ 0 and ρ²P − A_dᵀ P A_d ≻ 0 exactly, for any ρ > 0 (ρ = 1: the strict decrease that a
+/// common Lyapunov function over several A_d proves). Shapes and symmetry are the caller's.
+pub(super) fn decreases(c: &DiscreteCertificate) -> Result<(), DiscreteCertificateError> {
+    let n = c.p.len();
     // In integers: A = Ā/a, P = P̄/p, ρ = r̄/r, so that
     // (ρ²P − AᵀPA) · p a² r² = r̄² a² P̄ − r² Āᵀ P̄ Ā, a positive multiple.
     let (pn, _) = common_denominator(&c.p);

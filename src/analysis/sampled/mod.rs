@@ -2,7 +2,8 @@
 //! period of the digital controller, its delay, the held torque and the continuous plant with
 //! its sensor filter, linearised exactly into w_(k+1) = A_d w_k + B_w n_k; z-plane poles,
 //! discrete Lyapunov certificates verified in exact rationals, the largest stable sample period,
-//! the lowest sensor cut-off, the largest model error, and the noise-to-error gain.
+//! the bands of stable sensor cut-offs, the largest model error, robust stability over a box of
+//! model error and Λm (a common P over its vertices), and the noise-to-error gain.
 //!
 //! A_d is found two ways that must agree: by dual numbers through one period of the
 //! simulator's own code ([`linearise_period`]), and by the zero-order-hold matrix exponential of
@@ -18,8 +19,12 @@ mod noise;
 mod noise_check;
 mod period;
 mod poles;
+mod robust;
 
-pub use assess::{assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport};
+pub use assess::{
+    assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport, BOX_LAMBDA_FACTOR,
+    BOX_MODEL_ERROR,
+};
 pub use certificate::{
     discrete_certificate, verify_discrete, DiscreteCertificate, DiscreteCertificateError,
 };
@@ -35,6 +40,7 @@ pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
 pub use noise_check::{simulated_noise, SimulatedNoise};
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
 pub use poles::{spectral_radius, z_poles, ZPole};
+pub use robust::{robust_box, RobustBox};
 
 /// Why the sampled loop could not be linearised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

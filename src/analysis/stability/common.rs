@@ -1,5 +1,6 @@
 //! A common quadratic Lyapunov function over several modes (the SDP, with clarabel's PSD cone),
-//! or, when there is none, a minimum dwell time from the modes' own certificates.
+//! continuous (AᵀP + PA ≺ 0) or discrete (AᵀPA − P ≺ 0), or, when there is none, a minimum dwell
+//! time from the modes' own certificates.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -12,7 +13,8 @@ use super::{verify_certificate, Certificate};
 /// The outcome of the common-Lyapunov SDP.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Common {
-    /// P with P ⪰ I and AᵢᵀP + PAᵢ ⪯ −I for every mode, verified exactly for each mode.
+    /// P with P ⪰ I and AᵢᵀP + PAᵢ ⪯ −I (discrete: AᵢᵀPAᵢ − P ⪯ −I) for every mode, as the
+    /// solver returns it (the caller verifies it exactly).
     Found(DMatrix<f64>),
     /// The SDP is infeasible (no common quadratic Lyapunov function exists).
     Infeasible,
@@ -46,6 +48,20 @@ pub(super) fn svec(m: &DMatrix<f64>) -> Vec<f64> {
 
 /// Solves: minimise trace P subject to P − I ⪰ 0 and −(AᵢᵀP + PAᵢ) − I ⪰ 0 for each i.
 pub fn common_lyapunov(modes: &[DMatrix<f64>]) -> Common {
+    common_quadratic(modes, &|a, e| a.transpose() * e + e * a)
+}
+
+/// Solves: minimise trace P subject to P − I ⪰ 0 and −(AᵢᵀPAᵢ − P) − I ⪰ 0 for each i, the
+/// discrete-time common Lyapunov function (proofs/sampled_data.md).
+pub fn common_discrete_lyapunov(modes: &[DMatrix<f64>]) -> Common {
+    common_quadratic(modes, &|a, e| a.transpose() * e * a - e)
+}
+
+/// The SDP over a linear map L(A, P) that the modes' Lyapunov inequality −L(Aᵢ, P) ⪰ I uses.
+fn common_quadratic(
+    modes: &[DMatrix<f64>],
+    lyapunov: &dyn Fn(&DMatrix<f64>, &DMatrix<f64>) -> DMatrix<f64>,
+) -> Common {
     let n = modes[0].nrows();
     if modes.iter().any(|a| a.nrows() != n) {
         return Common::Unresolved("modes of different dimension".into());
@@ -77,10 +93,7 @@ pub fn common_lyapunov(modes: &[DMatrix<f64>]) -> Common {
     b.extend(svec(&eye).iter().map(|v| -v));
     cones.push(SupportedConeT::PSDTriangleConeT(n));
     for a in modes {
-        let cols: Vec<Vec<f64>> = basis
-            .iter()
-            .map(|e| svec(&(a.transpose() * e + e * a)))
-            .collect();
+        let cols: Vec<Vec<f64>> = basis.iter().map(|e| svec(&lyapunov(a, e))).collect();
         for row in 0..nv {
             dense.push(cols.iter().map(|c| c[row]).collect());
         }

@@ -15,8 +15,8 @@ mod robustness;
 /// Exact rational arithmetic shared with the sampled-data certificates.
 pub(crate) mod exact {
     pub(crate) use super::certificate::{
-        common_denominator, first_nonpositive_minor, first_nonpositive_pivot, rat,
-        rational_from_json, rationals_from_json, rationals_to_json, round_bits,
+        common_denominator, first_nonpositive_minor, rat, rational_from_json, rationals_from_json,
+        rationals_to_json, round_bits,
     };
 }
 
@@ -25,7 +25,7 @@ pub use assess::{
     ModeReport, CONTACT_MODES,
 };
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
-pub use common::{common_lyapunov, dwell_time, verify_common, Common};
+pub use common::{common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, Common};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
 pub use linearise::{

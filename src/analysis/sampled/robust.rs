@@ -1,0 +1,188 @@
+//! Robust stability of the sampled loop over a box of model error and process parameter: a
+//! common discrete Lyapunov function over the box's vertices (clarabel's PSD cone), verified
+//! exactly at each vertex and, as evidence between them, at interior grid points
+//! (proofs/sampled_data.md).
+
+use nalgebra::DMatrix;
+use num_rational::BigRational;
+use serde::Serialize;
+
+use super::certificate::{decreases, DiscreteCertificate};
+use super::discretise::{discrete_model, sampled_parts};
+use super::limits::{is_stable, kept_matrix};
+use super::noise::discrete_lyapunov;
+use super::period::sampled_point;
+use super::poles::spectral_radius;
+use crate::analysis::stability::exact::rat;
+use crate::analysis::stability::{
+    common_discrete_lyapunov, grid_operating_point, Common, OperatingPointSpec,
+};
+use crate::model::grinding::Branch;
+use crate::sim::{ClosedLoop, Implementation};
+
+/// The box: p̂ = (1 + ε) p for ε ∈ [−e, e] (uniform over p̂1…p̂3) and Λm ∈ [Λm/f, Λm f].
+#[derive(Debug, Clone, Serialize)]
+pub struct RobustBox {
+    pub mode: String,
+    pub model_error: f64,
+    pub lambda_factor: f64,
+    /// max |z| at the four vertices (ε, Λm): (−, /f), (+, /f), (−, ×f), (+, ×f); NaN where the
+    /// operating point could not be found.
+    pub vertex_radii: Vec<f64>,
+    /// A common P over the vertices was found and verified exactly at every vertex.
+    pub common_verified: bool,
+    /// Points of the 3 × 3 grid (ε ∈ {−e, 0, e} × Λm ∈ {/f, 1, ×f}) where the common P's decrease
+    /// was verified exactly, of those evaluated.
+    pub grid_verified: usize,
+    pub grid_points: usize,
+    pub note: String,
+}
+
+/// The common P, if the SDP finds one, as rationals.
+fn rational(p: &DMatrix<f64>) -> Vec<Vec<BigRational>> {
+    let n = p.nrows();
+    (0..n)
+        .map(|i| (0..n).map(|j| rat(0.5 * (p[(i, j)] + p[(j, i)]))).collect())
+        .collect()
+}
+
+fn verifies(p: &[Vec<BigRational>], a: &DMatrix<f64>) -> bool {
+    let n = a.nrows();
+    let c = DiscreteCertificate {
+        a: (0..n)
+            .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
+            .collect(),
+        p: p.to_vec(),
+        rho: BigRational::from_integer(1.into()),
+    };
+    p.len() == n && decreases(&c).is_ok()
+}
+
+/// The robust box of the implementation `imp` of the loop `cl` (the scenario's, not flattened)
+/// on the contact branch `branch` in gain mode `spec.gain_mode`: each Λm's operating point is
+/// re-solved (the continuous flat-edge run, as the robustness maps), each ε changes the inner
+/// loop's model. What a verified common P proves: every A_d in the convex hull of the four vertex
+/// matrices is Schur-stable with the one quadratic function (A ↦ AᵀPA is matrix-convex), and so is
+/// any switching among them. What it does not: A_d(ε, Λm) is not affine in (ε, Λm), so a point
+/// inside the box need not lie in that hull; the 3 × 3 grid checks some, as evidence only.
+pub fn robust_box(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    spec: &OperatingPointSpec<'_>,
+    branch: (&str, Branch),
+    model_error: f64,
+    lambda_factor: f64,
+) -> RobustBox {
+    let mut ideal = cl.clone();
+    ideal.implementation = None;
+    let lambdas = [1.0 / lambda_factor, 1.0, lambda_factor];
+    let errors = [-model_error, 0.0, model_error];
+    // A_d on its kept states at (ε, Λm), or None.
+    let mut grid: Vec<Vec<Option<DMatrix<f64>>>> = vec![vec![None; 3]; 3];
+    for (il, &f) in lambdas.iter().enumerate() {
+        let mut c = ideal.clone();
+        c.grinding.removal_parameter *= f;
+        let Ok((mut flat, op)) = grid_operating_point(&c, spec) else {
+            continue;
+        };
+        flat.forced_branch = Some(branch.1);
+        for (ie, &e) in errors.iter().enumerate() {
+            let mut trial = imp.clone();
+            trial.model = match cl.arm.perturbed([e; 3], 0.0, 0.0) {
+                Ok(m) => Some(m),
+                Err(_) => continue,
+            };
+            let a = sampled_point(&flat, &trial, &op, spec.gain_mode).and_then(|w0| {
+                sampled_parts(&flat, &trial, &op, &w0, spec.gain_mode).map(|parts| {
+                    kept_matrix(&discrete_model(&parts, trial.sample_period, trial.delay_samples).0)
+                        .1
+                })
+            });
+            grid[il][ie] = a.ok();
+        }
+    }
+    let corners = [(0, 0), (0, 2), (2, 0), (2, 2)];
+    let vertex: Vec<Option<&DMatrix<f64>>> =
+        corners.iter().map(|&(l, e)| grid[l][e].as_ref()).collect();
+    let vertex_radii: Vec<f64> = vertex
+        .iter()
+        .map(|a| a.map_or(f64::NAN, spectral_radius))
+        .collect();
+    let mut out = RobustBox {
+        mode: branch.0.to_string(),
+        model_error,
+        lambda_factor,
+        vertex_radii: vertex_radii.clone(),
+        common_verified: false,
+        grid_verified: 0,
+        grid_points: grid.iter().flatten().filter(|a| a.is_some()).count(),
+        note: String::new(),
+    };
+    if vertex.iter().any(|a| a.is_none()) {
+        out.note = "an operating point or linearisation at a vertex failed".into();
+        return out;
+    }
+    let mats: Vec<DMatrix<f64>> = vertex.iter().map(|a| (*a.unwrap()).clone()).collect();
+    if mats.iter().any(|a| a.nrows() != mats[0].nrows()) {
+        out.note = "the vertices keep different states".into();
+        return out;
+    }
+    if let Some(k) = vertex_radii.iter().position(|r| !is_stable(*r)) {
+        out.note = format!(
+            "vertex {} is unstable (max |z| = {:.6}): no common function can exist",
+            k + 1,
+            vertex_radii[k]
+        );
+        return out;
+    }
+    // Coordinates in which the nominal loop's own Lyapunov function is |v|²: v = Lᵀ w with
+    // P₀ = L Lᵀ solving A₀ᵀP₀A₀ − P₀ = −I, A' = Lᵀ A L⁻ᵀ. The states' scales (m, m/s, N, N·m)
+    // differ by ten orders of magnitude; in these the SDP is well conditioned.
+    let nominal = grid[1][1].as_ref().unwrap_or(&mats[0]);
+    let Some(l) = discrete_lyapunov(
+        &nominal.transpose(),
+        &DMatrix::identity(nominal.nrows(), nominal.nrows()),
+    )
+    .and_then(|p0| p0.cholesky())
+    .map(|c| c.l()) else {
+        out.note = "the nominal loop's Lyapunov equation has no positive definite solution".into();
+        return out;
+    };
+    let Some(l_inv_t) = l.transpose().try_inverse() else {
+        out.note = "the nominal Lyapunov function is singular".into();
+        return out;
+    };
+    let scaled: Vec<DMatrix<f64>> = mats.iter().map(|a| l.transpose() * a * &l_inv_t).collect();
+    let p = match common_discrete_lyapunov(&scaled) {
+        Common::Found(p) => &l * p * l.transpose(),
+        Common::Infeasible => {
+            out.note = "no common quadratic Lyapunov function over the vertices (SDP infeasible): \
+                        each vertex is stable, robust stability over the box is not shown"
+                .into();
+            return out;
+        }
+        Common::Unresolved(s) => {
+            out.note = format!("the SDP did not resolve ({s})");
+            return out;
+        }
+    };
+    let pr = rational(&p);
+    out.common_verified = mats.iter().all(|a| verifies(&pr, a));
+    out.grid_verified = grid
+        .iter()
+        .flatten()
+        .flatten()
+        .filter(|a| verifies(&pr, a))
+        .count();
+    out.note = if out.common_verified {
+        format!(
+            "a common P verified exactly at the 4 vertices: every A_d in their convex hull, and any \
+             switching among them, is stable; it also verifies at {} of the {} grid points (the \
+             true A_d(ε, Λm) is not affine, so between grid points this is evidence, not proof)",
+            out.grid_verified, out.grid_points
+        )
+    } else {
+        "the SDP's P does not verify exactly at every vertex".into()
+    };
+    out
+}
