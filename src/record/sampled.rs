@@ -139,7 +139,7 @@ pub fn sampled_verdict(a: &SampledAnalysis) -> String {
             .map(|m| m.spectral_radius)
             .fold(0.0, f64::max);
         return format!(
-            "STABLE in all {} modes (largest |z| = {worst:.6})",
+            "STABLE in all {} modes (largest |z| = {worst:.9})",
             a.modes.len()
         );
     }

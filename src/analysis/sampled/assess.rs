@@ -14,7 +14,7 @@ use super::limits::{
 use super::noise::{noise_gain, output_rows, NoiseGain};
 use super::period::sampled_point;
 use super::poles::{z_poles, ZPole};
-use super::robust::{robust_box, RobustBox};
+use super::robust::{box_operating_points, robust_box_at, RobustBox};
 use crate::analysis::stability::{
     operating_point, OperatingPoint, OperatingPointSpec, CONTACT_MODES,
 };
@@ -81,9 +81,9 @@ pub struct SampledAnalysis {
 }
 
 /// The robust box's half-width in relative p̂ error.
-pub const BOX_MODEL_ERROR: f64 = 0.1;
+pub const BOX_MODEL_ERROR: f64 = 0.05;
 /// The robust box's factor on Λm.
-pub const BOX_LAMBDA_FACTOR: f64 = 2.0;
+pub const BOX_LAMBDA_FACTOR: f64 = 1.25;
 
 fn summary(imp: &Implementation) -> ImplementationSummary {
     ImplementationSummary {
@@ -194,11 +194,13 @@ pub fn assess_sampled(
             s_range: (s0, s0 + 0.1),
             gain_mode: gm,
         };
+        let ops = box_operating_points(cl, &spec, BOX_LAMBDA_FACTOR);
         for (cname, branch) in CONTACT_MODES.iter().take(2) {
-            let mut b = robust_box(
+            let mut b = robust_box_at(
                 cl,
                 imp,
-                &spec,
+                &ops,
+                gm,
                 (cname, *branch),
                 BOX_MODEL_ERROR,
                 BOX_LAMBDA_FACTOR,

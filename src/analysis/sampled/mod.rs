@@ -40,7 +40,7 @@ pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
 pub use noise_check::{simulated_noise, SimulatedNoise};
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
 pub use poles::{spectral_radius, z_poles, ZPole};
-pub use robust::{robust_box, RobustBox};
+pub use robust::{box_operating_points, robust_box, robust_box_at, RobustBox};
 
 /// Why the sampled loop could not be linearised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -15,7 +15,7 @@ use super::period::sampled_point;
 use super::poles::spectral_radius;
 use crate::analysis::stability::exact::rat;
 use crate::analysis::stability::{
-    common_discrete_lyapunov, grid_operating_point, Common, OperatingPointSpec,
+    common_discrete_lyapunov, grid_operating_point, Common, OperatingPoint, OperatingPointSpec,
 };
 use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, Implementation};
@@ -73,18 +73,55 @@ pub fn robust_box(
     model_error: f64,
     lambda_factor: f64,
 ) -> RobustBox {
+    let ops = box_operating_points(cl, spec, lambda_factor);
+    robust_box_at(
+        cl,
+        imp,
+        &ops,
+        spec.gain_mode,
+        branch,
+        model_error,
+        lambda_factor,
+    )
+}
+
+/// The operating points of the box's Λm values (Λm/f, Λm, Λm f), each re-solved on the ideal
+/// continuous loop, or `None` where the run fails.
+pub fn box_operating_points(
+    cl: &ClosedLoop,
+    spec: &OperatingPointSpec<'_>,
+    lambda_factor: f64,
+) -> Vec<Option<(ClosedLoop, OperatingPoint)>> {
     let mut ideal = cl.clone();
     ideal.implementation = None;
-    let lambdas = [1.0 / lambda_factor, 1.0, lambda_factor];
+    [1.0 / lambda_factor, 1.0, lambda_factor]
+        .iter()
+        .map(|&f| {
+            let mut c = ideal.clone();
+            c.grinding.removal_parameter *= f;
+            grid_operating_point(&c, spec).ok()
+        })
+        .collect()
+}
+
+/// [`robust_box`] at operating points already solved by [`box_operating_points`].
+pub fn robust_box_at(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    ops: &[Option<(ClosedLoop, OperatingPoint)>],
+    gain_mode: usize,
+    branch: (&str, Branch),
+    model_error: f64,
+    lambda_factor: f64,
+) -> RobustBox {
     let errors = [-model_error, 0.0, model_error];
     // A_d on its kept states at (ε, Λm), or None.
     let mut grid: Vec<Vec<Option<DMatrix<f64>>>> = vec![vec![None; 3]; 3];
-    for (il, &f) in lambdas.iter().enumerate() {
-        let mut c = ideal.clone();
-        c.grinding.removal_parameter *= f;
-        let Ok((mut flat, op)) = grid_operating_point(&c, spec) else {
+    for (il, found) in ops.iter().enumerate().take(3) {
+        let Some((flat, op)) = found else {
             continue;
         };
+        let mut flat = flat.clone();
         flat.forced_branch = Some(branch.1);
         for (ie, &e) in errors.iter().enumerate() {
             let mut trial = imp.clone();
@@ -92,8 +129,8 @@ pub fn robust_box(
                 Ok(m) => Some(m),
                 Err(_) => continue,
             };
-            let a = sampled_point(&flat, &trial, &op, spec.gain_mode).and_then(|w0| {
-                sampled_parts(&flat, &trial, &op, &w0, spec.gain_mode).map(|parts| {
+            let a = sampled_point(&flat, &trial, op, gain_mode).and_then(|w0| {
+                sampled_parts(&flat, &trial, op, &w0, gain_mode).map(|parts| {
                     kept_matrix(&discrete_model(&parts, trial.sample_period, trial.delay_samples).0)
                         .1
                 })
