@@ -229,3 +229,19 @@ fn analyze_sampled_from_flags() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A scenario's own `[implementation]` is analysed without flags: `sim5-deployed` (1 kHz, one-
+/// sample delay, 200 Hz sensor, noise, 5 % model error) gets its sampled verdict, and its noise
+/// is measured in simulation beside the prediction.
+#[test]
+fn analyze_uses_the_scenarios_implementation() {
+    let o = deburr(&["analyze", "sim5-deployed", "--grid", "0"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("sampled-data loop of sim5-deployed: STABLE"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("the inner loop on its own (erroneous) model"));
+    assert!(stdout.contains("noise measured in simulation"), "{stdout}");
+}
