@@ -274,3 +274,46 @@ fn sensor_filter_responses() {
     assert!(SensorFilter::first_order(0.0).is_err());
     assert!(SensorFilter::second_order(100.0, -1.0).is_err());
 }
+
+/// The CSV carries the sensor's reading: two more columns, `f_sensor_n` and `f_sensor_t`, on
+/// every row, holding the samples' values to full precision; behind a 20 Hz first-order sensor
+/// the reading lags the force (they differ) but follows it on average (unit DC gain: the means
+/// over the last 5 s agree to 2 %).
+#[test]
+fn csv_carries_the_sensor_reading() {
+    let mut sc = load("sim5");
+    let imp = Implementation::new(
+        1e-3,
+        0,
+        Some(SensorFilter::first_order(20.0).unwrap()),
+        Noise::NONE,
+        None,
+        None,
+    )
+    .unwrap();
+    sc.closed_loop.implementation = Some(imp);
+    let tr = run(&sc).unwrap();
+    let csv = tr.to_csv();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&header[header.len() - 2..], ["f_sensor_n", "f_sensor_t"]);
+    let (kn, kf) = (
+        header.len() - 2,
+        header.iter().position(|h| *h == "f_n").unwrap(),
+    );
+    let (mut sensor, mut force, mut differ) = (0.0, 0.0, 0usize);
+    for (line, s) in lines.zip(&tr.samples) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), header.len());
+        let fs: f64 = cells[kn].parse().unwrap();
+        assert_eq!(fs, s.f_sensor[0]);
+        assert_eq!(cells[kf].parse::<f64>().unwrap(), s.f_n);
+        if s.t >= 5.0 {
+            sensor += fs;
+            force += s.f_n;
+        }
+        differ += usize::from(fs != s.f_n);
+    }
+    assert!(differ > tr.samples.len() / 2, "the reading lags the force");
+    assert!((sensor / force - 1.0).abs() < 0.02, "{sensor} vs {force}");
+}

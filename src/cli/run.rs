@@ -16,7 +16,7 @@ use crate::sim::{simulate, Method, SolverStats, Trace};
 pub struct RunArgs {
     /// A built-in scenario (see `deburr list`) or a scenario file.
     scenario: String,
-    /// Write the sampled run as CSV (SPEC.md's columns first).
+    /// Write the sampled run as CSV (columns and units: docs/recordings.md).
     #[arg(long)]
     csv: Option<PathBuf>,
     /// Write the summary (and convergence report) as JSON.

@@ -59,9 +59,9 @@ impl Trace {
         }
     }
 
-    /// The CSV header (SPEC.md's columns first).
+    /// The CSV header; the columns and their units are listed in docs/recordings.md.
     pub const CSV_HEADER: &'static str =
-        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2";
+        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2,f_sensor_n,f_sensor_t";
 
     /// The trace as CSV text, one row per sample, full precision (`{:e}` round-trips f64).
     pub fn to_csv(&self) -> String {
@@ -72,7 +72,7 @@ impl Trace {
             use std::fmt::Write;
             let _ = writeln!(
                 s,
-                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e}",
+                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e}",
                 p.t,
                 p.x,
                 p.y,
@@ -92,6 +92,8 @@ impl Trace {
                 p.q[1],
                 p.qd[0],
                 p.qd[1],
+                p.f_sensor[0],
+                p.f_sensor[1],
             );
         }
         s
