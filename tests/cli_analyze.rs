@@ -203,6 +203,14 @@ fn analyze_sampled_from_flags() {
     assert_eq!(v["sampled"]["implementation"]["delay_samples"], 1);
     let report = std::fs::read_to_string(out.join("sim5_sampled.md")).unwrap();
     assert!(report.starts_with("# Sampled-data stability of sim5\n\n**STABLE"));
+    assert!(report.contains("![z-plane poles](sim5_zpoles.svg)"));
+    let svg = std::fs::read_to_string(out.join("sim5_zpoles.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert!(
+        doc.descendants()
+            .any(|n| n.text().is_some_and(|t| t.contains("z-plane poles"))),
+        "the figure's caption"
+    );
     let table = std::fs::read_to_string(out.join("deployment.md")).unwrap();
     assert_eq!(table.lines().count(), 3, "header, rule, one row");
     let mut discrete = 0;

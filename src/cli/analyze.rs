@@ -14,7 +14,7 @@ use crate::analysis::sampled::{
 use crate::analysis::stability::{assess, Analysis, AssessSettings, Certificates};
 use crate::record::{
     deployment_row, passivity_svg, pole_map_svg, robustness_svg, sampled_report, sampled_summary,
-    stability_report, stability_summary, write_atomic, DEPLOYMENT_HEADER,
+    stability_report, stability_summary, write_atomic, z_pole_map_svg, DEPLOYMENT_HEADER,
 };
 use crate::scenario::{self, Scenario};
 
@@ -303,9 +303,17 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
                     .iter()
                     .map(|(m, _)| format!("{}__{m}.json", a.scenario))
                     .collect();
+                let fig = format!("{}_zpoles.svg", a.scenario);
+                files.push((
+                    dir.join(&fig),
+                    z_pole_map_svg(&r.analysis)
+                        .map_err(svg_error(&fig))?
+                        .into_bytes(),
+                ));
                 files.push((
                     dir.join(format!("{}_sampled.md", a.scenario)),
-                    sampled_report(&r.analysis, r.simulated.as_ref(), &names).into_bytes(),
+                    sampled_report(&r.analysis, r.simulated.as_ref(), &names, Some(&fig))
+                        .into_bytes(),
                 ));
             }
         }

@@ -15,7 +15,8 @@ pub use plots::{plot_errors, plot_forces};
 pub use report::reproduce_report;
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
 pub use sampled::{
-    deployment_row, sampled_report, sampled_summary, sampled_verdict, DEPLOYMENT_HEADER,
+    deployment_row, sampled_report, sampled_summary, sampled_verdict, z_pole_map_svg,
+    DEPLOYMENT_HEADER,
 };
 pub use stability::{
     passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary,

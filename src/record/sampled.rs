@@ -272,6 +272,7 @@ pub fn sampled_report(
     a: &SampledAnalysis,
     simulated: Option<&SimulatedNoise>,
     certificates: &[String],
+    figure: Option<&str>,
 ) -> String {
     let mut s = format!(
         "# Sampled-data stability of {}\n\n**{}**\n\nImplementation: {}.\n\nLinearised at the continuous loop's operating point: {} (proofs/sampled_data.md).\n\n",
@@ -303,6 +304,9 @@ pub fn sampled_report(
                 .map(|n| format!("{:.3} N", n.f_n_rms_n))
                 .unwrap_or("—".into()),
         );
+    }
+    if let Some(f) = figure {
+        s += &format!("\n![z-plane poles]({f})\n");
     }
     if let Some(sim) = simulated {
         s += &format!(
@@ -425,3 +429,67 @@ pub fn deployment_row(
 
 /// The deployment table's header.
 pub const DEPLOYMENT_HEADER: &str = "| scenario | controller | at 1/T, no delay | at 1/T, one-sample delay | stable T, no delay (cutting modes) | stable T, one-sample delay (cutting modes) | stable sensor cut-offs at T (cutting modes) | p̂ error tolerated (cutting modes) | e_n RMS predicted, µm (plunging / retracting) | e_n RMS simulated, µm | F_n RMS predicted vs simulated, N |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+/// The z-plane pole map of a sampled assessment as SVG: every mode's poles and the unit circle
+/// (stable inside), equal axes.
+pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
+    use plotters::prelude::*;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (760, 780)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let r = a
+            .modes
+            .iter()
+            .flat_map(|m| m.poles.iter().map(|p| p.modulus))
+            .fold(1.0, f64::max)
+            * 1.1;
+        let mut c = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "{}: z-plane poles at T = {} ms (stable inside the unit circle)",
+                    a.scenario,
+                    a.implementation.sample_period_s * 1e3
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(55)
+            .build_cartesian_2d(-r..r, -r..r)
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh()
+            .x_desc("Re z")
+            .y_desc("Im z")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        c.draw_series(LineSeries::new(
+            (0..=360).map(|k| {
+                let t = (k as f64).to_radians();
+                (t.cos(), t.sin())
+            }),
+            BLACK.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
+        let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+        for (k, m) in a.modes.iter().enumerate() {
+            let col = colors[k % colors.len()];
+            c.draw_series(
+                m.poles
+                    .iter()
+                    .map(|p| Cross::new((p.re, p.im), 5, col.stroke_width(2))),
+            )
+            .map_err(|e| e.to_string())?
+            .label(format!("{} (max |z| = {:.6})", m.name, m.spectral_radius))
+            .legend(move |(x, y)| Cross::new((x + 10, y), 5, col.stroke_width(2)));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
