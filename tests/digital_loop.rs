@@ -26,8 +26,8 @@ fn max_abs_after(tr: &Trace, t0: f64, f: impl Fn(&deburr::sim::Sample) -> f64) -
 /// Item 0 of the deployable loop: sampled at 0.1, 1 and 5 ms every thesis scenario runs to its
 /// end, or stops with [`SimError::Unstable`] (the tracking error past 50 mm), never with a
 /// solver failure. Simulation 4 (hybrid impedance) is the one that diverges, at every period:
-/// its continuous loop is already unstable while retracting (0.178 ± 8.36i 1/s,
-/// docs/stability.md), and it drifts off the path along t.
+/// stiction holds its joint 1 against the grinding force and the tool falls behind the path
+/// along t (`sim4_sampled_stalls_by_stiction_against_the_grinding_force`).
 #[test]
 fn every_scenario_sampled_runs_to_the_end_or_diverges() {
     let names = [
@@ -316,4 +316,44 @@ fn csv_carries_the_sensor_reading() {
     }
     assert!(differ > tr.samples.len() / 2, "the reading lags the force");
     assert!((sensor / force - 1.0).abs() < 0.02, "{sensor} vs {force}");
+}
+
+/// Why simulation 4 diverges when sampled (docs/deployment.md): joint 1 starts at rest, and
+/// stiction holds it for the first 5 s. The torque the controller commands on it passes th1 =
+/// 5.5 N·m at about 2.2 s and reaches 17 N·m, but the holding torque (what friction must supply
+/// to keep q̇1 = 0) stays inside ±th1: with joint 1 held, joint 2 alone moves the tool, on an arc
+/// that pushes it into the material (e_n → −1.2 mm), and the tangential grinding force F_t = μ F_n
+/// (7 → 48 N) grows with the command and cancels it on joint 1. The continuous loop never holds a
+/// joint (its friction is th·sign(q̇) with sign(0) = 0: no stiction at rest).
+#[test]
+fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
+    let mut sc = load("sim4");
+    sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
+    sc.options.t_end = 5.0;
+    let tr = run(&sc).unwrap();
+    let th1 = sc.closed_loop.arm.params().friction.th1;
+    let mut max_hold: f64 = 0.0;
+    for s in &tr.samples {
+        assert_eq!(s.qd[0], 0.0, "joint 1 moves at t = {}", s.t);
+        let hold = sc
+            .closed_loop
+            .plant_response(
+                &nalgebra::Vector2::new(s.q[0], s.q[1]),
+                &nalgebra::Vector2::new(s.qd[0], s.qd[1]),
+                &nalgebra::Vector2::new(s.tau1, s.tau2),
+                [true, false],
+            )
+            .friction[0];
+        assert!(hold.abs() <= th1, "holding torque {hold} at t = {}", s.t);
+        max_hold = max_hold.max(hold.abs());
+    }
+    let last = tr.samples.last().unwrap();
+    assert!(last.tau1.abs() > 3.0 * th1, "τ1 = {}", last.tau1);
+    assert!(
+        last.f_t > 40.0 && last.e_n < -1e-3,
+        "F_t {} e_n {}",
+        last.f_t,
+        last.e_n
+    );
+    assert!(max_hold > 0.8 * th1, "{max_hold}");
 }
