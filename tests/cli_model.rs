@@ -26,7 +26,7 @@ fn nums(v: &Value) -> Vec<f64> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
     /// `deburr model --json` agrees with the independent rigid-body model (tests/common/
-    /// rigid_body.rs) to 1e-12 relative at random states, for every field SPEC.md names.
+    /// rigid_body.rs) to 1e-12 relative at random states, for every field docs/conventions.md names.
     #[test]
     fn model_json_matches_independent_rigid_body(q in joint_angles(), qd in joint_rates()) {
         let out = deburr(&["model", &format!("--q={},{}", q[0], q[1]), &format!("--qd={},{}", qd[0], qd[1]), "--json"]);

@@ -1,5 +1,5 @@
 //! Rough edges: the Park–Miller generator, random burrs, scallops, large burrs, measured
-//! profiles (SPEC.md "Rough edges").
+//! profiles (docs/edges.md).
 
 mod common;
 
@@ -9,7 +9,7 @@ use deburr::model::edge::{
 use num_dual::Dual64;
 use proptest::prelude::*;
 
-/// The generator's check values of SPEC.md: 16807, 282475249, 1622650073, …, the 10 000th is
+/// The generator's check values (docs/edges.md): 16807, 282475249, 1622650073, …, the 10 000th is
 /// 1043618065; skip-ahead equals stepping.
 #[test]
 fn park_miller_check_values() {
@@ -120,7 +120,7 @@ fn scallop_height_and_period() {
 }
 
 /// Erratum E16: a 30 mm ball with 5 mm pass spacing leaves cusps of R − √(R² − p²/4) = 0.210 mm
-/// (p²/(8R) = 0.208 mm), not the 0.25 mm the thesis states (SPEC.md keeps 0.25 mm as stated).
+/// (p²/(8R) = 0.208 mm), not the 0.25 mm the thesis states (we keep 0.25 mm as stated: docs/edges.md, errata E16).
 #[test]
 fn scallop_height_of_thesis_tool() {
     let (r, p): (f64, f64) = (0.015, 0.005);

@@ -77,7 +77,7 @@ proptest! {
     }
 }
 
-/// The closed form's p1, p2, p3 (chapter II, corrected p2) as SPEC.md gives them, and as SymPy
+/// The closed form's p1, p2, p3 (chapter II, corrected p2) as docs/conventions.md gives them, and as SymPy
 /// derives them from the Lagrangian.
 #[test]
 fn lumped_inertias_match_spec_and_sympy() {

@@ -53,7 +53,7 @@ proptest! {
     }
 }
 
-/// The start point (0.1, 0.4) m on the q2 > 0 branch is q ≈ (40.57°, 95.71°) (SPEC.md).
+/// The start point (0.1, 0.4) m on the q2 > 0 branch is q ≈ (40.57°, 95.71°) (docs/conventions.md).
 #[test]
 fn start_point_joint_angles() {
     let arm = Scara::berkeley();

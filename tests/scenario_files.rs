@@ -127,7 +127,7 @@ fn cli_rejects_bad_scenario_without_writing() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `deburr run sim5 --csv` writes SPEC.md's columns, one row per millisecond.
+/// `deburr run sim5 --csv` writes the CSV columns of docs/recordings.md, one row per millisecond.
 #[test]
 fn cli_run_writes_csv() {
     let dir = std::env::temp_dir().join(format!("deburr-run-{}", std::process::id()));

@@ -35,7 +35,7 @@ pub struct ModelArgs {
     robot: Option<PathBuf>,
 }
 
-/// What `deburr model --json` prints (SPEC.md), SI units; matrices as rows.
+/// What `deburr model --json` prints (docs/conventions.md), SI units; matrices as rows.
 #[derive(Debug, Serialize)]
 pub struct ModelReport {
     /// Tool point [x, y], m.

@@ -1,10 +1,10 @@
 //! Gain scheduling between position-dominated and force-dominated simultaneous position/force
-//! control (simulations 7, 8), with the switching rule of SPEC.md.
+//! control (simulations 7, 8), with the default switching rule of docs/conventions.md.
 
 use super::SimultaneousPF;
 use crate::error::{require_non_negative, require_positive, ModelError};
 
-/// When to switch (SPEC.md, every threshold settable): to force mode when
+/// When to switch (docs/conventions.md, every threshold settable): to force mode when
 /// F_n ≥ `switch_fraction`·F_limit; back to position mode once force mode has lasted at least
 /// `min_dwell` and the tool is back on the desired contour, e_n = n_d − n ≤ `return_error`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +24,7 @@ pub struct ScheduleRule {
 }
 
 impl ScheduleRule {
-    /// The default rule of SPEC.md for a force limit in N.
+    /// The default rule (docs/conventions.md) for a force limit in N.
     pub fn spec(force_limit: f64) -> Self {
         ScheduleRule {
             force_limit,

@@ -1,5 +1,5 @@
 //! The scenario file's TOML schema, read with serde. Every table rejects unknown keys.
-//! Units are SI unless a field's name says otherwise (`_kgf`: kilogram-force, SPEC.md).
+//! Units are SI unless a field's name says otherwise (`_kgf`: kilogram-force, docs/conventions.md).
 
 use serde::Deserialize;
 
@@ -212,7 +212,7 @@ pub struct GrindingSpec {
     /// μ.
     #[serde(default = "mu")]
     pub mu: f64,
-    /// Λm in m³/(s·kgf) (the thesis' unit, per second: SPEC.md).
+    /// Λm in m³/(s·kgf) (the thesis' unit, per second: docs/conventions.md).
     pub removal_parameter_kgf: Option<f64>,
     /// Λm in m³/(s·N).
     pub removal_parameter: Option<f64>,
@@ -320,7 +320,7 @@ pub struct GainsSpec {
     pub desired_force: Option<[f64; 2]>,
 }
 
-/// The switching rule (SPEC.md defaults).
+/// The switching rule (docs/conventions.md defaults).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScheduleSpec {

@@ -189,7 +189,7 @@ fn map(
     }
 }
 
-/// Λm range of Hahn and Lindsay that SPEC.md gives, m³/(s·kgf).
+/// Λm range of Hahn and Lindsay (docs/conventions.md), m³/(s·kgf).
 pub const LAMBDA_RANGE: (f64, f64) = (2e-10, 1e-8);
 
 /// Stability over Λm (2e-10 … 1e-8 m³/(s·kgf), log) × μ (0.3 … 1.0).

@@ -20,7 +20,7 @@ pub struct Ellipse {
 }
 
 impl Ellipse {
-    /// Simulation 10's ellipse: a = 0.4, b = 0.2, g = 0, h = 0.25 m (SPEC.md).
+    /// Simulation 10's ellipse: a = 0.4, b = 0.2, g = 0, h = 0.25 m (docs/conventions.md).
     pub const THESIS: Ellipse = Ellipse {
         a: 0.4,
         b: 0.2,

@@ -6,7 +6,7 @@ use super::TaskMap;
 use crate::model::scalar::Scalar;
 
 /// The straight edge y = y0 (m), the material on the side of larger y: n = y, t = x, so the
-/// desired contour is n = y0 (SPEC.md).
+/// desired contour is n = y0 (docs/conventions.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StraightEdge {
     /// The desired contour's height y0 in m (0.4 m in the thesis).

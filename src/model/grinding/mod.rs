@@ -1,7 +1,7 @@
 //! The grinding-force model of chapter II: the nonlinear law (2.7)–(2.17), its linearisation
 //! (2.18)–(2.21) and the environment's impedance (2.22).
 //!
-//! Task-space vectors are ordered X = [n, t] and F = [F_n, F_t] (SPEC.md).
+//! Task-space vectors are ordered X = [n, t] and F = [F_n, F_t] (docs/conventions.md).
 
 mod force;
 mod geometry;

@@ -2,7 +2,7 @@
 
 use crate::error::{require_non_negative, require_positive, ModelError};
 
-/// One kilogram-force in newtons (SPEC.md: the thesis quotes forces in "kg").
+/// One kilogram-force in newtons (docs/conventions.md: the thesis quotes forces in "kg").
 pub const KGF: f64 = 9.80665;
 
 /// The plunge coefficient 0.285 of (2.14)–(2.17), the thesis' rounding of (π/2 − 1)/2.
@@ -24,7 +24,7 @@ pub struct GrindingParams {
 
 impl GrindingParams {
     /// The thesis' values: b = 10 mm, D = 50.8 mm, μ = 0.7, Λm = 1.0e-8 m³/(s·kgf)
-    /// (per second, not per minute as printed: SPEC.md, docs/errata.md E1).
+    /// (per second, not per minute as printed: docs/errata.md E1).
     pub fn thesis() -> Self {
         GrindingParams {
             width: 0.010,

@@ -2,8 +2,8 @@
 
 use crate::model::scalar::{c, sign, Scalar};
 
-/// Friction torque of one joint (N·m), chapter II's f_si with the erratum of SPEC.md
-/// (docs/errata.md E6): at zero velocity the cases test the applied torque, not q.
+/// Friction torque of one joint (N·m), chapter II's f_si with the erratum
+/// docs/errata.md E6: at zero velocity the cases test the applied torque, not q.
 ///
 /// - q̇ ≠ 0: th · sign(q̇) (kinetic friction opposes the motion: it enters (2.31) on the left);
 /// - q̇ = 0 and |τ| > th: th · sign(τ) (the joint breaks away);

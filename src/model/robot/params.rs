@@ -144,7 +144,7 @@ impl ScaraParams {
         i.i1 + i.i2 + i.i3c + l.l1c * l.l1c * m.m2 + l.l1 * l.l1 * (m.m3 + m.m4 + m.mp) + self.p3()
     }
 
-    /// p2 in kg·m², corrected: l1 l2c m4 + l1 l2 mp (SPEC.md; docs/errata.md E3).
+    /// p2 in kg·m², corrected: l1 l2c m4 + l1 l2 mp (docs/conventions.md; docs/errata.md E3).
     pub fn p2(&self) -> f64 {
         let (m, l) = (&self.mass, &self.length);
         l.l1 * l.l2c * m.m4 + l.l1 * l.l2 * m.mp

@@ -9,7 +9,7 @@ use crate::model::scalar::{c, Scalar};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ElbowBranch {
-    /// q2 > 0 (the branch of the thesis' start point, SPEC.md).
+    /// q2 > 0 (the branch of the thesis' start point, docs/conventions.md).
     Positive,
     /// q2 < 0.
     Negative,
@@ -133,7 +133,7 @@ pub fn printed_coriolis<T: Scalar>(p2: f64, q: &Vector2<T>, qd: &Vector2<T>) -> 
 
 impl Manipulator for Scara {
     /// Forward kinematics x = l1 cos q1 + l2 cos(q1 + q2), y = l1 sin q1 + l2 sin(q1 + q2)
-    /// (what (2.33) means; SPEC.md), in m.
+    /// (what (2.33) means; docs/conventions.md), in m.
     fn forward_kinematics<T: Scalar>(&self, q: &Vector2<T>) -> Vector2<T> {
         let l = &self.params.length;
         let (l1, l2): (T, T) = (c(l.l1), c(l.l2));
@@ -175,7 +175,7 @@ impl Manipulator for Scara {
     }
 
     /// C(q, q̇) in Christoffel form, h = −p2 sin q2: [[h q̇2, h (q̇1 + q̇2)], [−h q̇1, 0]]
-    /// (SPEC.md; C q̇ equals that of the printed C under (2.31)), kg·m²/s.
+    /// (docs/conventions.md; C q̇ equals that of the printed C under (2.31)), kg·m²/s.
     fn coriolis<T: Scalar>(&self, q: &Vector2<T>, qd: &Vector2<T>) -> Matrix2<T> {
         let h = -c::<T>(self.p2) * q[1].sin();
         Matrix2::new(h * qd[1], h * (qd[0] + qd[1]), -h * qd[0], T::zero())

@@ -6,7 +6,7 @@ use super::{Setpoint, Trajectory};
 use crate::error::{require_finite, ModelError};
 use crate::model::contour::{tangent_of_normal, Ellipse, EllipseNormalMap};
 
-/// Constant speed V_x along x in the reference frame, as the thesis commanded (SPEC.md):
+/// Constant speed V_x along x in the reference frame, as the thesis commanded (docs/conventions.md):
 /// x = x_0 + V_x t, y = h + b √(1 − u²) with u = (x − g)/a,
 /// ẏ = −(b/a) u/√(1 − u²) · V_x, ÿ = −(b/a²)(1 − u²)^(−3/2) · V_x².
 #[derive(Debug, Clone, Copy, PartialEq)]
