@@ -235,6 +235,22 @@ fn bad_implementation_fields_are_named() {
             "sample_period = 1e-3\n[implementation.model_error]\np2 = 5.0",
             "p1, p2, p3",
         ),
+        (
+            "sample_period = 1e-3\n[implementation.wrist]\nstiffness = 0.0\nmass = 0.1",
+            "implementation.wrist.stiffness",
+        ),
+        (
+            "sample_period = 1e-3\n[implementation.wrist]\nstiffness = 1e5\nmass = -0.1",
+            "implementation.wrist.mass",
+        ),
+        (
+            "sample_period = 1e-3\n[implementation.wrist]\nstiffness = 1e5\ndamping = -1.0\nmass = 0.1",
+            "implementation.wrist.damping",
+        ),
+        (
+            "[implementation.wrist]\nstiffness = 1e5\nmass = 0.1",
+            "implementation.sample_period",
+        ),
     ];
     for (table, field) in cases {
         let src = format!("{text}\n[implementation]\n{table}\n");

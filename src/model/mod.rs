@@ -10,5 +10,6 @@ pub mod robot;
 pub mod scalar;
 pub mod sensor;
 pub mod trajectory;
+pub mod wrist;
 
 pub use scalar::Scalar;

@@ -46,6 +46,20 @@ pub struct ImplementationSpec {
     pub force_sensor: Option<ForceSensorSpec>,
     pub noise: Option<NoiseSpec>,
     pub model_error: Option<ModelErrorSpec>,
+    pub wrist: Option<WristSpec>,
+}
+
+/// A compliant wrist (tool holder) between the flange and the wheel.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WristSpec {
+    /// Stiffness k_w, N/m (isotropic in the plane).
+    pub stiffness: f64,
+    /// Damping b_w, N·s/m.
+    #[serde(default)]
+    pub damping: f64,
+    /// Mass of the wheel and the holder's moving part, kg.
+    pub mass: f64,
 }
 
 /// The force sensor's low-pass.

@@ -149,7 +149,7 @@ impl ClosedLoop {
     /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ, with the
     /// joints in `stuck` held by stiction ([`stick_slip`]; none in the continuous loop), and
     /// the friction torques F_s (N·m).
-    fn plant<T: Scalar>(
+    pub(crate) fn plant<T: Scalar>(
         &self,
         qd: &Vector2<T>,
         m: &Matrix2<T>,

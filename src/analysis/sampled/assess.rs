@@ -117,6 +117,13 @@ pub fn assess_sampled(
     x0: [f64; STATES],
     time: f64,
 ) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), SimError> {
+    if imp.wrist.is_some() {
+        return Err(SimError::Unsupported {
+            what: "the sampled-data analysis does not model a compliant wrist yet (`deburr run` \
+                   simulates it)"
+                .into(),
+        });
+    }
     let mut continuous = cl.clone();
     continuous.implementation = None;
     let s0 = continuous.physics_map_start();

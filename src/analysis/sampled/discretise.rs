@@ -14,7 +14,7 @@ use crate::control::INTEGRATORS;
 use crate::model::contour::task_state;
 use crate::model::scalar::Scalar;
 use crate::model::sensor::SensorFilter;
-use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SENSOR};
+use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SENSOR, PLANT_WRIST};
 use crate::sim::{ClosedLoop, Implementation};
 
 /// The linearised parts of the sampled-data loop at one operating point, contact and gain mode.
@@ -47,8 +47,8 @@ pub fn plant_task_rates<T: Scalar>(
     p[1] = q[1];
     p[2] = qd[0];
     p[3] = qd[1];
-    p[PLANT_SENSOR..].copy_from_slice(&xp[4..]);
-    let dp = plant_rates(cl, sensor, &p, tau, [false; 2]);
+    p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..]);
+    let dp = plant_rates(cl, sensor, None, &p, tau, [false; 2]);
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
     let mut f = [T::zero(); 8];
@@ -56,7 +56,7 @@ pub fn plant_task_rates<T: Scalar>(
     f[1] = xd[1];
     f[2] = xdd[0];
     f[3] = xdd[1];
-    f[4..].copy_from_slice(&dp[PLANT_SENSOR..]);
+    f[4..].copy_from_slice(&dp[PLANT_SENSOR..PLANT_WRIST]);
     Ok(f)
 }
 

@@ -16,7 +16,7 @@ use crate::model::scalar::{c, Scalar};
 use crate::model::sensor::{SensorFilter, SENSOR_STATES};
 use crate::sim::digital::controller::sample_command;
 use crate::sim::digital::integrate::{integrate_measured, StepControl, StepStats};
-use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SCALE, PLANT_SENSOR};
+use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use crate::sim::{ClosedLoop, Implementation};
 
 /// Step control of the period's integration: tight, so that the dual part (the derivative of
@@ -41,6 +41,11 @@ pub fn sampled_point(
     op: &OperatingPoint,
     mode: usize,
 ) -> Result<[f64; SAMPLED], SampledError> {
+    if imp.wrist.is_some() {
+        return Err(SampledError::Unsupported(
+            "the sampled-data analysis does not model a compliant wrist yet".into(),
+        ));
+    }
     let xi = task_point(cl, op);
     let mut w = [0.0; SAMPLED];
     w[..W_S].copy_from_slice(&xi[..W_S]);
@@ -118,13 +123,13 @@ pub fn period_map<T: Scalar>(
     p[1] = q[1];
     p[2] = qd[0];
     p[3] = qd[1];
-    p[PLANT_SENSOR..].copy_from_slice(&w[W_S..W_U]);
+    p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&w[W_S..W_U]);
     let period = imp.sample_period;
     let sensor = imp.sensor.as_ref();
     let mut h = period.min(1e-5);
     let mut stats = StepStats::default();
     integrate_measured(
-        &mut |_t, x: &[T; PLANT]| plant_rates(cl, sensor, x, &tau, [false; 2]),
+        &mut |_t, x: &[T; PLANT]| plant_rates(cl, sensor, None, x, &tau, [false; 2]),
         0.0,
         period,
         &mut p,
@@ -150,7 +155,7 @@ pub fn period_map<T: Scalar>(
     for i in 0..INTEGRATORS {
         next[W_Z + i] = w[W_Z + i] + c::<T>(period) * zdot[i];
     }
-    next[W_S..W_U].copy_from_slice(&p[PLANT_SENSOR..]);
+    next[W_S..W_U].copy_from_slice(&p[PLANT_SENSOR..PLANT_WRIST]);
     next[W_U] = tau_k[0];
     next[W_U + 1] = tau_k[1];
     Ok(next)

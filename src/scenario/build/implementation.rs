@@ -4,6 +4,7 @@
 use super::Builder;
 use crate::model::robot::Scara;
 use crate::model::sensor::SensorFilter;
+use crate::model::wrist::Wrist;
 use crate::scenario::schema::*;
 use crate::scenario::ScenarioError;
 use crate::sim::{Implementation, Noise};
@@ -75,12 +76,13 @@ impl Builder<'_> {
                 || spec.noise.is_some()
                 || spec.encoder_counts_per_rev.is_some()
                 || spec.delay_samples != 0
+                || spec.wrist.is_some()
             {
                 return Err(self.invalid(
                     "implementation.sample_period",
                     "absent",
-                    "a force sensor, noise, quantisation or delay belongs to a digital \
-                     controller: give its sample period (s)",
+                    "a force sensor, noise, quantisation, delay or compliant wrist belongs to \
+                     the digital loop: give its sample period (s)",
                 ));
             }
             // Continuous control with a model error: the continuous loop has no such field yet.
@@ -140,7 +142,14 @@ impl Builder<'_> {
                 seed: n.seed,
             },
         };
-        Implementation::new(
+        let wrist = match &spec.wrist {
+            None => None,
+            Some(w) => Some(
+                Wrist::new(w.stiffness, w.damping, w.mass)
+                    .map_err(self.section("implementation.wrist"))?,
+            ),
+        };
+        let imp = Implementation::new(
             period,
             spec.delay_samples,
             sensor,
@@ -148,7 +157,10 @@ impl Builder<'_> {
             spec.encoder_counts_per_rev,
             model,
         )
-        .map(Some)
-        .map_err(self.section("implementation"))
+        .map_err(self.section("implementation"))?;
+        Ok(Some(match wrist {
+            Some(w) => imp.with_wrist(w),
+            None => imp,
+        }))
     }
 }

@@ -5,6 +5,7 @@
 use crate::error::{require_non_negative, require_positive, ModelError};
 use crate::model::robot::Scara;
 use crate::model::sensor::SensorFilter;
+use crate::model::wrist::Wrist;
 
 /// Gaussian white measurement noise, sampled once per controller sample (so its power spectral
 /// density is σ² T), deterministic for a seed.
@@ -54,6 +55,8 @@ pub struct Implementation {
     /// The arm model the inner loop (3.4) uses (p̂1…p̂3, friction, payload); `None`, the
     /// plant's own parameters (an exact model).
     pub model: Option<Scara>,
+    /// A compliant wrist between the flange and the wheel (model::wrist); `None`, a rigid one.
+    pub wrist: Option<Wrist>,
 }
 
 impl Implementation {
@@ -94,7 +97,14 @@ impl Implementation {
             noise,
             encoder_counts,
             model,
+            wrist: None,
         })
+    }
+
+    /// The same implementation with a compliant wrist.
+    pub fn with_wrist(mut self, wrist: Wrist) -> Self {
+        self.wrist = Some(wrist);
+        self
     }
 
     /// Sampling alone: a zero-order hold at period T with an ideal sensor, no noise, no delay

@@ -13,6 +13,7 @@ pub mod integrate;
 pub mod noise;
 pub mod plant;
 pub mod run;
+mod wrist;
 
 pub use implementation::{Implementation, Noise};
 pub use run::{simulate_digital, DIVERGENCE_BOUND};

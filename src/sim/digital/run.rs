@@ -9,11 +9,12 @@ use nalgebra::Vector2;
 use super::controller::sample_command;
 use super::integrate::{integrate, Outcome, StepControl, StepFailure, StepStats};
 use super::noise::{quantise, NoiseSource};
-use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR};
+use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use super::Implementation;
 use crate::control::Controller;
 use crate::model::contour::task_state;
 use crate::model::sensor::SensorFilter;
+use crate::model::wrist::Wrist;
 use crate::sim::trace::{Sample, Trace};
 use crate::sim::{ClosedLoop, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
 
@@ -41,6 +42,7 @@ pub fn simulate_digital(
     let started = Instant::now();
     let model = imp.model.as_ref().unwrap_or(&cl.arm);
     let sensor = imp.sensor.as_ref();
+    let wrist = imp.wrist.as_ref();
     let period = imp.sample_period;
     let th = cl.arm.params().friction;
     let th = [th.th1, th.th2];
@@ -52,8 +54,8 @@ pub fn simulate_digital(
     let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
     let mut stuck = [p[2] == 0.0, p[3] == 0.0];
     if sensor.is_some() {
-        let f0 = cl.sensed_force(&Vector2::new(p[0], p[1]), &Vector2::new(p[2], p[3]));
-        p[PLANT_SENSOR..].copy_from_slice(&SensorFilter::steady(&f0));
+        let f0 = contact_reading(cl, wrist, &p);
+        p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&SensorFilter::steady(&f0));
     }
     let mut noise = NoiseSource::new(imp);
     let mut mode = 0usize;
@@ -98,7 +100,7 @@ pub fn simulate_digital(
         let qdm = Vector2::new(p[2] + n[2], p[3] + n[3]);
         let reading = match sensor {
             Some(_) => SensorFilter::output(&sensor_states(&p)),
-            None => cl.sensed_force(&Vector2::new(p[0], p[1]), &Vector2::new(p[2], p[3])),
+            None => contact_reading(cl, wrist, &p),
         };
         let fm = reading + Vector2::new(n[4], n[5]);
         let meas = task_state(model, &cl.control_map, &qm, &qdm);
@@ -136,7 +138,7 @@ pub fn simulate_digital(
                 && (t_out < t_next - 1e-12 * period || (last_interval && t_out <= t_next + 1e-9));
             let target = if due { t_out.max(t) } else { t_next };
             advance(
-                cl, sensor, &tau, th, &mut p, &mut stuck, t, target, &mut h, &ctl, &mut st,
+                cl, sensor, wrist, &tau, th, &mut p, &mut stuck, t, target, &mut h, &ctl, &mut st,
                 &mut stats, opts,
             )
             .map_err(|e| e.unwrap_or_else(|f| fail(f)))?;
@@ -144,7 +146,9 @@ pub fn simulate_digital(
             if !due {
                 break;
             }
-            let s = sample(cl, sensor, &p, stuck, t_out, &tau, &tau_cmd, mode, &z);
+            let s = sample(
+                cl, sensor, wrist, &p, stuck, t_out, &tau, &tau_cmd, mode, &z,
+            );
             if !(s.e_n.abs() <= DIVERGENCE_BOUND && s.e_t.abs() <= DIVERGENCE_BOUND) {
                 return Err(SimError::Unstable {
                     t: t_out,
@@ -180,6 +184,32 @@ fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
     std::array::from_fn(|i| p[PLANT_SENSOR + i])
 }
 
+/// The contact force an ideal sensor reads at plant state `p`, N, in the controller's frame: at
+/// the tool, or, with a compliant wrist, the holder's force on the flange.
+fn contact_reading(cl: &ClosedLoop, wrist: Option<&Wrist>, p: &[f64; PLANT]) -> Vector2<f64> {
+    response(cl, wrist, p, &Vector2::zeros(), [false; 2]).measured
+}
+
+/// The plant's response at state `p` under τ, with or without a wrist.
+fn response(
+    cl: &ClosedLoop,
+    wrist: Option<&Wrist>,
+    p: &[f64; PLANT],
+    tau: &Vector2<f64>,
+    stuck: [bool; 2],
+) -> crate::sim::PlantResponse<f64> {
+    let q = Vector2::new(p[0], p[1]);
+    let qd = Vector2::new(p[2], p[3]);
+    match wrist {
+        None => cl.plant_response(&q, &qd, tau, stuck),
+        Some(w) => {
+            let d = Vector2::new(p[PLANT_WRIST], p[PLANT_WRIST + 1]);
+            let dd = Vector2::new(p[PLANT_WRIST + 2], p[PLANT_WRIST + 3]);
+            cl.plant_response_wrist(w, &q, &qd, &d, &dd, tau, stuck).0
+        }
+    }
+}
+
 /// Integrates the plant from t to `target` under τ, acting on each stick–slip event: a
 /// slipping joint whose velocity reaches zero sticks if stiction can hold it (else it reverses),
 /// a stuck joint whose holding torque exceeds th_i breaks away.
@@ -187,6 +217,7 @@ fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
 fn advance(
     cl: &ClosedLoop,
     sensor: Option<&SensorFilter>,
+    wrist: Option<&Wrist>,
     tau: &Vector2<f64>,
     th: [f64; 2],
     p: &mut [f64; PLANT],
@@ -201,13 +232,13 @@ fn advance(
 ) -> Result<(), Result<SimError, StepFailure>> {
     while target > t {
         let s = *stuck;
-        let mut f = |_t: f64, x: &[f64; PLANT]| plant_rates(cl, sensor, x, tau, s);
+        let mut f = |_t: f64, x: &[f64; PLANT]| plant_rates(cl, sensor, wrist, x, tau, s);
         // Which joints the last step checked crossed their surface.
         let hit = std::cell::Cell::new([false; 2]);
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
             let flags: [bool; 2] = std::array::from_fn(|i| {
                 if s[i] {
-                    holding(cl, new, tau, s)[i].abs() > th[i]
+                    holding(cl, wrist, new, tau, s)[i].abs() > th[i]
                 } else {
                     let (a, b) = (old[2 + i], new[2 + i]);
                     a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0))
@@ -239,7 +270,7 @@ fn advance(
                         trial[i] = true;
                         let mut x = *p;
                         x[2 + i] = 0.0;
-                        if holding(cl, &x, tau, trial)[i].abs() <= th[i] {
+                        if holding(cl, wrist, &x, tau, trial)[i].abs() <= th[i] {
                             stuck[i] = true;
                         }
                         // Stuck, or reversing from rest: either way it leaves q̇ = 0.
@@ -255,17 +286,12 @@ fn advance(
 /// The friction torques at plant state `x` with the joints in `stuck` held (N·m).
 fn holding(
     cl: &ClosedLoop,
+    wrist: Option<&Wrist>,
     x: &[f64; PLANT],
     tau: &Vector2<f64>,
     stuck: [bool; 2],
 ) -> Vector2<f64> {
-    cl.plant_response(
-        &Vector2::new(x[0], x[1]),
-        &Vector2::new(x[2], x[3]),
-        tau,
-        stuck,
-    )
-    .friction
+    response(cl, wrist, x, tau, stuck).friction
 }
 
 /// One output sample of the plant state at time t.
@@ -273,6 +299,7 @@ fn holding(
 fn sample(
     cl: &ClosedLoop,
     sensor: Option<&SensorFilter>,
+    wrist: Option<&Wrist>,
     p: &[f64; PLANT],
     stuck: [bool; 2],
     t: f64,
@@ -281,9 +308,7 @@ fn sample(
     mode: usize,
     z: &[f64; 4],
 ) -> Sample {
-    let q = Vector2::new(p[0], p[1]);
-    let qd = Vector2::new(p[2], p[3]);
-    let r = cl.plant_response(&q, &qd, tau, stuck);
+    let r = response(cl, wrist, p, tau, stuck);
     let e = cl.reference::<f64>(t).x - r.x;
     let f_sensor = match sensor {
         Some(_) => SensorFilter::output(&sensor_states(p)),
