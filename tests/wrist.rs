@@ -100,3 +100,27 @@ fn stiff_wrist_approaches_the_rigid_tool() {
     assert!(e6 / e7 > 4.0, "e_n: {e6:e} → {e7:e}");
     assert!(f6 / f7 > 10.0, "F_n: {f6} → {f7}");
 }
+
+/// The sampled-data analysis does not model the wrist, and says so rather than analysing a
+/// loop without it.
+#[test]
+fn sampled_analysis_refuses_a_wrist() {
+    let sc = scenario::load("sim5").unwrap();
+    let imp = Implementation::sampled(1e-3)
+        .unwrap()
+        .with_wrist(wrist(1e5));
+    let err = deburr::analysis::sampled::assess_sampled(
+        "sim5",
+        &sc.closed_loop,
+        &imp,
+        &sc.options,
+        sc.x0,
+        5.0,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, deburr::sim::SimError::Unsupported { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("compliant wrist"));
+}
