@@ -402,7 +402,7 @@ fn predicted_noise_rms_matches_simulation() {
         let (a_d, b_d) = discrete_model(&parts, 1e-3, delay);
         let (kept, a) = kept_matrix(&a_d);
         let b = DMatrix::from_fn(kept.len(), b_d.ncols(), |i, j| b_d[(kept[i], j)]);
-        let rows = output_rows(&cl, &op, &w0).unwrap();
+        let rows = output_rows(&cl, &imp, &op, &w0).unwrap();
         let predicted = noise_gain(&a, &b, &kept, &rows, &noise).unwrap();
 
         let mut c = cl.clone();

@@ -101,26 +101,48 @@ fn stiff_wrist_approaches_the_rigid_tool() {
     assert!(f6 / f7 > 10.0, "F_n: {f6} → {f7}");
 }
 
-/// The sampled-data analysis does not model the wrist, and says so rather than analysing a
-/// loop without it.
+/// The sampled-data analysis models the wrist: its state w carries the wheel's offset (δ, δ̇),
+/// and the simulator's route (dual numbers through one period) agrees with the exponential
+/// route (Van Loan on the plant with the wrist) on the spectral radius to 1e-4 and on every pole
+/// to 2e-3, for simulation 5 at 1 kHz with a 1e5 N/m wrist, plunging and retracting; the wrist's
+/// four states are kept (they act on the loop).
 #[test]
-fn sampled_analysis_refuses_a_wrist() {
+fn sampled_routes_agree_with_a_wrist() {
+    use deburr::analysis::sampled::{
+        discrete_model, kept_matrix, linearise_period, sampled_parts, sampled_point, z_poles, W_D,
+    };
+    use deburr::analysis::stability::operating_point;
+    use deburr::model::grinding::Branch;
+    use nalgebra::DMatrix;
     let sc = scenario::load("sim5").unwrap();
+    let s0 = sc.closed_loop.physics_map_start();
+    let (flat, op) =
+        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
     let imp = Implementation::sampled(1e-3)
         .unwrap()
         .with_wrist(wrist(1e5));
-    let err = deburr::analysis::sampled::assess_sampled(
-        "sim5",
-        &sc.closed_loop,
-        &imp,
-        &sc.options,
-        sc.x0,
-        5.0,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(err, deburr::sim::SimError::Unsupported { .. }),
-        "{err}"
-    );
-    assert!(err.to_string().contains("compliant wrist"));
+    for branch in [Branch::PLUNGING, Branch::RETRACTING] {
+        let mut cl = flat.clone();
+        cl.forced_branch = Some(branch);
+        let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
+        let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+        let (a_exp, _) = discrete_model(&parts, 1e-3, 0);
+        let (a_sim, _) = linearise_period(&cl, &imp, &op, &w0, 0).unwrap();
+        let (kept, a) = kept_matrix(&a_exp);
+        assert!((W_D..W_D + 4).all(|k| kept.contains(&k)), "{kept:?}");
+        let a_s = DMatrix::from_fn(kept.len(), kept.len(), |i, j| a_sim[(kept[i], kept[j])]);
+        let (pe, ps) = (z_poles(&a, 1e-3), z_poles(&a_s, 1e-3));
+        let (re, rs) = (pe[0].modulus, ps[0].modulus);
+        assert!((re - rs).abs() <= 1e-4 * re, "{branch:?}: {re} vs {rs}");
+        for p in &pe {
+            let nearest = ps
+                .iter()
+                .map(|q| (p.re - q.re).hypot(p.im - q.im))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= 2e-3,
+                "{branch:?}: pole {p:?} is {nearest:e} away"
+            );
+        }
+    }
 }

@@ -112,12 +112,13 @@ fn mode_words(p: &ZPole, period: f64) -> String {
 fn implementation_line(a: &SampledAnalysis) -> String {
     let i = &a.implementation;
     format!(
-        "{:.0} Hz (T = {} ms), delay {} sample{}, sensor {}, noise σ_F = {} N, σ_q = {} rad, σ_q̇ = {} rad/s{}",
+        "{:.0} Hz (T = {} ms), delay {} sample{}, sensor {}, wrist {}, noise σ_F = {} N, σ_q = {} rad, σ_q̇ = {} rad/s{}",
         1.0 / i.sample_period_s,
         i.sample_period_s * 1e3,
         i.delay_samples,
         if i.delay_samples == 1 { "" } else { "s" },
         i.sensor,
+        i.wrist,
         i.force_std_n,
         i.q_std_rad,
         i.qd_std_rad_s,

@@ -66,6 +66,8 @@ pub struct ImplementationSummary {
     pub q_std_rad: f64,
     pub qd_std_rad_s: f64,
     pub model_error: bool,
+    /// "rigid", or the compliant wrist's k_w, b_w, m_w.
+    pub wrist: String,
 }
 
 /// The sampled-data assessment.
@@ -102,6 +104,13 @@ fn summary(imp: &Implementation) -> ImplementationSummary {
         q_std_rad: imp.noise.q_std,
         qd_std_rad_s: imp.noise.qd_std,
         model_error: imp.model.is_some(),
+        wrist: match &imp.wrist {
+            None => "rigid".into(),
+            Some(w) => format!(
+                "k_w = {} N/m, b_w = {} N·s/m, m_w = {} kg",
+                w.stiffness, w.damping, w.mass
+            ),
+        },
     }
 }
 
@@ -117,13 +126,6 @@ pub fn assess_sampled(
     x0: [f64; STATES],
     time: f64,
 ) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), SimError> {
-    if imp.wrist.is_some() {
-        return Err(SimError::Unsupported {
-            what: "the sampled-data analysis does not model a compliant wrist yet (`deburr run` \
-                   simulates it)"
-                .into(),
-        });
-    }
     let mut continuous = cl.clone();
     continuous.implementation = None;
     let s0 = continuous.physics_map_start();
@@ -162,7 +164,7 @@ pub fn assess_sampled(
             if let Some(cert) = cert {
                 certs.push((format!("sampled-{}", name.replace('/', "-")), cert));
             }
-            let rows = output_rows(&c, &op, &w0).map_err(singular)?;
+            let rows = output_rows(&c, imp, &op, &w0).map_err(singular)?;
             let noise = if stable {
                 noise_gain(&a, &b, &kept, &rows, &imp.noise)
             } else {

@@ -14,15 +14,17 @@ use crate::control::INTEGRATORS;
 use crate::model::contour::task_state;
 use crate::model::scalar::Scalar;
 use crate::model::sensor::SensorFilter;
+use crate::model::wrist::Wrist;
 use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SENSOR, PLANT_WRIST};
 use crate::sim::{ClosedLoop, Implementation};
 
 /// The linearised parts of the sampled-data loop at one operating point, contact and gain mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledParts {
-    /// ẋ_p = A_p x_p + B_p τ for the plant part x_p = [X, Ẋ, s] of w ([`PLANT_PART`]), 8 × 8.
+    /// ẋ_p = A_p x_p + B_p τ for the plant part x_p = [X, Ẋ, s, δ, δ̇] of w ([`PLANT_PART`]),
+    /// 12 × 12.
     pub a_p: DMatrix<f64>,
-    /// 8 × 2, per N·m.
+    /// 12 × 2, per N·m.
     pub b_p: DMatrix<f64>,
     /// [τ_k; ż_k] = K_w w_k + K_n n_k: the sampled controller, (2 + INTEGRATORS) × SAMPLED.
     pub k_w: DMatrix<f64>,
@@ -30,15 +32,17 @@ pub struct SampledParts {
     pub k_n: DMatrix<f64>,
 }
 
-/// ẋ_p of the plant part x_p = [X, Ẋ, s] (m, m/s, N, N/s) under the held torque τ (N·m), both
-/// joints slipping: [`plant_rates`] at the joint state of (X, Ẋ), Ẍ = J q̈ + J̇ q̇ (2.45).
+/// ẋ_p of the plant part x_p = [X, Ẋ, s, δ, δ̇] (m, m/s, N, N/s, m, m/s) under the held torque τ
+/// (N·m), both joints slipping: [`plant_rates`] at the joint state of (X, Ẋ), Ẍ = J q̈ + J̇ q̇
+/// (2.45).
 pub fn plant_task_rates<T: Scalar>(
     cl: &ClosedLoop,
     sensor: Option<&SensorFilter>,
+    wrist: Option<&Wrist>,
     q0: [f64; 2],
-    xp: &[T; 8],
+    xp: &[T; 12],
     tau: &Vector2<T>,
-) -> Result<[T; 8], SampledError> {
+) -> Result<[T; 12], SampledError> {
     let x = Vector2::new(xp[0], xp[1]);
     let xd = Vector2::new(xp[2], xp[3]);
     let (q, qd) = joint_state(cl, q0, &x, &xd).map_err(|_| SampledError::Singular)?;
@@ -47,16 +51,18 @@ pub fn plant_task_rates<T: Scalar>(
     p[1] = q[1];
     p[2] = qd[0];
     p[3] = qd[1];
-    p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..]);
-    let dp = plant_rates(cl, sensor, None, &p, tau, [false; 2]);
+    p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..8]);
+    p[PLANT_WRIST..].copy_from_slice(&xp[8..]);
+    let dp = plant_rates(cl, sensor, wrist, &p, tau, [false; 2]);
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
-    let mut f = [T::zero(); 8];
+    let mut f = [T::zero(); 12];
     f[0] = xd[0];
     f[1] = xd[1];
     f[2] = xdd[0];
     f[3] = xdd[1];
-    f[4..].copy_from_slice(&dp[PLANT_SENSOR..PLANT_WRIST]);
+    f[4..8].copy_from_slice(&dp[PLANT_SENSOR..PLANT_WRIST]);
+    f[8..].copy_from_slice(&dp[PLANT_WRIST..]);
     Ok(f)
 }
 
@@ -71,21 +77,21 @@ pub fn sampled_parts(
 ) -> Result<SampledParts, SampledError> {
     let q0 = [op.state[0], op.state[1]];
     let sensor = imp.sensor.as_ref();
-    // Plant: 8 states and 2 torques.
-    type P = DualSVec64<10>;
-    let xp: [P; 8] = std::array::from_fn(|i| P::from_re(w0[PLANT_PART[i]]).derivative(i));
+    // Plant: 12 states and 2 torques.
+    type P = DualSVec64<14>;
+    let xp: [P; 12] = std::array::from_fn(|i| P::from_re(w0[PLANT_PART[i]]).derivative(i));
     let tau = Vector2::new(
-        P::from_re(w0[W_U]).derivative(8),
-        P::from_re(w0[W_U + 1]).derivative(9),
+        P::from_re(w0[W_U]).derivative(12),
+        P::from_re(w0[W_U + 1]).derivative(13),
     );
-    let dp = plant_task_rates(cl, sensor, q0, &xp, &tau)?;
+    let dp = plant_task_rates(cl, sensor, imp.wrist.as_ref(), q0, &xp, &tau)?;
     let dpe = |i: usize, j: usize| {
         dp[i]
             .eps
-            .unwrap_generic(nalgebra::Const::<10>, nalgebra::U1)[j]
+            .unwrap_generic(nalgebra::Const::<14>, nalgebra::U1)[j]
     };
-    let a_p = DMatrix::from_fn(8, 8, dpe);
-    let b_p = DMatrix::from_fn(8, 2, |i, j| dpe(i, 8 + j));
+    let a_p = DMatrix::from_fn(12, 12, dpe);
+    let b_p = DMatrix::from_fn(12, 2, |i, j| dpe(i, 12 + j));
     // Controller: w (SAMPLED) and noise (NOISE).
     const K: usize = SAMPLED + NOISE;
     type Q = DualSVec64<K>;

@@ -3,6 +3,7 @@
 
 use crate::control::INTEGRATORS;
 use crate::model::sensor::SENSOR_STATES;
+use crate::model::wrist::WRIST_STATES;
 
 /// Index of X = [n, t] (m) in the sampled state w.
 pub const W_X: usize = 0;
@@ -15,13 +16,30 @@ pub const W_S: usize = W_Z + INTEGRATORS;
 /// Index of the torque computed at the previous sample (N·m), applied now under a one-sample
 /// delay.
 pub const W_U: usize = W_S + SENSOR_STATES;
-/// Dimension of w = [X, Ẋ, z, s, τ_prev].
-pub const SAMPLED: usize = W_U + 2;
+/// Index of the compliant wrist's states [δ, δ̇] (m, m/s, reference frame; zero and dropped
+/// without a wrist).
+pub const W_D: usize = W_U + 2;
+/// Dimension of w = [X, Ẋ, z, s, τ_prev, δ, δ̇].
+pub const SAMPLED: usize = W_D + WRIST_STATES;
 /// Measurement noise inputs: joint angles (2, rad), velocities (2, rad/s), force reading
 /// [F_n, F_t] (2, N).
 pub const NOISE: usize = 6;
-/// The plant's part of w (the states that evolve between samples): X, Ẋ and the sensor.
-pub const PLANT_PART: [usize; 8] = [0, 1, 2, 3, W_S, W_S + 1, W_S + 2, W_S + 3];
+/// The plant's part of w (the states that evolve between samples): X, Ẋ, the sensor and the
+/// wrist.
+pub const PLANT_PART: [usize; 12] = [
+    0,
+    1,
+    2,
+    3,
+    W_S,
+    W_S + 1,
+    W_S + 2,
+    W_S + 3,
+    W_D,
+    W_D + 1,
+    W_D + 2,
+    W_D + 3,
+];
 
 /// Names of the states of w.
 pub const SAMPLED_NAMES: [&str; SAMPLED] = [
@@ -39,4 +57,8 @@ pub const SAMPLED_NAMES: [&str; SAMPLED] = [
     "s_t_dot",
     "tau_prev_1",
     "tau_prev_2",
+    "delta_x",
+    "delta_y",
+    "delta_x_dot",
+    "delta_y_dot",
 ];

@@ -6,10 +6,10 @@ use nalgebra::{DMatrix, DVector, Vector2};
 use num_dual::DualSVec64;
 use serde::Serialize;
 
-use super::layout::{NOISE, SAMPLED, W_X, W_XD};
+use super::layout::{NOISE, SAMPLED, W_D, W_X, W_XD};
 use super::SampledError;
 use crate::analysis::stability::{joint_state, OperatingPoint};
-use crate::sim::{ClosedLoop, Noise};
+use crate::sim::{ClosedLoop, Implementation, Noise};
 
 /// Stationary RMS at the samples of the normal tracking error e_n (m) and the normal grinding
 /// force F_n (N) under the measurement noise.
@@ -47,16 +47,18 @@ pub fn discrete_lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Option<DMatrix<f
     }))
 }
 
-/// The output rows on w: e_n = n_d − n, so ∂e_n/∂w = −e_(W_X); F_n of (2.17) at the sample, by
-/// dual numbers through the plant's response at the joint state of (X, Ẋ).
+/// The output rows on w: e_n = n_d − n, so ∂e_n/∂w = −e_(W_X) (the flange's, as the controller
+/// measures it); F_n of (2.17) at the sample, by dual numbers through the plant's response at
+/// the joint state of (X, Ẋ) (with a wrist, at the wheel's offset (δ, δ̇)).
 pub fn output_rows(
     cl: &ClosedLoop,
+    imp: &Implementation,
     op: &OperatingPoint,
     w0: &[f64; SAMPLED],
 ) -> Result<(DVector<f64>, DVector<f64>), SampledError> {
     let mut e_n = DVector::zeros(SAMPLED);
     e_n[W_X] = -1.0;
-    type D = DualSVec64<4>;
+    type D = DualSVec64<8>;
     let x = Vector2::new(
         D::from_re(w0[W_X]).derivative(0),
         D::from_re(w0[W_X + 1]).derivative(1),
@@ -65,12 +67,28 @@ pub fn output_rows(
         D::from_re(w0[W_XD]).derivative(2),
         D::from_re(w0[W_XD + 1]).derivative(3),
     );
+    let d = Vector2::new(
+        D::from_re(w0[W_D]).derivative(4),
+        D::from_re(w0[W_D + 1]).derivative(5),
+    );
+    let dd = Vector2::new(
+        D::from_re(w0[W_D + 2]).derivative(6),
+        D::from_re(w0[W_D + 3]).derivative(7),
+    );
     let (q, qd) =
         joint_state(cl, [op.state[0], op.state[1]], &x, &xd).map_err(|_| SampledError::Singular)?;
-    let f = cl.plant_response(&q, &qd, &Vector2::zeros(), [false; 2]).f[0];
+    let f = match &imp.wrist {
+        None => cl.plant_response(&q, &qd, &Vector2::zeros(), [false; 2]).f[0],
+        Some(wr) => {
+            cl.plant_response_wrist(wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
+                .0
+                .f[0]
+        }
+    };
     let mut f_n = DVector::zeros(SAMPLED);
-    for j in 0..4 {
-        f_n[j] = f.eps.unwrap_generic(nalgebra::Const::<4>, nalgebra::U1)[j];
+    let cols = [W_X, W_X + 1, W_XD, W_XD + 1, W_D, W_D + 1, W_D + 2, W_D + 3];
+    for (j, &col) in cols.iter().enumerate() {
+        f_n[col] = f.eps.unwrap_generic(nalgebra::Const::<8>, nalgebra::U1)[j];
     }
     Ok((e_n, f_n))
 }

@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, Vector2};
 use num_dual::DualSVec64;
 
-use super::layout::{NOISE, SAMPLED, W_S, W_U, W_X, W_XD, W_Z};
+use super::layout::{NOISE, SAMPLED, W_D, W_S, W_U, W_X, W_XD, W_Z};
 use super::SampledError;
 use crate::analysis::stability::{joint_state, task_point, OperatingPoint};
 use crate::control::INTEGRATORS;
@@ -34,18 +34,15 @@ pub fn model_of<'a>(cl: &'a ClosedLoop, imp: &'a Implementation) -> &'a Scara {
 
 /// The sampled state at the operating point in gain mode `mode`: X, Ẋ and z of the operating
 /// point, the sensor at its steady state for the force there, and τ_prev the torque the
-/// controller computes there.
+/// controller computes there. With a compliant wrist the wheel takes the operating point's tool
+/// position, at rest on its holder under the force there (k_w δ = −F), and X, Ẋ are the
+/// flange's, δ behind it.
 pub fn sampled_point(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
     mode: usize,
 ) -> Result<[f64; SAMPLED], SampledError> {
-    if imp.wrist.is_some() {
-        return Err(SampledError::Unsupported(
-            "the sampled-data analysis does not model a compliant wrist yet".into(),
-        ));
-    }
     let xi = task_point(cl, op);
     let mut w = [0.0; SAMPLED];
     w[..W_S].copy_from_slice(&xi[..W_S]);
@@ -54,6 +51,24 @@ pub fn sampled_point(
     let f = cl.sensed_force(&q, &qd);
     if imp.sensor.is_some() {
         w[W_S..W_U].copy_from_slice(&SensorFilter::steady(&f));
+    }
+    let (mut q, mut qd) = (q, qd);
+    if let Some(wr) = &imp.wrist {
+        // The wheel where the rigid tool is, at rest on its holder under the force there
+        // (k_w δ = −F, δ̇ = 0); the flange behind it by δ, moving with it.
+        use crate::model::contour::TaskMap;
+        use crate::model::robot::Manipulator;
+        let y = cl.arm.forward_kinematics(&q);
+        let (nc, tc) = cl.control_map.frame(&y);
+        let delta = -(nc * f[0] + tc * f[1]) / wr.stiffness;
+        w[W_D] = delta[0];
+        w[W_D + 1] = delta[1];
+        let flange = cl.control_map.task_coords(&(y - delta));
+        w[W_X] = flange[0];
+        w[W_X + 1] = flange[1];
+        let xd = Vector2::new(w[W_XD], w[W_XD + 1]);
+        (q, qd) =
+            joint_state(cl, [q[0], q[1]], &flange, &xd).map_err(|_| SampledError::Singular)?;
     }
     let z: [f64; INTEGRATORS] = std::array::from_fn(|i| op.state[W_Z + i]);
     let cmd = sample_command(cl, model_of(cl, imp), op.t, &q, &qd, &f, &z, mode)
@@ -79,12 +94,19 @@ pub fn sample_output<T: Scalar>(
     let x = Vector2::new(w[W_X], w[W_X + 1]);
     let xd = Vector2::new(w[W_XD], w[W_XD + 1]);
     let (q, qd) = joint_state(cl, q0, &x, &xd).map_err(|_| SampledError::Singular)?;
-    let reading = match imp.sensor {
-        Some(_) => {
+    let reading = match (imp.sensor, &imp.wrist) {
+        (Some(_), _) => {
             let s: [T; SENSOR_STATES] = std::array::from_fn(|i| w[W_S + i]);
             SensorFilter::output(&s)
         }
-        None => cl.sensed_force(&q, &qd),
+        (None, None) => cl.sensed_force(&q, &qd),
+        (None, Some(wr)) => {
+            let d = Vector2::new(w[W_D], w[W_D + 1]);
+            let dd = Vector2::new(w[W_D + 2], w[W_D + 3]);
+            cl.plant_response_wrist(wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
+                .0
+                .measured
+        }
     };
     let qm = q + Vector2::new(n[0], n[1]);
     let qdm = qd + Vector2::new(n[2], n[3]);
@@ -124,12 +146,14 @@ pub fn period_map<T: Scalar>(
     p[2] = qd[0];
     p[3] = qd[1];
     p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&w[W_S..W_U]);
+    p[PLANT_WRIST..].copy_from_slice(&w[W_D..]);
     let period = imp.sample_period;
     let sensor = imp.sensor.as_ref();
+    let wrist = imp.wrist.as_ref();
     let mut h = period.min(1e-5);
     let mut stats = StepStats::default();
     integrate_measured(
-        &mut |_t, x: &[T; PLANT]| plant_rates(cl, sensor, None, x, &tau, [false; 2]),
+        &mut |_t, x: &[T; PLANT]| plant_rates(cl, sensor, wrist, x, &tau, [false; 2]),
         0.0,
         period,
         &mut p,
@@ -156,6 +180,7 @@ pub fn period_map<T: Scalar>(
         next[W_Z + i] = w[W_Z + i] + c::<T>(period) * zdot[i];
     }
     next[W_S..W_U].copy_from_slice(&p[PLANT_SENSOR..PLANT_WRIST]);
+    next[W_D..].copy_from_slice(&p[PLANT_WRIST..]);
     next[W_U] = tau_k[0];
     next[W_U + 1] = tau_k[1];
     Ok(next)
