@@ -112,9 +112,6 @@ pub enum SimError {
         e_t: f64,
         bound: f64,
     },
-    /// An analysis that does not model a part of the loop it was given.
-    #[error("{what}")]
-    Unsupported { what: String },
 }
 
 /// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.

@@ -51,7 +51,4 @@ pub enum SampledError {
     /// One sampling period could not be integrated.
     #[error("one sampling period could not be integrated: {0}")]
     Integration(String),
-    /// A part of the implementation the analysis does not model.
-    #[error("{0}")]
-    Unsupported(String),
 }
