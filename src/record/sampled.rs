@@ -34,6 +34,11 @@ fn bands(b: &[Band], range: (f64, f64), scale: f64, unit: &str, digits: usize) -
         .join(", ")
 }
 
+/// A time constant in s, or "—" for none.
+fn seconds(t: Option<f64>) -> String {
+    t.map(|v| format!("{v:.4e} s")).unwrap_or("—".into())
+}
+
 fn cutoffs(b: &[Band]) -> String {
     bands(b, CUTOFF_RANGE, 1.0, "Hz", 0)
 }
@@ -187,9 +192,7 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
                 p.s_re,
                 p.s_im,
                 p.damping,
-                p.time_constant
-                    .map(|v| format!("{v:.4e} s"))
-                    .unwrap_or("—".into())
+                seconds(p.time_constant)
             );
         }
         if m.poles.len() > 4 {
@@ -333,9 +336,7 @@ pub fn sampled_report(
                 p.s_re,
                 p.s_im,
                 p.damping,
-                p.time_constant
-                    .map(|v| format!("{v:.4e} s"))
-                    .unwrap_or("—".into())
+                seconds(p.time_constant)
             );
         }
     }
