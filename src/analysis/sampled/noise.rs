@@ -47,8 +47,8 @@ pub fn discrete_lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Option<DMatrix<f
     }))
 }
 
-/// The output rows on w: e_n = n_d − n, so ∂e_n/∂w = −e_(W_X) (the flange's, as the controller
-/// measures it); F_n of (2.17) at the sample, by dual numbers through the plant's response at
+/// The output rows on w: e_n = n_d − n of the tool, so ∂e_n/∂w = −e_(W_X) (with a wrist, the
+/// wheel's n, δ beyond the flange, by dual numbers); F_n of (2.17) at the sample, by dual numbers through the plant's response at
 /// the joint state of (X, Ẋ) (with a wrist, at the wheel's offset (δ, δ̇)).
 pub fn output_rows(
     cl: &ClosedLoop,
@@ -89,6 +89,17 @@ pub fn output_rows(
     let cols = [W_X, W_X + 1, W_XD, W_XD + 1, W_D, W_D + 1, W_D + 2, W_D + 3];
     for (j, &col) in cols.iter().enumerate() {
         f_n[col] = f.eps.unwrap_generic(nalgebra::Const::<8>, nalgebra::U1)[j];
+    }
+    if imp.wrist.is_some() {
+        // The tool is the wheel: its n in the controller's coordinates, δ beyond the flange.
+        use crate::model::contour::TaskMap;
+        use crate::model::robot::Manipulator;
+        let wheel = cl
+            .control_map
+            .task_coords(&(cl.arm.forward_kinematics(&q) + d))[0];
+        for (j, &col) in cols.iter().enumerate() {
+            e_n[col] = -wheel.eps.unwrap_generic(nalgebra::Const::<8>, nalgebra::U1)[j];
+        }
     }
     Ok((e_n, f_n))
 }
