@@ -8,8 +8,8 @@ use num_traits::{One, Signed, Zero};
 
 use super::poles::spectral_radius;
 use crate::analysis::stability::exact::{
-    common_denominator, first_nonpositive_minor, rat, rational_from_json, rationals_from_json,
-    rationals_to_json, round_bits,
+    common_denominator, first_nonpositive_minor, rat, rat_rows, rational_from_json,
+    rationals_from_json, rationals_to_json, round_bits,
 };
 use num_bigint::BigInt;
 
@@ -49,9 +49,7 @@ pub fn discrete_certificate(a: &DMatrix<f64>) -> Option<DiscreteCertificate> {
     if !(r < 1.0) {
         return None;
     }
-    let a_rat: Vec<Vec<BigRational>> = (0..n)
-        .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
-        .collect();
+    let a_rat = rat_rows(a);
     for f in [0.01, 0.05, 0.1, 0.25, 0.5, 0.9, 0.99] {
         let rho = round_bits(r + f * (1.0 - r), 30).min(1.0 - 1e-12);
         let s = a / rho;

@@ -100,13 +100,12 @@ pub fn sample_output<T: Scalar>(
             SensorFilter::output(&s)
         }
         (None, None) => cl.sensed_force(&q, &qd),
-        (None, Some(wr)) => {
-            let d = Vector2::new(w[W_D], w[W_D + 1]);
-            let dd = Vector2::new(w[W_D + 2], w[W_D + 3]);
-            cl.plant_response_wrist(wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
-                .0
-                .measured
-        }
+        (None, Some(wr)) => cl.wrist_reading(
+            wr,
+            &q,
+            &Vector2::new(w[W_D], w[W_D + 1]),
+            &Vector2::new(w[W_D + 2], w[W_D + 3]),
+        ),
     };
     let qm = q + Vector2::new(n[0], n[1]);
     let qdm = qd + Vector2::new(n[2], n[3]);

@@ -13,7 +13,7 @@ use super::limits::{is_stable, kept_matrix};
 use super::noise::discrete_lyapunov;
 use super::period::sampled_point;
 use super::poles::spectral_radius;
-use crate::analysis::stability::exact::rat;
+use crate::analysis::stability::exact::{rat, rat_rows};
 use crate::analysis::stability::{
     common_discrete_lyapunov, grid_operating_point, Common, OperatingPoint, OperatingPointSpec,
 };
@@ -47,15 +47,12 @@ fn rational(p: &DMatrix<f64>) -> Vec<Vec<BigRational>> {
 }
 
 fn verifies(p: &[Vec<BigRational>], a: &DMatrix<f64>) -> bool {
-    let n = a.nrows();
     let c = DiscreteCertificate {
-        a: (0..n)
-            .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
-            .collect(),
+        a: rat_rows(a),
         p: p.to_vec(),
         rho: BigRational::from_integer(1.into()),
     };
-    p.len() == n && decreases(&c).is_ok()
+    p.len() == a.nrows() && decreases(&c).is_ok()
 }
 
 /// The robust box of the implementation `imp` of the loop `cl` (the scenario's, not flattened)

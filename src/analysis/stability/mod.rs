@@ -18,6 +18,7 @@ pub(crate) mod exact {
         common_denominator, first_nonpositive_minor, rat, rational_from_json, rationals_from_json,
         rationals_to_json, round_bits,
     };
+    pub(crate) use super::passivity::rat_rows;
 }
 
 pub use assess::{

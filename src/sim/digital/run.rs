@@ -187,7 +187,16 @@ fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
 /// The contact force an ideal sensor reads at plant state `p`, N, in the controller's frame: at
 /// the tool, or, with a compliant wrist, the holder's force on the flange.
 fn contact_reading(cl: &ClosedLoop, wrist: Option<&Wrist>, p: &[f64; PLANT]) -> Vector2<f64> {
-    response(cl, wrist, p, &Vector2::zeros(), [false; 2]).measured
+    let q = Vector2::new(p[0], p[1]);
+    match wrist {
+        None => cl.sensed_force(&q, &Vector2::new(p[2], p[3])),
+        Some(w) => cl.wrist_reading(
+            w,
+            &q,
+            &Vector2::new(p[PLANT_WRIST], p[PLANT_WRIST + 1]),
+            &Vector2::new(p[PLANT_WRIST + 2], p[PLANT_WRIST + 3]),
+        ),
+    }
 }
 
 /// The plant's response at state `p` under τ, with or without a wrist.

@@ -11,6 +11,20 @@ use crate::model::wrist::Wrist;
 use crate::sim::{ClosedLoop, PlantResponse};
 
 impl ClosedLoop {
+    /// What a force sensor between flange and holder reads with the wheel at offset (δ, δ̇): the
+    /// holder's force −S = −(k_w δ + b_w δ̇) resolved in the controller's frame at the flange, N.
+    pub fn wrist_reading<T: Scalar>(
+        &self,
+        wrist: &Wrist,
+        q: &Vector2<T>,
+        delta: &Vector2<T>,
+        delta_dot: &Vector2<T>,
+    ) -> Vector2<T> {
+        let hold = wrist.force(delta, delta_dot);
+        let (nc, tc) = self.control_map.frame(&self.arm.forward_kinematics(q));
+        Vector2::new(-hold.dot(&nc), -hold.dot(&tc))
+    }
+
     /// The plant's response to an applied torque τ (N·m) with a compliant wrist, at joint state
     /// (q, q̇) and wheel offset (δ, δ̇) from the flange (m, m/s, reference frame): q̈ from
     /// M q̈ + C q̇ + F_s = τ + J_cᵀ S (2.31) with the holder's force S = k_w δ + b_w δ̇, the wheel's
@@ -48,12 +62,11 @@ impl ClosedLoop {
         let (qdd, friction) = self.plant(qd, &m, &cor, tau, &arm_torque, stuck);
         let flange_acc = flange.j_c * qdd + self.arm.jacobian_dot(q, qd) * qd;
         let dd = (-f_vec - hold) / c::<T>(wrist.mass) - flange_acc;
-        let (nc, tc) = self.control_map.frame(&flange.y);
         let response = PlantResponse {
             qdd,
             friction,
             f,
-            measured: Vector2::new(-hold.dot(&nc), -hold.dot(&tc)),
+            measured: self.wrist_reading(wrist, q, delta, delta_dot),
             y,
             x: self.control_map.task_coords(&y),
             s,

@@ -23,7 +23,7 @@ pub use kyp::kyp;
 pub use port::{port_force_at, port_model, PortModel};
 pub use sweep::{sweep, Sweep};
 
-use certificate::rat_rows;
+pub(crate) use certificate::rat_rows;
 use serde::Serialize;
 
 use super::{eigen_analysis, OperatingPoint, STATE_NAMES};
