@@ -39,6 +39,14 @@ fn seconds(t: Option<f64>) -> String {
     t.map(|v| format!("{v:.4e} s")).unwrap_or("—".into())
 }
 
+/// Spectral radii in a list: "0.999098, 0.999036".
+fn radii(r: &[f64]) -> String {
+    r.iter()
+        .map(|r| format!("{r:.6}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn cutoffs(b: &[Band]) -> String {
     bands(b, CUTOFF_RANGE, 1.0, "Hz", 0)
 }
@@ -243,11 +251,7 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
             b.mode,
             b.model_error * 100.0,
             b.lambda_factor,
-            b.vertex_radii
-                .iter()
-                .map(|r| format!("{r:.6}"))
-                .collect::<Vec<_>>()
-                .join(", "),
+            radii(&b.vertex_radii),
             b.note
         );
     }
@@ -308,6 +312,22 @@ pub fn sampled_report(
                 .map(|n| format!("{:.3} N", n.f_n_rms_n))
                 .unwrap_or("—".into()),
         );
+    }
+    if !a.robust.is_empty() {
+        s += "\n## Robust stability over a box\n\n| mode | p̂ error | Λm factor | vertices' max \\|z\\| | common P verified | grid points verified | |\n|---|---|---|---|---|---|---|\n";
+        for b in &a.robust {
+            s += &format!(
+                "| {} | ± {:.0} % | ×/÷ {} | {} | {} | {} of {} | {} |\n",
+                b.mode,
+                b.model_error * 100.0,
+                b.lambda_factor,
+                radii(&b.vertex_radii),
+                if b.common_verified { "yes" } else { "no" },
+                b.grid_verified,
+                b.grid_points,
+                b.note
+            );
+        }
     }
     if let Some(f) = figure {
         s += &format!("\n![z-plane poles]({f})\n");
