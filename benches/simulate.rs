@@ -52,19 +52,15 @@ fn reproduce(c: &mut Criterion) {
 }
 
 fn stability(c: &mut Criterion) {
-    use deburr::analysis::stability::{assess, operating_point, passivity, AssessSettings};
+    use deburr::analysis::stability::{assess, operating_point, passivity};
     let mut g = c.benchmark_group("stability");
     g.sample_size(10)
         .measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_millis(500));
-    let settings = AssessSettings {
-        time: 5.0,
-        robustness_grid: 0,
-    };
     for name in ["sim4", "sim6", "sim8"] {
         let sc = scenario::load(name).unwrap();
         g.bench_function(format!("assess {name} (no maps)"), |b| {
-            b.iter(|| assess(name, &sc.closed_loop, &sc.options, sc.x0, &settings, &|| {}).unwrap())
+            b.iter(|| assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap())
         });
     }
     let sc = scenario::load("sim6").unwrap();

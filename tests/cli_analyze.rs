@@ -87,7 +87,54 @@ fn analyze_writes_json_report_and_certificates() {
         verified, 3,
         "three contact modes; sim5's port is rigid (Y ≡ 0)"
     );
+    maps_are_sweeps(&v, &out, &d);
     let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The robustness maps are sweeps: the report holds each map's sweep file, and `deburr sweep`
+/// run on it gives the map's numbers to the bit (the traverse-speed map, whose axis is the
+/// trajectory's time scale, drawn as a speed).
+fn maps_are_sweeps(v: &Value, report: &std::path::Path, d: &std::path::Path) {
+    for k in 1..=3 {
+        assert!(report
+            .join(format!("sim5_robustness_{k}.sweep.toml"))
+            .exists());
+    }
+    let spec = report.join("sim5_robustness_3.sweep.toml");
+    let dir = d.join("sweep");
+    let o = deburr(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let map = &v["robustness"][2];
+    let nx = map["x"].as_array().unwrap().len();
+    let mut rows = 0;
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[col("status")], "ok", "{line}");
+        for (k, mode) in ["plunging", "retracting"].iter().enumerate() {
+            let swept: f64 = f[col(&format!("spectral_abscissa_{mode}"))]
+                .parse()
+                .unwrap();
+            let mapped = map["abscissa"][k][i / nx][i % nx].as_f64().unwrap();
+            assert_eq!(swept, mapped, "point {i}, {mode}");
+        }
+        let contact = map["in_contact"][i / nx][i % nx].as_bool().unwrap();
+        assert_eq!(
+            f[col("in_contact")],
+            if contact { "1.0" } else { "0.0" },
+            "point {i}"
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 4, "a 2 × 2 grid");
 }
 
 /// Bad arguments: exit status 2, the message names the field, the value and the rule, and no

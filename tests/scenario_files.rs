@@ -91,6 +91,52 @@ fn invalid_scenarios_are_rejected() {
     }
 }
 
+/// `trajectory.time_scale` k retimes every kind of path to Y_d(k t): at time t the position is
+/// the unscaled path's at k t, the velocity k times its velocity there and the acceleration k²
+/// times (checked against the unscaled scenario's own path). A time scale that is not > 0, or
+/// that takes the path off the ellipse within the duration, is refused.
+#[test]
+fn time_scale_retimes_the_path() {
+    use deburr::model::trajectory::Trajectory;
+    let sim3 = include_str!("../scenarios/sim3.toml");
+    let sim10 = include_str!("../scenarios/sim10.toml");
+    let scaled = |text: &str, k: &str| {
+        text.replace("[trajectory]", &format!("[trajectory]\ntime_scale = {k}"))
+    };
+    for (text, k) in [(SIM5, 1.5), (sim3, 0.8), (sim10, 2.0)] {
+        let base = parse(text).unwrap();
+        let fast = parse(&scaled(text, &format!("{k:?}"))).unwrap();
+        for t in [0.0, 0.7, 3.3, 4.9] {
+            let (a, b) = (
+                base.closed_loop.path.sample(k * t),
+                fast.closed_loop.path.sample(t),
+            );
+            for (x, y, scale) in [
+                (b.pos, a.pos, 1.0),
+                (b.vel, a.vel, k),
+                (b.acc, a.acc, k * k),
+            ] {
+                assert!(
+                    (x - y * scale).norm() <= 1e-12 * (1.0 + (y * scale).norm()),
+                    "k = {k}, t = {t}: {x} vs {}",
+                    y * scale
+                );
+            }
+        }
+    }
+    let e = parse(&scaled(SIM5, "0.0")).unwrap_err();
+    assert!(
+        e.contains("trajectory.time_scale") && e.contains("> 0"),
+        "{e}"
+    );
+    // sim10 at 5×: x = 0.1 + 0.01 · 5 · 10 = 0.6 m, beyond the ellipse's g + a = 0.4 m
+    let e = parse(&scaled(sim10, "5.0")).unwrap_err();
+    assert!(
+        e.contains("trajectory") && e.contains("outside the ellipse"),
+        "{e}"
+    );
+}
+
 /// An LSPB that cannot reach its end, a negative mass.
 #[test]
 fn invalid_lspb_and_mass() {

@@ -396,14 +396,18 @@ fn common_lyapunov_sdp() {
 #[test]
 fn scenarios_common_lyapunov() {
     let sc5 = scenario::load("sim5").unwrap();
-    let (a5, _) = deburr::cli::analyze::analyze_scenario(&sc5, 5.0, 0, &|| {}).unwrap();
+    let a5 = deburr::cli::analyze::analyze_scenario(&sc5, "sim5", 5.0, 0, &|| {})
+        .unwrap()
+        .analysis;
     assert!(
         a5.common_lyapunov_p.is_some(),
         "{}",
         a5.common_lyapunov_note
     );
     let sc1 = scenario::load("sim1").unwrap();
-    let (a1, _) = deburr::cli::analyze::analyze_scenario(&sc1, 5.0, 0, &|| {}).unwrap();
+    let a1 = deburr::cli::analyze::analyze_scenario(&sc1, "sim1", 5.0, 0, &|| {})
+        .unwrap()
+        .analysis;
     assert!(a1.common_lyapunov_p.is_none());
     assert!(
         a1.common_lyapunov_note.contains("infeasible"),
@@ -414,17 +418,22 @@ fn scenarios_common_lyapunov() {
     assert!(t > 0.0 && t.is_finite(), "{t}");
 }
 
-/// Robustness maps: every grid point's operating point is re-solved. On a 2 × 2 grid over
-/// Λm × μ of simulation 6, the corner (Λm = 2e-10, μ = 0.3) equals an independent assessment:
-/// the scenario's closed loop with those parameters, its operating point solved by the first of
-/// the grid's solver attempts that succeeds, linearised per cutting mode.
+/// Robustness maps, which are sweeps: every grid point's operating point is re-solved. On a
+/// 2 × 2 grid over Λm × μ of simulation 6, the corner (Λm = 2e-10, μ = 0.3) equals an
+/// independent assessment: the scenario's closed loop with those parameters set directly (not
+/// through a scenario file), its operating point solved by the first of the grid's solver
+/// attempts that succeeds, linearised per cutting mode.
 #[test]
 fn robustness_maps_resolve_the_operating_point() {
-    use deburr::analysis::stability::{grid_attempts, map_lambda_mu, spectral_abscissa};
+    use deburr::analysis::stability::{grid_attempts, spectral_abscissa};
     use deburr::model::grinding::KGF;
     let sc = scenario::load("sim6").unwrap();
     let spec = common::flat_edge_spec(&sc);
-    let m = map_lambda_mu(&sc.closed_loop, &spec, 2, &|| {});
+    let (_, _, nominal) = setup("sim6");
+    let maps =
+        deburr::sweep::maps::robustness_maps(&sc, "sim6", nominal.edge_layer, 5.0, 2, &|| {})
+            .unwrap();
+    let m = &maps[0];
     assert_eq!((m.x.len(), m.y.len()), (2, 2));
     assert!((m.x[1] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
     assert_eq!(m.y, vec![0.3, 1.0]);
@@ -445,7 +454,6 @@ fn robustness_maps_resolve_the_operating_point() {
         assert_eq!(m.abscissa[k][0][0], direct, "mode {k}");
     }
     // the operating point moved with the parameters: at the nominal Λm = 1e-8 the cut is deeper
-    let (_, _, nominal) = setup("sim6");
     assert!(
         (nominal.depth - op.depth).abs() > 1e-3 * nominal.depth,
         "{} vs {}",

@@ -4,7 +4,7 @@
 //! which take minutes) agrees with the committed JSON, and every certificate it finds is
 //! committed in proofs/certificates/.
 
-use deburr::analysis::stability::{assess, AssessSettings};
+use deburr::analysis::stability::assess;
 use deburr::scenario;
 use serde_json::Value;
 
@@ -15,10 +15,6 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 #[test]
 fn committed_reports_match_a_fresh_analysis() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let settings = AssessSettings {
-        time: 5.0,
-        robustness_grid: 0,
-    };
     for name in scenario::THESIS_SCENARIOS {
         let path = root.join(format!("docs/stability/{name}_stability.json"));
         let committed: Value = serde_json::from_str(
@@ -26,8 +22,7 @@ fn committed_reports_match_a_fresh_analysis() {
         )
         .unwrap();
         let sc = scenario::load(name).unwrap();
-        let (a, certs) =
-            assess(name, &sc.closed_loop, &sc.options, sc.x0, &settings, &|| {}).unwrap();
+        let (a, certs) = assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
         let fresh = serde_json::to_value(&a).unwrap();
         for key in ["depth", "v_n", "v_t", "f_n", "f_t"] {
             let (x, y) = (

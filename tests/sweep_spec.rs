@@ -212,6 +212,9 @@ fn every_point_is_a_validated_scenario() {
     )
     .unwrap();
     assert_eq!(s.scenarios.len(), 6);
+    // A log range is exact at its ends, as a lin range is.
+    assert_eq!(s.points[0][0], Value::Float(1e-9));
+    assert_eq!(s.points[5][0], Value::Float(1e-7));
     let base = deburr::scenario::load("sim5").unwrap();
     let lambda0 = base.closed_loop.grinding.removal_parameter;
     // Λm scales with the kgf value: 1e-9 is a tenth of the base's 1e-8.
@@ -302,6 +305,33 @@ const BAD: &[(&str, &[&str])] = &[
         "design = 'grid'\nclaims = ['sim5-accurate-position', 'sim5-superior-to-impedance']\n\
          [[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
         &["claims[1]", "deburr reproduce"],
+    ),
+    // Stability sweeps: their own metrics, a positive operating time, no claims; a run sweep
+    // has no operating time.
+    (
+        "design = 'grid'\nevaluate = 'stability'\nmetrics = ['rms_e_n']\n[[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
+        &["metrics[0]", "\"rms_e_n\"", "spectral_abscissa_plunging"],
+    ),
+    (
+        "design = 'grid'\nevaluate = 'stability'\noperating_time = -1.0\n[[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
+        &["operating_time", "-1", "> 0"],
+    ),
+    (
+        "design = 'grid'\nevaluate = 'stability'\nclaims = ['sim5-accurate-position']\n[[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
+        &["claims", "a stability sweep has none"],
+    ),
+    (
+        "design = 'grid'\noperating_time = 5.0\n[[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
+        &["operating_time", "evaluate = \"stability\""],
+    ),
+    (
+        "design = 'grid'\nevaluate = 'stabilty'\n[[axis]]\npath = 'grinding.mu'\nvalues = [0.5]",
+        &["unknown variant", "stabilty"],
+    ),
+    // A time scale that is not > 0 is refused like any invalid scenario field.
+    (
+        "design = 'grid'\n[[axis]]\npath = 'trajectory.time_scale'\nvalues = [1.0, 0.0]",
+        &["point 1", "trajectory.time_scale = 0.0", "> 0"],
     ),
 ];
 

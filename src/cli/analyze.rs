@@ -11,12 +11,13 @@ use super::{create_dir, write, CliError};
 use crate::analysis::sampled::{
     assess_sampled, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
 };
-use crate::analysis::stability::{assess, Analysis, AssessSettings, Certificates};
+use crate::analysis::stability::{assess, Analysis, Certificates};
 use crate::record::{
     deployment_row, passivity_svg, pole_map_svg, robustness_svg, sampled_report, sampled_summary,
     stability_report, stability_summary, z_pole_map_svg, DEPLOYMENT_HEADER,
 };
 use crate::scenario::{self, Scenario};
+use crate::sweep::maps::{self, robustness_maps};
 
 /// Arguments of `deburr analyze`.
 #[derive(Debug, clap::Args)]
@@ -103,28 +104,41 @@ pub fn analyze_sampled(
     })
 }
 
-/// Analyses a scenario (no files written), with robustness maps of `grid` points per axis.
+/// One scenario's continuous-loop analysis: the assessment, its certificates, and the sweep
+/// files of its robustness maps (empty without maps).
+pub struct ScenarioAnalysis {
+    pub analysis: Analysis,
+    pub certificates: Certificates,
+    pub map_sweeps: Vec<String>,
+}
+
+/// Analyses the scenario `sc`, named `base` (a built-in's name or a path), with robustness maps
+/// of `grid` points per axis, each a sweep (no files written).
 pub fn analyze_scenario(
     sc: &Scenario,
+    base: &str,
     t: f64,
     grid: usize,
     progress: &(dyn Fn() + Sync),
-) -> Result<(Analysis, Certificates), CliError> {
-    let settings = AssessSettings {
-        time: t,
-        robustness_grid: grid,
-    };
-    assess(
-        sc.name(),
-        &sc.closed_loop,
-        &sc.options,
-        sc.x0,
-        &settings,
-        progress,
-    )
-    .map_err(|e| CliError::Simulation {
-        scenario: sc.name().to_string(),
-        source: e,
+) -> Result<ScenarioAnalysis, CliError> {
+    let (mut analysis, certificates) = assess(sc.name(), &sc.closed_loop, &sc.options, sc.x0, t)
+        .map_err(|e| CliError::Simulation {
+            scenario: sc.name().to_string(),
+            source: e,
+        })?;
+    let mut map_sweeps = Vec::new();
+    if grid > 0 {
+        let depth = analysis.operating_point.edge_layer;
+        analysis.robustness = robustness_maps(sc, base, depth, t, grid, progress)?;
+        map_sweeps = maps::map_sweeps(sc, base, depth, t, grid)
+            .into_iter()
+            .map(|m| m.text)
+            .collect();
+    }
+    Ok(ScenarioAnalysis {
+        analysis,
+        certificates,
+        map_sweeps,
     })
 }
 
@@ -136,7 +150,8 @@ fn svg_error(name: &str) -> impl Fn(String) -> CliError + '_ {
 }
 
 /// The files of one analysis: (file name, bytes) for the report directory.
-fn report_files(a: &Analysis, certs: &Certificates) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+fn report_files(r: &ScenarioAnalysis) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+    let (a, certs) = (&r.analysis, &r.certificates);
     let name = &a.scenario;
     let mut files = Vec::new();
     let poles = format!("{name}_poles.svg");
@@ -160,6 +175,12 @@ fn report_files(a: &Analysis, certs: &Certificates) -> Result<Vec<(String, Vec<u
             robustness_svg(a, m).map_err(svg_error(&f))?.into_bytes(),
         ));
         figures.push(f);
+    }
+    for (k, text) in r.map_sweeps.iter().enumerate() {
+        files.push((
+            format!("{name}_robustness_{}.sweep.toml", k + 1),
+            text.clone().into_bytes(),
+        ));
     }
     let cert_names: Vec<String> = certs
         .lyapunov
@@ -216,14 +237,15 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         });
     }
     let all = args.scenario == "all";
-    let scenarios: Vec<Scenario> = if all {
-        scenario::THESIS_SCENARIOS
-            .iter()
-            .map(|n| scenario::load(n))
-            .collect::<Result<_, _>>()?
+    let names: Vec<&str> = if all {
+        scenario::THESIS_SCENARIOS.to_vec()
     } else {
-        vec![scenario::load(&args.scenario)?]
+        vec![args.scenario.as_str()]
     };
+    let scenarios: Vec<Scenario> = names
+        .iter()
+        .map(|n| scenario::load(n))
+        .collect::<Result<_, _>>()?;
     // Everything is computed before anything is written.
     let per = 3 * args.grid * args.grid;
     let bar = super::progress_bar((per * scenarios.len()) as u64, "robustness grid points");
@@ -237,9 +259,9 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .collect::<Result<_, _>>()?;
     let mut results = Vec::new();
     let mut sampled = Vec::new();
-    for (sc, imp) in scenarios.iter().zip(&implementations) {
+    for ((sc, imp), base) in scenarios.iter().zip(&implementations).zip(&names) {
         let tick = || bar.inc(1);
-        results.push(analyze_scenario(sc, args.time, args.grid, &tick)?);
+        results.push(analyze_scenario(sc, base, args.time, args.grid, &tick)?);
         sampled.push(match imp {
             Some(imp) => Some(analyze_sampled(sc, imp, args.time)?),
             None => None,
@@ -249,7 +271,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut out = String::new();
     let mut table = String::new();
-    for ((a, certs), (sc, sr)) in results.iter().zip(scenarios.iter().zip(&sampled)) {
+    for (r, (sc, sr)) in results.iter().zip(scenarios.iter().zip(&sampled)) {
+        let (a, certs) = (&r.analysis, &r.certificates);
         out += &stability_summary(a);
         out += "\n";
         if let Some(r) = sr {
@@ -280,7 +303,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
             files.push((p, bytes));
         }
         if let Some(dir) = &args.out {
-            for (f, b) in report_files(a, certs)? {
+            for (f, b) in report_files(r)? {
                 files.push((dir.join(f), b));
             }
             if let Some(r) = sr {
@@ -361,7 +384,7 @@ pub fn claim_facts(
         }) {
             sampled_facts(&sc, &mut facts)?;
         }
-        let (a, _) = analyze_scenario(&sc, 5.0, 0, &|| {})?;
+        let a = analyze_scenario(&sc, &name, 5.0, 0, &|| {})?.analysis;
         for m in &a.modes {
             let abscissa = m
                 .poles

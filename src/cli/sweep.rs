@@ -89,10 +89,32 @@ fn report(
             .collect::<Vec<_>>()
             .join(", ")
     );
-    out += "\nmetric                      n        mean         std        p05         p50         p95\n";
+    // A stability sweep's verdict: where the linearised loop is stable, per contact mode.
+    for (k, m) in sweep.file.metrics.iter().enumerate() {
+        if let Some(mode) = m.strip_prefix("spectral_abscissa_") {
+            let stable = results
+                .iter()
+                .filter(|r| r.metrics[k].is_some_and(|a| a < 0.0))
+                .count();
+            out += &format!(
+                "stable while {mode} at {stable} of {} points (spectral abscissa < 0)\n",
+                results.len()
+            );
+        }
+    }
+    let w = agg
+        .iter()
+        .map(|a| a.metric.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(24);
+    out += &format!(
+        "\n{:<w$} {:>5} {:>11} {:>11} {:>11} {:>11} {:>11}\n",
+        "metric", "n", "mean", "std", "p05", "p50", "p95"
+    );
     for a in agg {
         out += &format!(
-            "{:<24} {:>5} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}\n",
+            "{:<w$} {:>5} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}\n",
             a.metric, a.n, a.mean, a.std, a.quantiles[0], a.quantiles[2], a.quantiles[4]
         );
     }

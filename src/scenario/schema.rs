@@ -259,18 +259,52 @@ fn mu() -> f64 {
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
 pub enum TrajectorySpec {
     /// Constant speed along +x on the straight edge from (start, y0).
-    Constant { start: f64, speed: f64 },
+    Constant {
+        start: f64,
+        speed: f64,
+        #[serde(default = "unit_scale")]
+        time_scale: f64,
+    },
     /// LSPB (4.1) from `start` to `end` in `final_time` at cruise `speed`.
     Lspb {
         start: f64,
         end: f64,
         speed: f64,
         final_time: f64,
+        #[serde(default = "unit_scale")]
+        time_scale: f64,
     },
     /// The ellipse's upper arc from x = `start` at constant V_x = `vx` (the thesis' choice).
-    EllipseVx { start: f64, vx: f64 },
+    EllipseVx {
+        start: f64,
+        vx: f64,
+        #[serde(default = "unit_scale")]
+        time_scale: f64,
+    },
     /// The ellipse's upper arc from x = `start` at constant speed along the arc.
-    EllipseSpeed { start: f64, speed: f64 },
+    EllipseSpeed {
+        start: f64,
+        speed: f64,
+        #[serde(default = "unit_scale")]
+        time_scale: f64,
+    },
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+impl TrajectorySpec {
+    /// `time_scale` k (default 1): the path is traversed k times as fast, Y_d(k t), so every
+    /// speed is k times the one given and an LSPB's final time 1/k times (docs/scenarios.md).
+    pub fn time_scale(&self) -> f64 {
+        match *self {
+            TrajectorySpec::Constant { time_scale, .. }
+            | TrajectorySpec::Lspb { time_scale, .. }
+            | TrajectorySpec::EllipseVx { time_scale, .. }
+            | TrajectorySpec::EllipseSpeed { time_scale, .. } => time_scale,
+        }
+    }
 }
 
 /// The initial state: at rest, on the desired contour unless offset.

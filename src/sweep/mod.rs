@@ -5,6 +5,7 @@
 pub mod aggregate;
 pub mod design;
 pub mod identity;
+pub mod maps;
 pub mod path;
 pub mod run;
 pub mod seeds;
@@ -15,7 +16,7 @@ use std::path::Path;
 
 use crate::analysis::{Check, ClaimSet};
 use crate::scenario::{source, Scenario, ScenarioError};
-pub use spec::{Design, SweepError, SweepFile, Values};
+pub use spec::{Design, Evaluate, SweepError, SweepFile, Values};
 
 /// A validated sweep: the base scenario's text and every point's values and scenario.
 #[derive(Debug, Clone)]
@@ -123,17 +124,29 @@ impl Sweep {
     /// [`Sweep::load`] from text; a base given as a path is resolved against `dir`.
     pub fn from_toml(text: &str, origin: &str, dir: &Path) -> Result<Self, PointError> {
         let file = SweepFile::from_toml(text, origin)?;
-        let axes = file.values(origin)?;
-        let points = design::points(file.design, &axes, file.points, file.seed);
         let (base_text, base_origin, base_dir) =
             source(&file.base, dir).map_err(|e| PointError::Base {
                 origin: origin.to_string(),
                 source: e,
             })?;
-        let base_table: toml::Table = toml::from_str(&base_text).map_err(|e| PointError::Base {
+        Self::over(file, origin, &base_text, &base_origin, &base_dir)
+    }
+
+    /// The sweep `file` (parsed by [`SweepFile::from_toml`], or built in code as a robustness
+    /// map is) over the base scenario's text, whose own relative paths start from `base_dir`.
+    pub fn over(
+        file: SweepFile,
+        origin: &str,
+        base_text: &str,
+        base_origin: &str,
+        base_dir: &Path,
+    ) -> Result<Self, PointError> {
+        let axes = file.values(origin)?;
+        let points = design::points(file.design, &axes, file.points, file.seed);
+        let base_table: toml::Table = toml::from_str(base_text).map_err(|e| PointError::Base {
             origin: origin.to_string(),
             source: ScenarioError::Parse {
-                origin: base_origin.clone(),
+                origin: base_origin.to_string(),
                 message: e.to_string(),
             },
         })?;
@@ -151,11 +164,13 @@ impl Sweep {
                 path::set(&mut table, &a.path, v.clone()).map_err(|e| point_err(e.to_string()))?;
             }
             let text = toml::to_string(&table).map_err(|e| point_err(e.to_string()))?;
-            let sc = Scenario::from_toml(&text, &base_origin, &base_dir)
+            let sc = Scenario::from_toml(&text, base_origin, base_dir)
                 .map_err(|e| point_err(e.to_string()))?;
-            for (k, m) in file.metrics.iter().enumerate() {
-                crate::analysis::check_name(m, sc.force_limit)
-                    .map_err(|e| point_err(format!("invalid metrics[{k}] = {m:?}: {e}")))?;
+            if file.evaluate == Evaluate::Run {
+                for (k, m) in file.metrics.iter().enumerate() {
+                    crate::analysis::check_name(m, sc.force_limit)
+                        .map_err(|e| point_err(format!("invalid metrics[{k}] = {m:?}: {e}")))?;
+                }
             }
             scenarios.push(sc);
         }

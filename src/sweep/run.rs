@@ -1,4 +1,5 @@
-//! Running a sweep's points: each point's scenario simulated, its metrics kept, its result
+//! Running a sweep's points: each point's scenario simulated (or its operating point's stability
+//! evaluated), its metrics kept, its result
 //! written to `DIR/points/ID.json` atomically as soon as it is done, so a killed sweep resumes
 //! where it stopped and no file is half-written; the points on all cores (rayon).
 
@@ -8,8 +9,10 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::Sweep;
+use super::{Evaluate, Sweep};
 use std::collections::BTreeMap;
+
+use crate::analysis::stability::{stability_point, OperatingPointSpec, STABILITY_METRICS};
 
 use crate::analysis::claims::RunResult;
 use crate::analysis::{evaluate_claims, metric};
@@ -47,13 +50,75 @@ pub fn value_text(v: &toml::Value) -> String {
     }
 }
 
-/// Runs point `index` of `sweep`.
+/// The status a failed point's row shows.
+fn status(e: &SimError) -> &'static str {
+    match e {
+        SimError::Unstable { .. } => "unstable",
+        SimError::Singular { .. } => "singular",
+        SimError::EventStorm { .. } => "event_storm",
+        _ => "solver",
+    }
+}
+
+/// Evaluates point `index` of `sweep`: its run, or the stability of its operating point
+/// (`evaluate`).
 pub fn run_point(sweep: &Sweep, index: usize, id: &str) -> PointResult {
     let sc = &sweep.scenarios[index];
     let started = Instant::now();
-    let outcome = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {});
+    let (status, message, metrics, claims) = match sweep.file.evaluate {
+        Evaluate::Run => run_metrics(sweep, index),
+        Evaluate::Stability => {
+            let spec = OperatingPointSpec::of_run(
+                &sc.closed_loop,
+                &sc.options,
+                sc.x0,
+                sweep.file.operating_time(),
+            );
+            match stability_point(&sc.closed_loop, &spec) {
+                Ok(all) => {
+                    let m = sweep
+                        .file
+                        .metrics
+                        .iter()
+                        .map(|name| {
+                            let k = STABILITY_METRICS
+                                .iter()
+                                .position(|s| s == name)
+                                .expect("validated: a stability metric");
+                            all[k]
+                        })
+                        .collect();
+                    ("ok", String::new(), m, Vec::new())
+                }
+                Err(e) => (
+                    status(&e),
+                    e.to_string(),
+                    vec![None; sweep.file.metrics.len()],
+                    Vec::new(),
+                ),
+            }
+        }
+    };
     let wall_time_s = started.elapsed().as_secs_f64();
-    let (status, message, metrics, claims) = match outcome {
+    PointResult {
+        index,
+        id: id.to_string(),
+        values: sweep.points[index].iter().map(value_text).collect(),
+        status: status.to_string(),
+        message,
+        metrics,
+        claims,
+        wall_time_s,
+    }
+}
+
+type Outcome = (&'static str, String, Vec<Option<f64>>, Vec<String>);
+
+/// A run point: its metrics and claims, or its failure.
+fn run_metrics(sweep: &Sweep, index: usize) -> Outcome {
+    let sc = &sweep.scenarios[index];
+    let outcome = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {});
+    match outcome {
         Ok((trace, stats)) => {
             let end = trace.samples.last().map_or(0.0, |s| s.t);
             let m = sweep
@@ -75,31 +140,31 @@ pub fn run_point(sweep: &Sweep, index: usize, id: &str) -> PointResult {
                 .collect();
             ("ok", String::new(), m, verdicts)
         }
-        Err(e) => {
-            let status = match e {
-                SimError::Unstable { .. } => "unstable",
-                SimError::Singular { .. } => "singular",
-                SimError::EventStorm { .. } => "event_storm",
-                _ => "solver",
-            };
-            (
-                status,
-                e.to_string(),
-                vec![None; sweep.file.metrics.len()],
-                Vec::new(),
-            )
-        }
-    };
-    PointResult {
-        index,
-        id: id.to_string(),
-        values: sweep.points[index].iter().map(value_text).collect(),
-        status: status.to_string(),
-        message,
-        metrics,
-        claims,
-        wall_time_s,
+        Err(e) => (
+            status(&e),
+            e.to_string(),
+            vec![None; sweep.file.metrics.len()],
+            Vec::new(),
+        ),
     }
+}
+
+/// Evaluates the points `mine` (indices) on all cores in memory, nothing written, and returns
+/// their results in `mine`'s order; `progress()` is called once per point. Points are scheduled
+/// dynamically (a failing point can take seconds), so the results do not depend on the number
+/// of threads.
+pub fn evaluate_points(
+    sweep: &Sweep,
+    mine: &[usize],
+    progress: &(dyn Fn() + Sync),
+) -> Vec<PointResult> {
+    mine.par_iter()
+        .map(|&i| {
+            let r = run_point(sweep, i, &sweep.ids[i]);
+            progress();
+            r
+        })
+        .collect()
 }
 
 /// Where point `id`'s result lives under the output directory.

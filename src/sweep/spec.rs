@@ -20,9 +20,17 @@ pub struct SweepFile {
     /// Seed of the random draws (default 1).
     #[serde(default = "one")]
     pub seed: u64,
-    /// The metrics kept per point (names of `analysis::metric`, over the scenario's statistics
-    /// window); default: rms_e_n, max_abs_e_n, mean_f_n, max_f_n, fraction_out_of_contact.
-    #[serde(default = "default_metrics")]
+    /// What each point computes: its run (the default) or the stability of its operating point.
+    #[serde(default)]
+    pub evaluate: Evaluate,
+    /// With `evaluate = "stability"`: the operating point's time on the flat-edge run, s
+    /// (default 5, clamped to the run's end).
+    pub operating_time: Option<f64>,
+    /// The metrics kept per point. For a run: names of `analysis::metric`, over the scenario's
+    /// statistics window; default rms_e_n, max_abs_e_n, mean_f_n, max_f_n,
+    /// fraction_out_of_contact. For stability: any of `STABILITY_METRICS`, default all four.
+    /// Omitted or empty: the default.
+    #[serde(default)]
     pub metrics: Vec<String>,
     /// Claims of reference-data/thesis_claims.toml decided on every point's run, as if it were
     /// the claim's scenario (by id; those decided on one run: a range, or a comparison within
@@ -38,16 +46,36 @@ fn one() -> u64 {
     1
 }
 
-fn default_metrics() -> Vec<String> {
-    [
-        "rms_e_n",
-        "max_abs_e_n",
-        "mean_f_n",
-        "max_f_n",
-        "fraction_out_of_contact",
-    ]
+/// What a sweep's point computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Evaluate {
+    /// The point's scenario simulated: its metrics and claims.
+    #[default]
+    Run,
+    /// The stability of the point's operating point, as a robustness map's point
+    /// ([`crate::analysis::stability::stability_point`]): spectral abscissae per contact mode,
+    /// in contact, saturated.
+    Stability,
+}
+
+/// The operating point's default time for `evaluate = "stability"`, s (`deburr analyze`'s).
+pub const DEFAULT_OPERATING_TIME: f64 = 5.0;
+
+fn default_metrics(evaluate: Evaluate) -> Vec<String> {
+    match evaluate {
+        Evaluate::Run => vec![
+            "rms_e_n",
+            "max_abs_e_n",
+            "mean_f_n",
+            "max_f_n",
+            "fraction_out_of_contact",
+        ],
+        Evaluate::Stability => crate::analysis::stability::STABILITY_METRICS.to_vec(),
+    }
+    .into_iter()
     .map(String::from)
-    .to_vec()
+    .collect()
 }
 
 /// How the axes' values are combined into points.
@@ -75,7 +103,7 @@ pub struct Axis {
     pub values: Option<Vec<toml::Value>>,
     /// n values evenly spaced from `from` to `to`, both included.
     pub lin: Option<Range>,
-    /// n values evenly spaced in log from `from` to `to` (both > 0), both included.
+    /// n values evenly spaced in log from `from` to `to` (both > 0), both included (exactly).
     pub log: Option<Range>,
     /// Uniform on [low, high).
     pub uniform: Option<Interval>,
@@ -143,10 +171,73 @@ pub type SweepError = crate::scenario::ScenarioError;
 impl SweepFile {
     /// Parses a sweep file's text (`origin` names it in errors).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SweepError> {
-        toml::from_str(text).map_err(|e| SweepError::Parse {
+        let mut file: SweepFile = toml::from_str(text).map_err(|e| SweepError::Parse {
             origin: origin.to_string(),
             message: e.to_string(),
-        })
+        })?;
+        if file.metrics.is_empty() {
+            file.metrics = default_metrics(file.evaluate);
+        }
+        file.check_evaluation(origin)?;
+        Ok(file)
+    }
+
+    /// The operating point's time of a stability sweep, s.
+    pub fn operating_time(&self) -> f64 {
+        self.operating_time.unwrap_or(DEFAULT_OPERATING_TIME)
+    }
+
+    /// A stability sweep's metrics, operating time and (absent) claims; a run sweep without an
+    /// operating time.
+    fn check_evaluation(&self, origin: &str) -> Result<(), SweepError> {
+        let invalid = |field: String, value: String, rule: &str| SweepError::Invalid {
+            origin: origin.to_string(),
+            field,
+            value,
+            rule: rule.to_string(),
+        };
+        match self.evaluate {
+            Evaluate::Run => {
+                if let Some(t) = self.operating_time {
+                    return Err(invalid(
+                        "operating_time".into(),
+                        t.to_string(),
+                        "only a sweep with evaluate = \"stability\" has an operating point",
+                    ));
+                }
+            }
+            Evaluate::Stability => {
+                let t = self.operating_time();
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(invalid(
+                        "operating_time".into(),
+                        t.to_string(),
+                        "must be finite and > 0 (s)",
+                    ));
+                }
+                let known = crate::analysis::stability::STABILITY_METRICS;
+                if let Some((k, m)) = self
+                    .metrics
+                    .iter()
+                    .enumerate()
+                    .find(|(_, m)| !known.contains(&m.as_str()))
+                {
+                    return Err(invalid(
+                        format!("metrics[{k}]"),
+                        format!("{m:?}"),
+                        &format!("a stability sweep keeps some of {}", known.join(", ")),
+                    ));
+                }
+                if !self.claims.is_empty() {
+                    return Err(invalid(
+                        "claims".into(),
+                        format!("{:?}", self.claims),
+                        "claims are decided on runs: a stability sweep has none",
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Each axis' values, checked against its rules and the design's.
@@ -229,6 +320,13 @@ impl SweepFile {
                                     r.from
                                 } else {
                                     ((m - i as f64) * r.from + i as f64 * r.to) / m
+                                }
+                            } else if i == 0 || i + 1 == r.n {
+                                // exact at the ends, as a lin range
+                                if i == 0 {
+                                    r.from
+                                } else {
+                                    r.to
                                 }
                             } else {
                                 (r.from.ln() + f * (r.to.ln() - r.from.ln())).exp()

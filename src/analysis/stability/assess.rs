@@ -1,15 +1,15 @@
 //! The whole stability assessment of one closed loop: operating point, each mode's linearisation,
 //! eigenvalues, certificates and critical gains, the common Lyapunov function over contact modes,
-//! passivity at the contact port and robustness maps, gathered in [`Analysis`].
+//! passivity at the contact port, gathered in [`Analysis`] (the robustness maps are sweeps,
+//! docs/stability.md).
 
 use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::{
     critical_scale, eigen_analysis, environment_passivity, linearise, lyapunov_certificate,
-    map_depth_lambda, map_lambda_mu, map_speed_lambda, operating_point, passivity, Certificate,
-    EnvironmentPassivity, GainScale, OperatingPoint, OperatingPointSpec, Passivity,
-    PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
+    operating_point, passivity, Certificate, EnvironmentPassivity, GainScale, OperatingPoint,
+    Passivity, PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
 };
 use crate::control::{Controller, SimultaneousPF};
 use crate::model::grinding::Branch;
@@ -67,7 +67,8 @@ pub struct Analysis {
     /// Passivity of the linearised grinding process, per cutting mode.
     pub environment: Vec<EnvironmentPassivity>,
     /// Stability maps over Λm × μ, depth × Λm and traverse speed × Λm, each point's operating
-    /// point re-solved, linearised in gain mode `robustness_gain_mode`.
+    /// point re-solved, linearised in gain mode `robustness_gain_mode`. Empty from [`assess`]:
+    /// the maps are sweeps over the scenario, added above (docs/stability.md).
     pub robustness: Vec<RobustnessMap>,
     pub robustness_gain_mode: String,
 }
@@ -255,27 +256,9 @@ pub fn rebalanced(
     out
 }
 
-/// What [`assess`] computes beyond the modes: the operating point's time and the robustness
-/// maps' resolution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AssessSettings {
-    /// Time of the operating point on the flat-edge run, s (clamped to the run's end).
-    pub time: f64,
-    /// Grid points per axis of the robustness maps; 0 computes none.
-    pub robustness_grid: usize,
-}
-
-impl Default for AssessSettings {
-    fn default() -> Self {
-        AssessSettings {
-            time: 5.0,
-            robustness_grid: 8,
-        }
-    }
-}
-
 /// Assesses the stability of a closed loop started at `x0` and integrated with `opts` (no files
-/// written). `name` labels the analysis. This is the continuous, ideal loop of the thesis: a
+/// written), at the operating point `time` seconds into the flat-edge run (clamped to the run's
+/// end; 5 s in `deburr analyze`). `name` labels the analysis. This is the continuous, ideal loop of the thesis: a
 /// digital implementation the loop may carry is left out here (it is assessed by
 /// [`crate::analysis::sampled::assess_sampled`]).
 pub fn assess(
@@ -283,15 +266,14 @@ pub fn assess(
     cl: &ClosedLoop,
     opts: &SolverOptions,
     x0: [f64; STATES],
-    settings: &AssessSettings,
-    progress: &(dyn Fn() + Sync),
+    time: f64,
 ) -> Result<(Analysis, Certificates), SimError> {
     let mut ideal = cl.clone();
     ideal.implementation = None;
     let cl = &ideal;
     let s0 = cl.physics_map_start();
     let s_range = (s0, s0 + 0.1);
-    let t = settings.time.min(opts.t_end);
+    let t = time.min(opts.t_end);
     let (flat, op) = operating_point(cl, opts, x0, t, s_range)?;
     let gain_modes = cl.controller.mode_names();
     let mut modes = Vec::new();
@@ -392,23 +374,6 @@ pub fn assess(
             });
         }
     }
-    let n = settings.robustness_grid;
-    let robustness = if n == 0 {
-        Vec::new()
-    } else {
-        let spec = OperatingPointSpec {
-            options: opts,
-            x0,
-            t,
-            s_range,
-            gain_mode: 0,
-        };
-        vec![
-            map_lambda_mu(cl, &spec, n, progress),
-            map_depth_lambda(cl, &spec, op.edge_layer, n, progress),
-            map_speed_lambda(cl, &spec, n, progress),
-        ]
-    };
     let single = commons.len() == 1;
     let common_lyapunov_p = if single { commons[0].p.clone() } else { None };
     let dwell_time_s = if single {
@@ -443,7 +408,7 @@ pub fn assess(
             passivity: ports,
             environment,
             robustness_gain_mode: gain_modes[0].to_string(),
-            robustness,
+            robustness: Vec::new(),
         },
         certs,
     ))

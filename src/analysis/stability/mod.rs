@@ -23,8 +23,8 @@ pub(crate) mod exact {
 }
 
 pub use assess::{
-    assess, rebalanced, Analysis, AssessSettings, Certificates, CommonReport, CriticalGain,
-    ModeReport, CONTACT_MODES,
+    assess, rebalanced, Analysis, Certificates, CommonReport, CriticalGain, ModeReport,
+    CONTACT_MODES,
 };
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
 pub use common::{common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, Common};
@@ -39,6 +39,6 @@ pub use passivity::{
     verify_passivity, EnvironmentPassivity, Passivity, PassivityCertificate, PortModel, Sweep,
 };
 pub use robustness::{
-    grid_attempts, grid_operating_point, map_depth_lambda, map_lambda_mu, map_speed_lambda,
-    OperatingPointSpec, RobustnessMap, LAMBDA_RANGE,
+    grid_attempts, grid_operating_point, linspace, logspace, stability_point, OperatingPointSpec,
+    RobustnessMap, LAMBDA_RANGE, STABILITY_METRICS,
 };

@@ -1,11 +1,10 @@
 //! Robustness maps: stability of the linearised loop over a grid of process parameters, the
-//! operating point re-solved (the flat-edge run repeated) at every grid point.
-
-use rayon::prelude::*;
+//! operating point re-solved (the flat-edge run repeated) at every grid point. A map is a sweep
+//! over scenario fields (docs/sweeps.md, "Stability sweeps") whose points are evaluated by
+//! [`stability_point`]; this module holds the evaluation and the map it makes.
 
 use super::{linearise, operating_point, spectral_abscissa};
-use crate::model::grinding::{Branch, KGF};
-use crate::model::trajectory::Trajectory;
+use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, SolverOptions, STATES};
 
 /// A map: at every grid point, the spectral abscissa (1/s) of each cutting mode at the operating
@@ -41,13 +40,15 @@ pub struct OperatingPointSpec<'a> {
     pub gain_mode: usize,
 }
 
-fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+/// n values from a to b (> 0), evenly spaced in log, both included.
+pub fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| a * (b / a).powf(i as f64 / (n.max(2) - 1) as f64))
         .collect()
 }
 
-fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+/// n values from a to b, evenly spaced, both included.
+pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| a + (b - a) * i as f64 / (n.max(2) - 1) as f64)
         .collect()
@@ -57,9 +58,6 @@ const MODES: [(&str, Branch); 2] = [
     ("plunging", Branch::PLUNGING),
     ("retracting", Branch::RETRACTING),
 ];
-
-/// One grid point: (abscissa per mode, in contact, saturated).
-type Cell = ([f64; 2], bool, bool);
 
 /// The solver options a grid point's run tries, in order: BDF with a budget of 200 000 steps
 /// (at the hard end of the Λm range the plunge damping b/Λm reaches ~1e7 N·s/m and an explicit
@@ -97,19 +95,60 @@ pub fn grid_operating_point(
     Err(last.expect("at least one attempt"))
 }
 
-fn cell(cl: &ClosedLoop, spec: &OperatingPointSpec<'_>) -> Cell {
-    let failed = ([f64::NAN; 2], false, false);
-    let Ok((flat, op)) = grid_operating_point(cl, spec) else {
-        return failed;
-    };
-    if !op.state.iter().all(|v| v.is_finite()) {
-        return failed;
-    }
-    let mut ab = [f64::NAN; 2];
-    for (k, (_, b)) in MODES.iter().enumerate() {
-        if let Ok(l) = linearise(&flat, &op, *b, spec.gain_mode) {
-            ab[k] = spectral_abscissa(&l.a);
+/// What a point of a robustness map measures, in this order ([`stability_point`]): the
+/// spectral abscissa (largest real part of the linearised loop's eigenvalues, 1/s) while plunging
+/// and while retracting, whether the operating point is in contact (1) or not (0), and whether a
+/// joint torque is at its limit there (1) or not (0).
+pub const STABILITY_METRICS: [&str; 4] = [
+    "spectral_abscissa_plunging",
+    "spectral_abscissa_retracting",
+    "in_contact",
+    "saturated",
+];
+
+impl<'a> OperatingPointSpec<'a> {
+    /// The operating point of a scenario's run as [`super::assess`] finds it: at `time` (clamped
+    /// to the run's end) on the flat edge averaged over the first 0.1 m of the path, in gain
+    /// mode 0.
+    pub fn of_run(
+        cl: &ClosedLoop,
+        options: &'a SolverOptions,
+        x0: [f64; STATES],
+        time: f64,
+    ) -> Self {
+        let s0 = cl.physics_map_start();
+        OperatingPointSpec {
+            options,
+            x0,
+            t: time.min(options.t_end),
+            s_range: (s0, s0 + 0.1),
+            gain_mode: 0,
         }
+    }
+}
+
+/// One point of a robustness map, [`STABILITY_METRICS`] in order: the operating point of the
+/// ideal (continuous) loop found by [`grid_operating_point`], and the spectral abscissa of the
+/// linearisation (2.19)–(2.21) in each contact mode (`None` where it cannot be linearised, e.g. a
+/// singular Jacobian). An operating point whose state is not finite is a solver failure.
+pub fn stability_point(
+    cl: &ClosedLoop,
+    spec: &OperatingPointSpec<'_>,
+) -> Result<[Option<f64>; 4], crate::sim::SimError> {
+    let mut ideal = cl.clone();
+    ideal.implementation = None;
+    let (flat, op) = grid_operating_point(&ideal, spec)?;
+    if !op.state.iter().all(|v| v.is_finite()) {
+        return Err(crate::sim::SimError::Solver {
+            t: op.t,
+            message: "the operating point's state is not finite".into(),
+        });
+    }
+    let mut out = [None; 4];
+    for (k, (_, b)) in MODES.iter().enumerate() {
+        out[k] = linearise(&flat, &op, *b, spec.gain_mode)
+            .ok()
+            .map(|l| spectral_abscissa(&l.a));
     }
     let saturated = {
         let mut x = [0.0; STATES];
@@ -118,139 +157,52 @@ fn cell(cl: &ClosedLoop, spec: &OperatingPointSpec<'_>) -> Cell {
             .map(|(_, aux)| aux.saturated())
             .unwrap_or(false)
     };
-    (ab, op.depth > 0.0, saturated)
+    out[2] = Some(if op.depth > 0.0 { 1.0 } else { 0.0 });
+    out[3] = Some(if saturated { 1.0 } else { 0.0 });
+    Ok(out)
 }
 
-/// Evaluates the grid on all available cores (each point is independent, so the result does not
-/// depend on the number of threads).
-fn map(
-    cl: &ClosedLoop,
-    spec: &OperatingPointSpec<'_>,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    labels: (&str, &str),
-    nominal: (f64, f64),
-    set: impl Fn(&mut ClosedLoop, f64, f64) -> bool + Sync,
-    progress: &(dyn Fn() + Sync),
-) -> RobustnessMap {
-    let points: Vec<(usize, usize)> = (0..y.len())
-        .flat_map(|iy| (0..x.len()).map(move |ix| (iy, ix)))
-        .collect();
-    // On all cores, scheduled dynamically (a failing cell can take seconds), in grid order.
-    let cells: Vec<Cell> = points
-        .par_iter()
-        .map(|&(iy, ix)| {
-            let mut c = cl.clone();
-            let out = if set(&mut c, x[ix], y[iy]) {
-                cell(&c, spec)
-            } else {
-                ([f64::NAN; 2], false, false)
-            };
-            progress();
-            out
-        })
-        .collect();
-    let at = |iy: usize, ix: usize| &cells[iy * x.len() + ix];
-    RobustnessMap {
-        x_label: labels.0.to_string(),
-        y_label: labels.1.to_string(),
-        abscissa: (0..MODES.len())
-            .map(|k| {
-                (0..y.len())
-                    .map(|iy| (0..x.len()).map(|ix| at(iy, ix).0[k]).collect())
-                    .collect()
-            })
-            .collect(),
-        in_contact: (0..y.len())
-            .map(|iy| (0..x.len()).map(|ix| at(iy, ix).1).collect())
-            .collect(),
-        saturated: (0..y.len())
-            .map(|iy| (0..x.len()).map(|ix| at(iy, ix).2).collect())
-            .collect(),
-        modes: MODES.iter().map(|m| m.0.to_string()).collect(),
-        nominal,
-        x,
-        y,
+impl RobustnessMap {
+    /// A map from its points' [`STABILITY_METRICS`] (`None` for a failed point), in grid order:
+    /// x varies fastest. A missing abscissa is NaN; a failed point is neither in contact nor
+    /// saturated.
+    pub fn from_points(
+        labels: (&str, &str),
+        x: Vec<f64>,
+        y: Vec<f64>,
+        nominal: (f64, f64),
+        points: &[[Option<f64>; 4]],
+    ) -> Self {
+        assert_eq!(points.len(), x.len() * y.len(), "one point per grid cell");
+        let at = |iy: usize, ix: usize| &points[iy * x.len() + ix];
+        let grid = |k: usize, f: &dyn Fn(Option<f64>) -> bool| -> Vec<Vec<bool>> {
+            (0..y.len())
+                .map(|iy| (0..x.len()).map(|ix| f(at(iy, ix)[k])).collect())
+                .collect()
+        };
+        RobustnessMap {
+            x_label: labels.0.to_string(),
+            y_label: labels.1.to_string(),
+            abscissa: (0..MODES.len())
+                .map(|k| {
+                    (0..y.len())
+                        .map(|iy| {
+                            (0..x.len())
+                                .map(|ix| at(iy, ix)[k].unwrap_or(f64::NAN))
+                                .collect()
+                        })
+                        .collect()
+                })
+                .collect(),
+            in_contact: grid(2, &|v| v == Some(1.0)),
+            saturated: grid(3, &|v| v == Some(1.0)),
+            modes: MODES.iter().map(|m| m.0.to_string()).collect(),
+            nominal,
+            x,
+            y,
+        }
     }
 }
 
 /// Λm range of Hahn and Lindsay (docs/conventions.md), m³/(s·kgf).
 pub const LAMBDA_RANGE: (f64, f64) = (2e-10, 1e-8);
-
-/// Stability over Λm (2e-10 … 1e-8 m³/(s·kgf), log) × μ (0.3 … 1.0).
-pub fn map_lambda_mu(
-    cl: &ClosedLoop,
-    spec: &OperatingPointSpec<'_>,
-    n: usize,
-    progress: &(dyn Fn() + Sync),
-) -> RobustnessMap {
-    map(
-        cl,
-        spec,
-        logspace(LAMBDA_RANGE.0, LAMBDA_RANGE.1, n),
-        linspace(0.3, 1.0, n),
-        ("Λm (m³/(s·kgf))", "μ"),
-        (cl.grinding.removal_parameter * KGF, cl.grinding.mu),
-        |c, l, mu| {
-            c.grinding.removal_parameter = l / KGF;
-            c.grinding.mu = mu;
-            true
-        },
-        progress,
-    )
-}
-
-/// Stability over the nominal depth of cut (0.05 … 2 mm: the edge moved along n, so the desired
-/// contour lies that far inside the material once the burrs are averaged) × Λm.
-pub fn map_depth_lambda(
-    cl: &ClosedLoop,
-    spec: &OperatingPointSpec<'_>,
-    nominal_depth: f64,
-    n: usize,
-    progress: &(dyn Fn() + Sync),
-) -> RobustnessMap {
-    map(
-        cl,
-        spec,
-        linspace(0.05e-3, 2e-3, n),
-        logspace(LAMBDA_RANGE.0, LAMBDA_RANGE.1, n),
-        ("nominal depth of cut (m)", "Λm (m³/(s·kgf))"),
-        (nominal_depth, cl.grinding.removal_parameter * KGF),
-        move |c, d, l| {
-            c.edge.cut_layer += d - nominal_depth;
-            c.grinding.removal_parameter = l / KGF;
-            true
-        },
-        progress,
-    )
-}
-
-/// Stability over the traverse speed (¼ … 2 × the scenario's speed at the operating point's
-/// time: the path retimed, Y_d(k t)) × Λm.
-pub fn map_speed_lambda(
-    cl: &ClosedLoop,
-    spec: &OperatingPointSpec<'_>,
-    n: usize,
-    progress: &(dyn Fn() + Sync),
-) -> RobustnessMap {
-    let v0 = cl.path.sample(spec.t).vel.norm();
-    map(
-        cl,
-        spec,
-        linspace(0.25 * v0, 2.0 * v0, n),
-        logspace(LAMBDA_RANGE.0, LAMBDA_RANGE.1, n),
-        ("traverse speed (m/s)", "Λm (m³/(s·kgf))"),
-        (v0, cl.grinding.removal_parameter * KGF),
-        move |c, v, l| {
-            c.grinding.removal_parameter = l / KGF;
-            match c.path.retimed(v / v0) {
-                Some(p) => {
-                    c.path = p;
-                    true
-                }
-                None => false,
-            }
-        },
-        progress,
-    )
-}

@@ -32,6 +32,8 @@ pub struct Scenario {
     pub origin: String,
     /// The file's text.
     pub source_text: String,
+    /// The directory its relative paths (a robot parameter file, a burr profile) start from.
+    pub dir: std::path::PathBuf,
     /// The closed loop.
     pub closed_loop: ClosedLoop,
     /// How to integrate it.
@@ -135,6 +137,7 @@ impl Builder<'_> {
         Ok(Scenario {
             origin: self.origin.to_string(),
             source_text: String::new(),
+            dir: self.dir.to_path_buf(),
             file: f,
             closed_loop,
             options,
@@ -203,7 +206,33 @@ impl Builder<'_> {
         }
     }
 
+    /// The desired path, traversed `time_scale` times as fast as given: Y_d(k t), built by
+    /// [`PathKind::retimed`]. Y_d(k t) over the run is Y_d over k times the duration, so the
+    /// path as given is checked over that span.
     fn trajectory(
+        &self,
+        t: &TrajectorySpec,
+        ellipse: Option<Ellipse>,
+        duration: f64,
+        physics: &Contour,
+    ) -> Result<(PathKind, f64), ScenarioError> {
+        let k = self.positive("trajectory.time_scale", t.time_scale())?;
+        let (path, s0) = self.path_as_given(t, ellipse, duration * k, physics)?;
+        if k == 1.0 {
+            return Ok((path, s0));
+        }
+        let retimed = path.retimed(k).ok_or_else(|| {
+            self.invalid(
+                "trajectory.time_scale",
+                k,
+                "must keep the LSPB's speed k·speed and final time final_time/k finite",
+            )
+        })?;
+        Ok((retimed, s0))
+    }
+
+    /// The path as the file gives it, checked over `duration` seconds (the run's, times k).
+    fn path_as_given(
         &self,
         t: &TrajectorySpec,
         ellipse: Option<Ellipse>,
@@ -226,7 +255,7 @@ impl Builder<'_> {
             }
         };
         match t {
-            TrajectorySpec::Constant { start, speed } => {
+            TrajectorySpec::Constant { start, speed, .. } => {
                 need_straight("constant")?;
                 crate::error::require_finite("start", *start)
                     .map_err(self.section("trajectory"))?;
@@ -244,13 +273,14 @@ impl Builder<'_> {
                 end,
                 speed,
                 final_time,
+                ..
             } => {
                 need_straight("lspb")?;
                 let profile = Lspb::new(*start, *end, *speed, *final_time)
                     .map_err(self.section("trajectory"))?;
                 Ok((PathKind::Lspb(LspbLine { profile, y0 }), *start))
             }
-            TrajectorySpec::EllipseVx { start, vx } => {
+            TrajectorySpec::EllipseVx { start, vx, .. } => {
                 let e = ellipse.ok_or_else(|| {
                     self.invalid(
                         "trajectory.kind",
@@ -262,7 +292,7 @@ impl Builder<'_> {
                     .map_err(self.section("trajectory"))?;
                 Ok((PathKind::EllipseVx(p), 0.0))
             }
-            TrajectorySpec::EllipseSpeed { start, speed } => {
+            TrajectorySpec::EllipseSpeed { start, speed, .. } => {
                 let e = ellipse.ok_or_else(|| {
                     self.invalid(
                         "trajectory.kind",
