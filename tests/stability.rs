@@ -461,3 +461,31 @@ fn robustness_maps_resolve_the_operating_point() {
         op.depth
     );
 }
+
+/// A map's abscissa is exactly 0 (marginal) for an exact zero eigenvalue seen through rounding,
+/// and the measured value otherwise: A = Q D Qᵀ with Q a rotation, so its eigenvalues are D's up
+/// to rounding (about 1e-16 × 1e4 here). A slow pole at −1e-4, far above that, is kept.
+#[test]
+fn map_abscissa_marks_zero_eigenvalues_marginal() {
+    use deburr::analysis::stability::{map_abscissa, spectral_abscissa};
+    use nalgebra::{DMatrix, Rotation3, Vector3};
+    let axis = nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0));
+    let q = Rotation3::from_axis_angle(&axis, 0.7);
+    let q = DMatrix::from_fn(3, 3, |i, j| q[(i, j)]);
+    let a = |slow: f64| {
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![slow, -1.0, -1e4]));
+        &q * d * q.transpose()
+    };
+    let zero = a(0.0);
+    // the raw abscissa is rounding about 0, not 0's sign
+    assert!(
+        spectral_abscissa(&zero).abs() < 1e-9,
+        "{}",
+        spectral_abscissa(&zero)
+    );
+    assert_eq!(map_abscissa(&zero), 0.0);
+    let slow = map_abscissa(&a(-1e-4));
+    assert!((slow + 1e-4).abs() < 1e-9, "{slow}");
+    let unstable = map_abscissa(&a(1e-4));
+    assert!((unstable - 1e-4).abs() < 1e-9, "{unstable}");
+}

@@ -92,13 +92,17 @@ fn report(
     // A stability sweep's verdict: where the linearised loop is stable, per contact mode.
     for (k, m) in sweep.file.metrics.iter().enumerate() {
         if let Some(mode) = m.strip_prefix("spectral_abscissa_") {
-            let stable = results
-                .iter()
-                .filter(|r| r.metrics[k].is_some_and(|a| a < 0.0))
-                .count();
+            let count = |f: &dyn Fn(f64) -> bool| {
+                results
+                    .iter()
+                    .filter(|r| r.metrics[k].is_some_and(f))
+                    .count()
+            };
             out += &format!(
-                "stable while {mode} at {stable} of {} points (spectral abscissa < 0)\n",
-                results.len()
+                "stable while {mode} at {} of {} points (spectral abscissa < 0), marginal at {}\n",
+                count(&|a| a < 0.0),
+                results.len(),
+                count(&|a| a == 0.0)
             );
         }
     }

@@ -76,9 +76,14 @@ pub fn stability_summary(a: &Analysis) -> String {
         let sat = m.saturated.iter().flatten().filter(|c| **c).count();
         for (k, mode) in m.modes.iter().enumerate() {
             let stable = m.abscissa[k].iter().flatten().filter(|v| **v < 0.0).count();
+            let marginal = m.abscissa[k]
+                .iter()
+                .flatten()
+                .filter(|v| **v == 0.0)
+                .count();
             s += &format!(
                 "robustness {} × {} ({mode}, gain mode {}): stable at {stable} of {total} grid \
-                 points; in contact at {contact}, saturated at {sat}\n",
+                 points, marginal at {marginal}; in contact at {contact}, saturated at {sat}\n",
                 m.x_label, m.y_label, a.robustness_gain_mode
             );
         }
@@ -87,7 +92,8 @@ pub fn stability_summary(a: &Analysis) -> String {
 }
 
 /// A robustness map as SVG: one panel per cutting mode; green stable and in contact, pale green
-/// stable out of contact, red unstable, grey no operating point; a black dot where a torque
+/// stable out of contact, amber marginal (a zero eigenvalue), red unstable, grey no operating
+/// point; a black dot where a torque
 /// saturates; a cross at the scenario's own parameters.
 pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String> {
     use plotters::prelude::*;
@@ -121,10 +127,11 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
             let mut c = ChartBuilder::on(panel)
                 .caption(
                     format!(
-                        "{} {}: green stable (pale: no contact), red unstable, grey no point",
+                        "{} {}: green stable (pale: no contact), amber marginal, red unstable, \
+                         grey none",
                         a.scenario, m.modes[k]
                     ),
-                    ("sans-serif", 16),
+                    ("sans-serif", 12),
                 )
                 .margin(10)
                 .x_label_area_size(40)
@@ -145,7 +152,9 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                     let v = m.abscissa[k][iy][ix];
                     let col = if v.is_nan() {
                         RGBColor(170, 170, 170)
-                    } else if v >= 0.0 {
+                    } else if v == 0.0 {
+                        RGBColor(240, 180, 40)
+                    } else if v > 0.0 {
                         RGBColor(210, 60, 50)
                     } else if m.in_contact[iy][ix] {
                         RGBColor(60, 170, 80)

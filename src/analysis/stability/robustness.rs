@@ -3,7 +3,7 @@
 //! over scenario fields (docs/sweeps.md, "Stability sweeps") whose points are evaluated by
 //! [`stability_point`]; this module holds the evaluation and the map it makes.
 
-use super::{linearise, operating_point, spectral_abscissa};
+use super::{eigen_analysis, linearise, operating_point};
 use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, SolverOptions, STATES};
 
@@ -16,7 +16,8 @@ pub struct RobustnessMap {
     pub y_label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
-    /// [mode][iy][ix]: largest real part (1/s), for plunging and retracting; NaN where the
+    /// [mode][iy][ix]: largest real part (1/s; exactly 0 where marginal, [`map_abscissa`]), for
+    /// plunging and retracting; NaN where the
     /// operating point could not be found (the run failed, e.g. chattering on the contact
     /// surface, or the Jacobian was singular). Each point's run: [`grid_operating_point`].
     pub abscissa: Vec<Vec<Vec<f64>>>,
@@ -127,10 +128,29 @@ impl<'a> OperatingPointSpec<'a> {
     }
 }
 
+/// Relative size, against the spectral radius, below which a spectral abscissa is an exact zero
+/// eigenvalue seen through rounding (a saturated torque or an open integrator leaves a state that
+/// nothing feeds back: its eigenvalue is 0, and the QR iteration returns ±1e-13).
+pub const MARGINAL: f64 = 1e-10;
+
+/// The spectral abscissa of A for a map, 1/s: the largest real part of its eigenvalues, or
+/// exactly 0 (marginal) where it is within [`MARGINAL`] × max(1, spectral radius) of 0.
+pub fn map_abscissa(a: &nalgebra::DMatrix<f64>) -> f64 {
+    let poles = eigen_analysis(a);
+    let abscissa = poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    let radius = poles.iter().map(|p| p.re.hypot(p.im)).fold(1.0, f64::max);
+    if abscissa.abs() <= MARGINAL * radius {
+        0.0
+    } else {
+        abscissa
+    }
+}
+
 /// One point of a robustness map, [`STABILITY_METRICS`] in order: the operating point of the
 /// ideal (continuous) loop found by [`grid_operating_point`], and the spectral abscissa of the
-/// linearisation (2.19)–(2.21) in each contact mode (`None` where it cannot be linearised, e.g. a
-/// singular Jacobian). An operating point whose state is not finite is a solver failure.
+/// linearisation (2.19)–(2.21) in each contact mode by [`map_abscissa`] (`None` where it cannot
+/// be linearised, e.g. a singular Jacobian). An operating point whose state is not finite is a
+/// solver failure.
 pub fn stability_point(
     cl: &ClosedLoop,
     spec: &OperatingPointSpec<'_>,
@@ -148,7 +168,7 @@ pub fn stability_point(
     for (k, (_, b)) in MODES.iter().enumerate() {
         out[k] = linearise(&flat, &op, *b, spec.gain_mode)
             .ok()
-            .map(|l| spectral_abscissa(&l.a));
+            .map(|l| map_abscissa(&l.a));
     }
     let saturated = {
         let mut x = [0.0; STATES];
