@@ -12,6 +12,18 @@ pub use error::ScenarioError;
 pub const BUILTIN: &[(&str, &str)] = &[
     ("sim1", include_str!("../../scenarios/sim1.toml")),
     ("sim2", include_str!("../../scenarios/sim2.toml")),
+    (
+        "sim2-worn-wheel",
+        include_str!("../../scenarios/sim2-worn-wheel.toml"),
+    ),
+    (
+        "sim2-hard-section",
+        include_str!("../../scenarios/sim2-hard-section.toml"),
+    ),
+    (
+        "sim2-unknown-wheel",
+        include_str!("../../scenarios/sim2-unknown-wheel.toml"),
+    ),
     ("sim3", include_str!("../../scenarios/sim3.toml")),
     ("sim4", include_str!("../../scenarios/sim4.toml")),
     (

@@ -230,6 +230,34 @@ pub struct GrindingSpec {
     pub removal_parameter_kgf: Option<f64>,
     /// Λm in m³/(s·N).
     pub removal_parameter: Option<f64>,
+    /// The wheel wearing along the run (Λm falling in time); none by default.
+    pub wear: Option<WearSpec>,
+    /// Sections of other material along the edge.
+    #[serde(default)]
+    pub sections: Vec<SectionSpec>,
+}
+
+/// Wheel wear in time: the fraction of the fresh wheel's Λm left (docs/scenarios.md).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum WearSpec {
+    /// max(1 − rate·t, floor): `rate` in 1/s.
+    Linear { rate: f64, floor: f64 },
+    /// floor + (1 − floor)·exp(−t/time_constant): `time_constant` in s.
+    Exponential { time_constant: f64, floor: f64 },
+}
+
+/// A section from `start` to `end` (m along the edge) of other material: Λm × `removal_factor`,
+/// and μ there if given, blended in over `transition` (m, default 5 mm, the wheel's contact
+/// length) centred on each end.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    pub start: f64,
+    pub end: f64,
+    pub removal_factor: f64,
+    pub mu: Option<f64>,
+    pub transition: Option<f64>,
 }
 
 impl Default for GrindingSpec {
@@ -240,6 +268,8 @@ impl Default for GrindingSpec {
             mu: mu(),
             removal_parameter_kgf: None,
             removal_parameter: None,
+            wear: None,
+            sections: Vec::new(),
         }
     }
 }
@@ -316,17 +346,31 @@ pub struct InitialSpec {
     pub clearance_from_edge: Option<f64>,
 }
 
+/// F_d planned as simulation 2 plans it, from (2.6) and (2.15) at steady traverse:
+/// F_d = [b v d/Λm, μ b v d/Λm], with the depth of cut d (m), the wheel the controller assumes
+/// (Λm in m³/(s·kgf), which may differ from the plant's: an unknown wheel) and the traverse speed
+/// v (m/s; default the trajectory's speed). b and μ are the scenario's.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcePlanSpec {
+    pub depth_of_cut: f64,
+    pub removal_parameter_kgf: f64,
+    pub speed: Option<f64>,
+}
+
 /// The outer loop.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
 pub enum ControllerSpec {
-    /// (3.7) or, with a desired force, (3.14).
+    /// (3.7) or, with a desired force, (3.14): given, or planned from the wheel the controller
+    /// assumes (`desired_force_plan`).
     Impedance {
         mass: [f64; 2],
         damping: [f64; 2],
         stiffness: [f64; 2],
         desired_force_kgf: Option<[f64; 2]>,
         desired_force: Option<[f64; 2]>,
+        desired_force_plan: Option<ForcePlanSpec>,
     },
     /// (3.17)–(3.19); `position_controlled` is the diagonal of S.
     HybridImpedance {

@@ -8,7 +8,7 @@ use nalgebra::{Matrix2, Vector2};
 use crate::control::{computed_torque, Controller, Measurement, Reference, INTEGRATORS};
 use crate::model::contour::{task_state, Contour, TaskMap};
 use crate::model::edge::Edge;
-use crate::model::grinding::{force_on_branch, Branch, GrindingParams};
+use crate::model::grinding::{force_on_branch, Branch, GrindingParams, ProcessVariation};
 use crate::model::robot::{stick_slip, Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
@@ -32,8 +32,11 @@ pub struct ClosedLoop {
     pub n_contour: f64,
     /// The rough edge.
     pub edge: Edge,
-    /// The grinding process.
+    /// The grinding process: the fresh wheel on the edge's own material.
     pub grinding: GrindingParams,
+    /// How the process varies along the run (wheel wear, other material along the edge);
+    /// none in the thesis.
+    pub process: ProcessVariation,
     /// The desired motion.
     pub path: Path,
     /// The outer loop.
@@ -109,6 +112,7 @@ impl ClosedLoop {
     /// simulation).
     fn contact<T: Scalar>(
         &self,
+        t: f64,
         q: &Vector2<T>,
         qd: &Vector2<T>,
         f_env: &Vector2<T>,
@@ -126,7 +130,7 @@ impl ClosedLoop {
         let branch = self
             .forced_branch
             .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
-        let f = force_on_branch(&self.grinding, branch, depth, v_n, v_t);
+        let f = self.grinding_force(t, s, branch, depth, v_n, v_t);
         let (nc, tc) = if same {
             (n_hat, t_hat)
         } else {
@@ -187,7 +191,7 @@ impl ClosedLoop {
         let qd = Vector2::new(state[2], state[3]);
         let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
         let arm = &self.arm;
-        let k = self.contact(&q, &qd, f_env);
+        let k = self.contact(t, &q, &qd, f_env);
         let m = arm.mass_matrix(&q);
         let cor = arm.coriolis(&q, &qd);
         let cmd = self.command(
@@ -284,12 +288,13 @@ impl ClosedLoop {
     /// tool measures.
     pub fn plant_response<T: Scalar>(
         &self,
+        t: f64,
         q: &Vector2<T>,
         qd: &Vector2<T>,
         tau: &Vector2<T>,
         stuck: [bool; 2],
     ) -> PlantResponse<T> {
-        let k = self.contact(q, qd, &Vector2::zeros());
+        let k = self.contact(t, q, qd, &Vector2::zeros());
         let m = self.arm.mass_matrix(q);
         let cor = self.arm.coriolis(q, qd);
         let (qdd, friction) = self.plant(qd, &m, &cor, tau, &k.torque, stuck);
@@ -309,8 +314,28 @@ impl ClosedLoop {
 
     /// The contact force resolved in the controller's frame (n̂, t̂) at (q, q̇), N: what an ideal
     /// force sensor on the tool reads.
-    pub fn sensed_force<T: Scalar>(&self, q: &Vector2<T>, qd: &Vector2<T>) -> Vector2<T> {
-        self.contact(q, qd, &Vector2::zeros()).measured
+    pub fn sensed_force<T: Scalar>(&self, t: f64, q: &Vector2<T>, qd: &Vector2<T>) -> Vector2<T> {
+        self.contact(t, q, qd, &Vector2::zeros()).measured
+    }
+
+    /// The grinding force (2.17) [F_n, F_t] (N) on `branch` at time t (s) and edge position s
+    /// (m): the thesis' law, or, where the process varies, the worn wheel on the material there
+    /// ([`ProcessVariation::force`]).
+    pub fn grinding_force<T: Scalar>(
+        &self,
+        t: f64,
+        s: T,
+        branch: Branch,
+        depth: T,
+        v_n: T,
+        v_t: T,
+    ) -> Vector2<T> {
+        if self.process.is_constant() {
+            force_on_branch(&self.grinding, branch, depth, v_n, v_t)
+        } else {
+            self.process
+                .force(&self.grinding, t, s, branch, depth, v_n, v_t)
+        }
     }
 
     /// Position s along the edge where the desired path starts, m.

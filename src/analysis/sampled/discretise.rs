@@ -37,6 +37,7 @@ pub struct SampledParts {
 /// (2.45).
 pub fn plant_task_rates<T: Scalar>(
     cl: &ClosedLoop,
+    t: f64,
     sensor: Option<&SensorFilter>,
     wrist: Option<&Wrist>,
     q0: [f64; 2],
@@ -53,7 +54,7 @@ pub fn plant_task_rates<T: Scalar>(
     p[3] = qd[1];
     p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..8]);
     p[PLANT_WRIST..].copy_from_slice(&xp[8..]);
-    let dp = plant_rates(cl, sensor, wrist, &p, tau, [false; 2]);
+    let dp = plant_rates(cl, t, sensor, wrist, &p, tau, [false; 2]);
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
     let mut f = [T::zero(); 12];
@@ -84,7 +85,7 @@ pub fn sampled_parts(
         P::from_re(w0[W_U]).derivative(12),
         P::from_re(w0[W_U + 1]).derivative(13),
     );
-    let dp = plant_task_rates(cl, sensor, imp.wrist.as_ref(), q0, &xp, &tau)?;
+    let dp = plant_task_rates(cl, op.t, sensor, imp.wrist.as_ref(), q0, &xp, &tau)?;
     let dpe = |i: usize, j: usize| {
         dp[i]
             .eps

@@ -78,9 +78,12 @@ pub fn output_rows(
     let (q, qd) =
         joint_state(cl, [op.state[0], op.state[1]], &x, &xd).map_err(|_| SampledError::Singular)?;
     let f = match &imp.wrist {
-        None => cl.plant_response(&q, &qd, &Vector2::zeros(), [false; 2]).f[0],
+        None => {
+            cl.plant_response(op.t, &q, &qd, &Vector2::zeros(), [false; 2])
+                .f[0]
+        }
         Some(wr) => {
-            cl.plant_response_wrist(wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
+            cl.plant_response_wrist(op.t, wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
                 .0
                 .f[0]
         }

@@ -48,7 +48,7 @@ pub fn sampled_point(
     w[..W_S].copy_from_slice(&xi[..W_S]);
     let q = Vector2::new(op.state[0], op.state[1]);
     let qd = Vector2::new(op.state[2], op.state[3]);
-    let f = cl.sensed_force(&q, &qd);
+    let f = cl.sensed_force(op.t, &q, &qd);
     if imp.sensor.is_some() {
         w[W_S..W_U].copy_from_slice(&SensorFilter::steady(&f));
     }
@@ -99,7 +99,7 @@ pub fn sample_output<T: Scalar>(
             let s: [T; SENSOR_STATES] = std::array::from_fn(|i| w[W_S + i]);
             SensorFilter::output(&s)
         }
-        (None, None) => cl.sensed_force(&q, &qd),
+        (None, None) => cl.sensed_force(t, &q, &qd),
         (None, Some(wr)) => cl.wrist_reading(
             wr,
             &q,
@@ -152,7 +152,7 @@ pub fn period_map<T: Scalar>(
     let mut h = period.min(1e-5);
     let mut stats = StepStats::default();
     integrate_measured(
-        &mut |_t, x: &[T; PLANT]| plant_rates(cl, sensor, wrist, x, &tau, [false; 2]),
+        &mut |_t, x: &[T; PLANT]| plant_rates(cl, op.t, sensor, wrist, x, &tau, [false; 2]),
         0.0,
         period,
         &mut p,

@@ -44,6 +44,16 @@ pub enum Path {
 }
 
 impl Path {
+    /// The traverse speed a force plan uses, m/s: |Ẏ_d| of a constant-speed path, the cruise
+    /// speed |V_t| of an LSPB (4.1), and |Ẏ_d(0)| on the ellipse.
+    pub fn cruise_speed(&self) -> f64 {
+        match self {
+            Path::Constant(p) => p.velocity.norm(),
+            Path::Lspb(p) => p.profile.v.abs(),
+            Path::EllipseVx(_) | Path::EllipseSpeed(_) => self.sample(0.0).vel.norm(),
+        }
+    }
+
     /// The same path traversed k times as fast, Y_d^k(t) = Y_d(k t) (so Ẏ_d^k = k Ẏ_d(k t),
     /// Ÿ_d^k = k² Ÿ_d(k t)); `None` for k ≤ 0, a non-finite k or an LSPB that the factor makes
     /// invalid.

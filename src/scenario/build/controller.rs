@@ -7,7 +7,8 @@ use super::Builder;
 use crate::control::{
     Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
 };
-use crate::model::grinding::KGF;
+use crate::model::grinding::{GrindingParams, KGF};
+use crate::model::trajectory::Path;
 use crate::scenario::schema::*;
 use crate::scenario::ScenarioError;
 
@@ -64,7 +65,36 @@ impl Builder<'_> {
         })
     }
 
-    pub(super) fn controller(&self, c: &ControllerSpec) -> Result<Controller, ScenarioError> {
+    /// F_d = [b v d/Λm, μ b v d/Λm] of a [`ForcePlanSpec`] (N), with the plant's b and μ; v is
+    /// the plan's speed or the path's at t = 0⁺ (its cruise speed for an LSPB).
+    fn planned_force(
+        &self,
+        plan: &ForcePlanSpec,
+        grinding: &GrindingParams,
+        path: &Path,
+    ) -> Result<Vector2<f64>, ScenarioError> {
+        let d = self.positive(
+            "controller.desired_force_plan.depth_of_cut",
+            plan.depth_of_cut,
+        )?;
+        let lambda = self.positive(
+            "controller.desired_force_plan.removal_parameter_kgf",
+            plan.removal_parameter_kgf,
+        )? / KGF;
+        let v = match plan.speed {
+            Some(v) => self.positive("controller.desired_force_plan.speed", v)?,
+            None => path.cruise_speed(),
+        };
+        let f_n = grinding.width * v * d / lambda;
+        Ok(Vector2::new(f_n, grinding.mu * f_n))
+    }
+
+    pub(super) fn controller(
+        &self,
+        c: &ControllerSpec,
+        grinding: &GrindingParams,
+        path: &Path,
+    ) -> Result<Controller, ScenarioError> {
         Ok(match c {
             ControllerSpec::Impedance {
                 mass,
@@ -72,15 +102,28 @@ impl Builder<'_> {
                 stiffness,
                 desired_force_kgf,
                 desired_force,
+                desired_force_plan,
             } => Controller::Impedance(Impedance {
                 mass: self.pair("controller.mass", *mass, true)?,
                 damping: self.pair("controller.damping", *damping, false)?,
                 stiffness: self.pair("controller.stiffness", *stiffness, false)?,
-                desired_force: self.force_pair(
-                    "controller.desired_force",
-                    *desired_force_kgf,
-                    *desired_force,
-                )?,
+                desired_force: match desired_force_plan {
+                    None => self.force_pair(
+                        "controller.desired_force",
+                        *desired_force_kgf,
+                        *desired_force,
+                    )?,
+                    Some(plan) => {
+                        if desired_force_kgf.is_some() || desired_force.is_some() {
+                            return Err(self.invalid(
+                                "controller.desired_force_plan",
+                                "a plan and a desired force",
+                                "give one of them",
+                            ));
+                        }
+                        self.planned_force(plan, grinding, path)?
+                    }
+                },
             }),
             ControllerSpec::HybridImpedance {
                 mass,

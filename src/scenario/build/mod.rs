@@ -15,7 +15,9 @@ use crate::model::contour::{
     Contour, Ellipse, EllipseNormalMap, EllipseThesisMap, StraightEdge, TaskMap,
 };
 use crate::model::edge::{Edge, EdgeComponent, LargeBurr, MeasuredProfile, RandomBurrs, Scallops};
-use crate::model::grinding::{GrindingParams, KGF};
+use crate::model::grinding::{
+    GrindingParams, MaterialSection, ProcessVariation, Wear, DEFAULT_TRANSITION, KGF,
+};
 use crate::model::robot::{ElbowBranch, Manipulator, Scara, ScaraParams};
 use crate::model::trajectory::{
     ConstantSpeed, EllipseConstantSpeed, EllipseConstantVx, Lspb, LspbLine, Path as PathKind,
@@ -105,7 +107,8 @@ impl Builder<'_> {
         let (path, s0) = self.trajectory(&f.trajectory, ellipse, duration, &physics_map)?;
         let edge = self.edge(&f.edge, s0)?;
         let grinding = self.grinding(&f.grinding)?;
-        let controller = self.controller(&f.controller)?;
+        let process = self.process(&f.grinding)?;
+        let controller = self.controller(&f.controller, &grinding, &path)?;
         let options = self.solver(&f.solver, duration)?;
         let implementation = self.implementation(&f, &arm)?;
         let closed_loop = ClosedLoop {
@@ -115,6 +118,7 @@ impl Builder<'_> {
             n_contour,
             edge,
             grinding,
+            process,
             path,
             controller,
             friction_compensation: f.robot.friction_compensation,
@@ -378,6 +382,47 @@ impl Builder<'_> {
         };
         GrindingParams::new(g.width, g.wheel_diameter, g.mu, lambda)
             .map_err(self.section("grinding"))
+    }
+
+    /// The process' variation: `[grinding.wear]` and `[[grinding.sections]]`.
+    fn process(&self, g: &GrindingSpec) -> Result<ProcessVariation, ScenarioError> {
+        let wear = g.wear.map(|w| match w {
+            WearSpec::Linear { rate, floor } => Wear::Linear { rate, floor },
+            WearSpec::Exponential {
+                time_constant,
+                floor,
+            } => Wear::Exponential {
+                time_constant,
+                floor,
+            },
+        });
+        if let Some(w) = &wear {
+            w.validate().map_err(self.section("grinding.wear"))?;
+        }
+        let mut sections = Vec::with_capacity(g.sections.len());
+        for (k, s) in g.sections.iter().enumerate() {
+            let m = MaterialSection {
+                start: s.start,
+                end: s.end,
+                removal_factor: s.removal_factor,
+                mu: s.mu,
+                transition: s.transition.unwrap_or(DEFAULT_TRANSITION),
+            };
+            m.validate()
+                .map_err(self.section(&format!("grinding.sections[{k}]")))?;
+            if let Some(prev) = sections.last() {
+                if !m.follows(prev) {
+                    return Err(self.invalid(
+                        &format!("grinding.sections[{k}].start"),
+                        s.start,
+                        "sections must be in order along the edge and must not overlap, \
+                         transitions included",
+                    ));
+                }
+            }
+            sections.push(m);
+        }
+        ProcessVariation::new(wear, sections).map_err(self.section("grinding"))
     }
 
     fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {

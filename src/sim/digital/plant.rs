@@ -29,6 +29,7 @@ pub const PLANT_SCALE: [f64; PLANT] = [
 /// where they are (zero), and without a wrist the wrist states.
 pub fn plant_rates<T: Scalar>(
     cl: &ClosedLoop,
+    t: f64,
     sensor: Option<&SensorFilter>,
     wrist: Option<&Wrist>,
     x: &[T; PLANT],
@@ -39,11 +40,11 @@ pub fn plant_rates<T: Scalar>(
     let qd = Vector2::new(x[2], x[3]);
     let mut dx = [T::zero(); PLANT];
     let r = match wrist {
-        None => cl.plant_response(&q, &qd, tau, stuck),
+        None => cl.plant_response(t, &q, &qd, tau, stuck),
         Some(w) => {
             let delta = Vector2::new(x[PLANT_WRIST], x[PLANT_WRIST + 1]);
             let delta_dot = Vector2::new(x[PLANT_WRIST + 2], x[PLANT_WRIST + 3]);
-            let (r, dd) = cl.plant_response_wrist(w, &q, &qd, &delta, &delta_dot, tau, stuck);
+            let (r, dd) = cl.plant_response_wrist(t, w, &q, &qd, &delta, &delta_dot, tau, stuck);
             dx[PLANT_WRIST] = delta_dot[0];
             dx[PLANT_WRIST + 1] = delta_dot[1];
             dx[PLANT_WRIST + 2] = dd[0];

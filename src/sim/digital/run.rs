@@ -54,7 +54,7 @@ pub fn simulate_digital(
     let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
     let mut stuck = [p[2] == 0.0, p[3] == 0.0];
     if sensor.is_some() {
-        let f0 = contact_reading(cl, wrist, &p);
+        let f0 = contact_reading(cl, 0.0, wrist, &p);
         p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&SensorFilter::steady(&f0));
     }
     let mut noise = NoiseSource::new(imp);
@@ -100,7 +100,7 @@ pub fn simulate_digital(
         let qdm = Vector2::new(p[2] + n[2], p[3] + n[3]);
         let reading = match sensor {
             Some(_) => SensorFilter::output(&sensor_states(&p)),
-            None => contact_reading(cl, wrist, &p),
+            None => contact_reading(cl, tk, wrist, &p),
         };
         let fm = reading + Vector2::new(n[4], n[5]);
         let meas = task_state(model, &cl.control_map, &qm, &qdm);
@@ -186,10 +186,15 @@ fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
 
 /// The contact force an ideal sensor reads at plant state `p`, N, in the controller's frame: at
 /// the tool, or, with a compliant wrist, the holder's force on the flange.
-fn contact_reading(cl: &ClosedLoop, wrist: Option<&Wrist>, p: &[f64; PLANT]) -> Vector2<f64> {
+fn contact_reading(
+    cl: &ClosedLoop,
+    t: f64,
+    wrist: Option<&Wrist>,
+    p: &[f64; PLANT],
+) -> Vector2<f64> {
     let q = Vector2::new(p[0], p[1]);
     match wrist {
-        None => cl.sensed_force(&q, &Vector2::new(p[2], p[3])),
+        None => cl.sensed_force(t, &q, &Vector2::new(p[2], p[3])),
         Some(w) => cl.wrist_reading(
             w,
             &q,
@@ -202,6 +207,7 @@ fn contact_reading(cl: &ClosedLoop, wrist: Option<&Wrist>, p: &[f64; PLANT]) -> 
 /// The plant's response at state `p` under τ, with or without a wrist.
 fn response(
     cl: &ClosedLoop,
+    t: f64,
     wrist: Option<&Wrist>,
     p: &[f64; PLANT],
     tau: &Vector2<f64>,
@@ -210,11 +216,12 @@ fn response(
     let q = Vector2::new(p[0], p[1]);
     let qd = Vector2::new(p[2], p[3]);
     match wrist {
-        None => cl.plant_response(&q, &qd, tau, stuck),
+        None => cl.plant_response(t, &q, &qd, tau, stuck),
         Some(w) => {
             let d = Vector2::new(p[PLANT_WRIST], p[PLANT_WRIST + 1]);
             let dd = Vector2::new(p[PLANT_WRIST + 2], p[PLANT_WRIST + 3]);
-            cl.plant_response_wrist(w, &q, &qd, &d, &dd, tau, stuck).0
+            cl.plant_response_wrist(t, w, &q, &qd, &d, &dd, tau, stuck)
+                .0
         }
     }
 }
@@ -241,13 +248,13 @@ fn advance(
 ) -> Result<(), Result<SimError, StepFailure>> {
     while target > t {
         let s = *stuck;
-        let mut f = |_t: f64, x: &[f64; PLANT]| plant_rates(cl, sensor, wrist, x, tau, s);
+        let mut f = |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, tau, s);
         // Which joints the last step checked crossed their surface.
         let hit = std::cell::Cell::new([false; 2]);
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
             let flags: [bool; 2] = std::array::from_fn(|i| {
                 if s[i] {
-                    holding(cl, wrist, new, tau, s)[i].abs() > th[i]
+                    holding(cl, t, wrist, new, tau, s)[i].abs() > th[i]
                 } else {
                     let (a, b) = (old[2 + i], new[2 + i]);
                     a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0))
@@ -279,7 +286,7 @@ fn advance(
                         trial[i] = true;
                         let mut x = *p;
                         x[2 + i] = 0.0;
-                        if holding(cl, wrist, &x, tau, trial)[i].abs() <= th[i] {
+                        if holding(cl, t, wrist, &x, tau, trial)[i].abs() <= th[i] {
                             stuck[i] = true;
                         }
                         // Stuck, or reversing from rest: either way it leaves q̇ = 0.
@@ -295,12 +302,13 @@ fn advance(
 /// The friction torques at plant state `x` with the joints in `stuck` held (N·m).
 fn holding(
     cl: &ClosedLoop,
+    t: f64,
     wrist: Option<&Wrist>,
     x: &[f64; PLANT],
     tau: &Vector2<f64>,
     stuck: [bool; 2],
 ) -> Vector2<f64> {
-    response(cl, wrist, x, tau, stuck).friction
+    response(cl, t, wrist, x, tau, stuck).friction
 }
 
 /// One output sample of the plant state at time t.
@@ -317,7 +325,7 @@ fn sample(
     mode: usize,
     z: &[f64; 4],
 ) -> Sample {
-    let r = response(cl, wrist, p, tau, stuck);
+    let r = response(cl, t, wrist, p, tau, stuck);
     let e = cl.reference::<f64>(t).x - r.x;
     let f_sensor = match sensor {
         Some(_) => SensorFilter::output(&sensor_states(p)),

@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 
 use crate::model::contour::{task_state, TaskMap};
-use crate::model::grinding::{force_on_branch, Branch};
+use crate::model::grinding::Branch;
 use crate::model::robot::Manipulator;
 use crate::model::scalar::{c, Scalar};
 use crate::model::wrist::Wrist;
@@ -34,6 +34,7 @@ impl ClosedLoop {
     #[allow(clippy::too_many_arguments)]
     pub fn plant_response_wrist<T: Scalar>(
         &self,
+        t: f64,
         wrist: &Wrist,
         q: &Vector2<T>,
         qd: &Vector2<T>,
@@ -53,7 +54,7 @@ impl ClosedLoop {
         let branch = self
             .forced_branch
             .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
-        let f = force_on_branch(&self.grinding, branch, depth, v_n, v_t);
+        let f = self.grinding_force(t, s, branch, depth, v_n, v_t);
         let f_vec = n_hat * f[0] + t_hat * f[1];
         let hold = wrist.force(delta, delta_dot);
         let m = self.arm.mass_matrix(q);
