@@ -355,6 +355,7 @@ fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
         let hold = sc
             .closed_loop
             .plant_response(
+                s.t,
                 &nalgebra::Vector2::new(s.q[0], s.q[1]),
                 &nalgebra::Vector2::new(s.qd[0], s.qd[1]),
                 &nalgebra::Vector2::new(s.tau1, s.tau2),
