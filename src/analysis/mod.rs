@@ -2,6 +2,7 @@
 
 pub mod claims;
 mod convergence;
+pub mod estimation;
 mod metrics;
 pub mod sampled;
 pub mod stability;

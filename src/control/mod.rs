@@ -5,12 +5,14 @@
 //! of [`Controller`]. All laws are generic over the scalar type so that the closed loop can be
 //! linearised with dual numbers. Diagonal gain matrices are `Vector2` = (normal, tangential).
 
+mod estimator;
 mod hybrid_impedance;
 mod impedance;
 mod inner_loop;
 mod schedule;
 mod simultaneous;
 
+pub use estimator::{RemovalEstimator, MIN_IMPULSE};
 pub use hybrid_impedance::HybridImpedance;
 pub use impedance::Impedance;
 pub use inner_loop::computed_torque;
