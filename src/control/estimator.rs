@@ -92,3 +92,28 @@ impl RemovalEstimator {
         (self.impulse >= MIN_IMPULSE).then(|| self.cross / self.square)
     }
 }
+
+/// The force plan adapted online (docs/adaptive.md): every `period` (s) the estimator takes
+/// the loop's measurements, with the stock's nominal surface `stock` (m beyond the desired
+/// contour) and forgetting `forgetting` (s), and F_d is planned again from its estimates,
+/// F_d = [b v d/Λ̂m, μ̂ b v d/Λ̂m] for the plan's depth of cut d (m) and speed v (m/s), its
+/// normal part held at most at `force_limit` (N) where one is given. Until the estimate exists,
+/// the scenario's own plan holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Adaptation {
+    pub stock: f64,
+    pub forgetting: f64,
+    pub period: f64,
+    pub depth_of_cut: f64,
+    pub speed: f64,
+    pub force_limit: Option<f64>,
+}
+
+impl Adaptation {
+    /// F_d (N) planned for the width b (m), the removal parameter Λm (m³/(s·N)) and the friction μ.
+    pub fn plan(&self, width: f64, removal_parameter: f64, mu: f64) -> nalgebra::Vector2<f64> {
+        let planned = width * self.speed * self.depth_of_cut / removal_parameter;
+        let f_n = self.force_limit.map_or(planned, |l| planned.min(l));
+        nalgebra::Vector2::new(f_n, mu * f_n)
+    }
+}

@@ -12,7 +12,7 @@ mod inner_loop;
 mod schedule;
 mod simultaneous;
 
-pub use estimator::{RemovalEstimator, MIN_IMPULSE};
+pub use estimator::{Adaptation, RemovalEstimator, MIN_IMPULSE};
 pub use hybrid_impedance::HybridImpedance;
 pub use impedance::Impedance;
 pub use inner_loop::computed_torque;
@@ -77,6 +77,19 @@ impl Controller {
             Controller::Simultaneous(_) => &["position_force"],
             Controller::Scheduled(_) => &["position", "force"],
         }
+    }
+
+    /// The same controller with the desired force F_d (N) replaced: an adaptive plan's
+    /// (docs/adaptive.md). Impedance (3.14) and simultaneous P/F (3.20) use F_d; the others are
+    /// returned unchanged. No allocation: every controller is plain data.
+    pub fn with_desired_force(&self, fd: Vector2<f64>) -> Controller {
+        let mut c = self.clone();
+        match &mut c {
+            Controller::Impedance(i) => i.desired_force = fd,
+            Controller::Simultaneous(g) => g.desired_force = fd,
+            _ => {}
+        }
+        c
     }
 
     /// v and ż in mode `mode`.

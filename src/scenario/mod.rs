@@ -17,12 +17,24 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../scenarios/sim2-worn-wheel.toml"),
     ),
     (
+        "sim2-worn-wheel-adaptive",
+        include_str!("../../scenarios/sim2-worn-wheel-adaptive.toml"),
+    ),
+    (
         "sim2-hard-section",
         include_str!("../../scenarios/sim2-hard-section.toml"),
     ),
     (
+        "sim2-hard-section-adaptive",
+        include_str!("../../scenarios/sim2-hard-section-adaptive.toml"),
+    ),
+    (
         "sim2-unknown-wheel",
         include_str!("../../scenarios/sim2-unknown-wheel.toml"),
+    ),
+    (
+        "sim2-unknown-wheel-adaptive",
+        include_str!("../../scenarios/sim2-unknown-wheel-adaptive.toml"),
     ),
     ("sim3", include_str!("../../scenarios/sim3.toml")),
     ("sim4", include_str!("../../scenarios/sim4.toml")),

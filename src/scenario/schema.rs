@@ -358,6 +358,19 @@ pub struct ForcePlanSpec {
     pub speed: Option<f64>,
 }
 
+/// The force plan adapted online (docs/adaptive.md): the stock's nominal surface `stock` (m
+/// beyond the desired contour: h_c plus the burrs' mean height), the estimator's forgetting time
+/// constant (s, default 1) and its update period (s, default 1 ms).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptationSpec {
+    pub stock: f64,
+    pub forgetting: Option<f64>,
+    pub period: Option<f64>,
+    /// The most normal force the plan may ask for, kgf.
+    pub force_limit_kgf: Option<f64>,
+}
+
 /// The outer loop.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
@@ -371,6 +384,8 @@ pub enum ControllerSpec {
         desired_force_kgf: Option<[f64; 2]>,
         desired_force: Option<[f64; 2]>,
         desired_force_plan: Option<ForcePlanSpec>,
+        /// Re-plan F_d online from estimates of Λm and μ (needs `desired_force_plan`).
+        adaptation: Option<AdaptationSpec>,
     },
     /// (3.17)–(3.19); `position_controlled` is the diagonal of S.
     HybridImpedance {

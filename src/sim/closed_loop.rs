@@ -49,6 +49,9 @@ pub struct ClosedLoop {
     /// A digital implementation of the controller (sampling, delay, sensor, noise, model
     /// error); `None`, the thesis' continuous, ideal loop.
     pub implementation: Option<super::digital::Implementation>,
+    /// The force plan adapted online from estimates of Λm and μ (continuous loop only);
+    /// `None`, the plan fixed.
+    pub adaptation: Option<crate::control::Adaptation>,
 }
 
 /// What one evaluation computes besides ẋ, for outputs, events and summaries.
@@ -187,6 +190,29 @@ impl ClosedLoop {
         mode: usize,
         f_env: &Vector2<T>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
+        self.rhs_with(&self.controller, t, state, mode, f_env)
+    }
+
+    /// [`ClosedLoop::rhs`] with the outer loop `controller` in place of the scenario's (an
+    /// adaptive plan's F_d, [`Controller::with_desired_force`]).
+    pub fn rhs_with_controller<T: Scalar>(
+        &self,
+        controller: &Controller,
+        t: f64,
+        state: &[T; STATES],
+        mode: usize,
+    ) -> Result<([T; STATES], Aux<T>), RhsError> {
+        self.rhs_with(controller, t, state, mode, &Vector2::zeros())
+    }
+
+    fn rhs_with<T: Scalar>(
+        &self,
+        controller: &Controller,
+        t: f64,
+        state: &[T; STATES],
+        mode: usize,
+        f_env: &Vector2<T>,
+    ) -> Result<([T; STATES], Aux<T>), RhsError> {
         let q = Vector2::new(state[0], state[1]);
         let qd = Vector2::new(state[2], state[3]);
         let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
@@ -195,6 +221,7 @@ impl ClosedLoop {
         let m = arm.mass_matrix(&q);
         let cor = arm.coriolis(&q, &qd);
         let cmd = self.command(
+            controller,
             arm,
             t,
             &qd,
@@ -244,6 +271,7 @@ impl ClosedLoop {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn command<T: Scalar>(
         &self,
+        controller: &Controller,
         model: &Scara,
         t: f64,
         qd: &Vector2<T>,
@@ -262,7 +290,7 @@ impl ClosedLoop {
             xd: ctl.xd,
             f: *f_meas,
         };
-        let (v, zdot) = self.controller.command(mode, &r, &meas, z);
+        let (v, zdot) = controller.command(mode, &r, &meas, z);
         let th = model.params().friction;
         let f_hat = if self.friction_compensation {
             Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))

@@ -13,7 +13,8 @@ use num_dual::Dual64;
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
-use crate::control::{Controller, GainSchedule};
+use crate::control::{Controller, GainSchedule, RemovalEstimator};
+use crate::model::contour::TaskMap;
 
 /// Integration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -89,6 +90,8 @@ pub struct SolverStats {
     pub events_by_surface: [usize; 5],
     pub mode_switches: usize,
     pub wall_time_s: f64,
+    /// With an adaptive plan: the estimates Λ̂m (m³/(s·N)) and μ̂ at the end of the run.
+    pub estimates: Option<(f64, f64)>,
 }
 
 /// A run that could not be completed.
@@ -147,6 +150,18 @@ pub fn simulate(
         singular_at: Cell::new(None),
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
+        adaptive: std::cell::RefCell::new(cl.adaptation.map(|_| cl.controller.clone())),
+        estimator: Cell::new(match &cl.adaptation {
+            Some(a) => Some(
+                RemovalEstimator::new(cl.grinding.width, cl.grinding.wheel_diameter, a.forgetting)
+                    .map_err(|e| SimError::Solver {
+                        t: 0.0,
+                        message: e.to_string(),
+                    })?,
+            ),
+            None => None,
+        }),
+        next_adapt: Cell::new(cl.adaptation.map_or(f64::INFINITY, |a| a.period)),
     };
     let nroots = BASE_ROOTS + ctx.breaks.len();
     let atol: Vec<f64> = opts.atol_scale.iter().map(|s| s * opts.rtol).collect();
@@ -207,6 +222,10 @@ pub fn simulate(
             progress,
         )?,
     };
+    stats.estimates = ctx
+        .estimator
+        .get()
+        .and_then(|e| e.removal_parameter().zip(e.mu()));
     stats.rhs_evaluations = ctx.rhs_evals.get();
     stats.jacobian_vector_products = ctx.jvp_evals.get();
     stats.wall_time_s = started.elapsed().as_secs_f64();
@@ -225,12 +244,21 @@ struct Ctx<'a> {
     breaks: Vec<f64>,
     /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
     side: Cell<[bool; 3]>,
+    /// With an adaptive plan: the controller with its current F_d, the estimator, and the time
+    /// of its next update.
+    adaptive: std::cell::RefCell<Option<Controller>>,
+    estimator: Cell<Option<RemovalEstimator>>,
+    next_adapt: Cell<f64>,
 }
 
 impl Ctx<'_> {
     fn eval(&self, t: f64, x: &[f64]) -> Option<([f64; STATES], Aux<f64>)> {
         let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
-        match self.cl.rhs(t, &s, self.mode.get()) {
+        let r = match &*self.adaptive.borrow() {
+            Some(c) => self.cl.rhs_with_controller(c, t, &s, self.mode.get()),
+            None => self.cl.rhs(t, &s, self.mode.get()),
+        };
+        match r {
             Ok(r) => Some(r),
             Err(_) => {
                 if self.singular_at.get().is_none() {
@@ -253,7 +281,11 @@ impl Ctx<'_> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
         self.jvp_evals.set(self.jvp_evals.get() + 1);
         let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
-        match self.cl.rhs(t, &s, self.mode.get()) {
+        let r = match &*self.adaptive.borrow() {
+            Some(c) => self.cl.rhs_with_controller(c, t, &s, self.mode.get()),
+            None => self.cl.rhs(t, &s, self.mode.get()),
+        };
+        match r {
             Ok((dx, _)) => {
                 for i in 0..STATES {
                     y[i] = dx[i].eps;
@@ -376,6 +408,11 @@ where
     }
     let next_stop = |ctx: &Ctx<'_>, now: f64| -> f64 {
         let mut stop = opts.t_end;
+        // An update closer than 1e-9 s to the end is not made: the run ends there.
+        let adapt = ctx.next_adapt.get();
+        if adapt > now + 1e-12 && adapt < stop - 1e-9 * stop.max(1.0) {
+            stop = adapt;
+        }
         if let Controller::Scheduled(s) = &ctx.cl.controller {
             if ctx.mode.get() == GainSchedule::FORCE {
                 let expiry = ctx.mode_since.get() + s.rule.min_dwell;
@@ -452,6 +489,7 @@ where
             if let Some(m) = ctx.due_switch(t_now, &y) {
                 switch_mode(ctx, m, t_now, &mut stats);
             }
+            adapt(ctx, t_now, &y);
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
             stop = next_stop(ctx, t_now);
@@ -468,6 +506,32 @@ where
     stats.steps = st.number_of_steps;
     stats.rejected_steps = st.number_of_error_test_failures;
     Ok((Trace::new(&ctx.cl.controller, samples), stats))
+}
+
+/// At an update time of an adaptive plan: the estimator takes the loop's measurements (the
+/// force sensor, the tool's speeds, the stock's nominal depth) over the period just ended, and
+/// F_d is planned again from its estimates (docs/adaptive.md).
+fn adapt(ctx: &Ctx<'_>, t: f64, y: &[f64]) {
+    let Some(a) = &ctx.cl.adaptation else {
+        return;
+    };
+    if t < ctx.next_adapt.get() - 1e-12 {
+        return;
+    }
+    // The k-th update at k·period exactly, not a sum of periods that drifts.
+    let k = (ctx.next_adapt.get() / a.period).round() + 1.0;
+    ctx.next_adapt.set(k * a.period);
+    let (Some((_, aux)), Some(mut est)) = (ctx.eval(t, y), ctx.estimator.get()) else {
+        return;
+    };
+    let n = ctx.cl.physics_map.task_coords(&aux.y)[0];
+    let d0 = n - ctx.cl.n_contour + a.stock;
+    est.update(a.period, aux.f[0], aux.f[1], aux.v_n, aux.v_t, d0);
+    ctx.estimator.set(Some(est));
+    if let (Some(l), Some(mu)) = (est.removal_parameter(), est.mu()) {
+        let fd = a.plan(ctx.cl.grinding.width, l, mu);
+        *ctx.adaptive.borrow_mut() = Some(ctx.cl.controller.with_desired_force(fd));
+    }
 }
 
 fn switch_mode(ctx: &Ctx<'_>, mode: usize, t: f64, stats: &mut SolverStats) {

@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 
 use super::Builder;
 use crate::control::{
-    Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
+    Adaptation, Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
 };
 use crate::model::grinding::{GrindingParams, KGF};
 use crate::model::trajectory::Path;
@@ -89,6 +89,62 @@ impl Builder<'_> {
         Ok(Vector2::new(f_n, grinding.mu * f_n))
     }
 
+    /// The online adaptation of an impedance controller's plan, if it has one.
+    pub(super) fn adaptation(
+        &self,
+        c: &ControllerSpec,
+        path: &Path,
+        implemented: bool,
+    ) -> Result<Option<Adaptation>, ScenarioError> {
+        let ControllerSpec::Impedance {
+            adaptation: Some(a),
+            desired_force_plan,
+            ..
+        } = c
+        else {
+            return Ok(None);
+        };
+        let Some(plan) = desired_force_plan else {
+            return Err(self.invalid(
+                "controller.adaptation",
+                "an adaptation without desired_force_plan",
+                "an adaptive F_d is a plan: give desired_force_plan (its depth of cut and speed)",
+            ));
+        };
+        if implemented {
+            return Err(self.invalid(
+                "controller.adaptation",
+                "with [implementation]",
+                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
+            ));
+        }
+        let forgetting = a.forgetting.unwrap_or(1.0);
+        let period = a.period.unwrap_or(1e-3);
+        self.positive("controller.adaptation.stock", a.stock)?;
+        self.positive("controller.adaptation.forgetting", forgetting)?;
+        if !(period.is_finite() && period >= crate::sim::digital::MIN_SAMPLE_PERIOD) {
+            return Err(self.invalid(
+                "controller.adaptation.period",
+                period,
+                &format!(
+                    "must be finite and ≥ {} s",
+                    crate::sim::digital::MIN_SAMPLE_PERIOD
+                ),
+            ));
+        }
+        Ok(Some(Adaptation {
+            stock: a.stock,
+            forgetting,
+            period,
+            depth_of_cut: plan.depth_of_cut,
+            speed: plan.speed.unwrap_or_else(|| path.cruise_speed()),
+            force_limit: match a.force_limit_kgf {
+                Some(l) => Some(self.positive("controller.adaptation.force_limit_kgf", l)? * KGF),
+                None => None,
+            },
+        }))
+    }
+
     pub(super) fn controller(
         &self,
         c: &ControllerSpec,
@@ -103,6 +159,7 @@ impl Builder<'_> {
                 desired_force_kgf,
                 desired_force,
                 desired_force_plan,
+                adaptation: _,
             } => Controller::Impedance(Impedance {
                 mass: self.pair("controller.mass", *mass, true)?,
                 damping: self.pair("controller.damping", *damping, false)?,

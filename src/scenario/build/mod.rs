@@ -109,6 +109,7 @@ impl Builder<'_> {
         let grinding = self.grinding(&f.grinding)?;
         let process = self.process(&f.grinding)?;
         let controller = self.controller(&f.controller, &grinding, &path)?;
+        let path_for_plan = path.clone();
         let options = self.solver(&f.solver, duration)?;
         let implementation = self.implementation(&f, &arm)?;
         let closed_loop = ClosedLoop {
@@ -124,6 +125,11 @@ impl Builder<'_> {
             friction_compensation: f.robot.friction_compensation,
             forced_branch: None,
             implementation,
+            adaptation: self.adaptation(
+                &f.controller,
+                &path_for_plan,
+                f.implementation.is_some(),
+            )?,
         };
         self.check_workspace(&closed_loop, duration)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;

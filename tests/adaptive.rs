@@ -1,0 +1,100 @@
+//! The force plan adapted online (docs/adaptive.md): the loop's estimator is the one analysed
+//! offline (the same samples, to rounding), it finds the plant's wheel when the plan assumed the
+//! wrong one, and adaptation reduces the contour error that a worn wheel or a wrong plan costs.
+
+use deburr::analysis::estimation::estimate_over_trace;
+use deburr::analysis::metric;
+use deburr::scenario::{self, Scenario};
+use deburr::sim::{simulate, SolverStats, Trace};
+
+fn run(name: &str) -> (Scenario, Trace, SolverStats) {
+    let sc = scenario::load(name).unwrap();
+    let (tr, st) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    (sc, tr, st)
+}
+
+fn mean_e_n(sc: &Scenario, tr: &Trace) -> f64 {
+    metric(tr, "mean_e_n", (sc.transient, 10.0), sc.force_limit).unwrap()
+}
+
+/// The estimates the loop ends with equal the offline estimator's on the loop's own trace: the
+/// updates fall on the 1 ms output samples. The loop's last update is at 9.999 s: none is made
+/// at the end of the run.
+#[test]
+fn the_loops_estimator_is_the_analysed_one() {
+    for name in ["sim2-unknown-wheel-adaptive", "sim2-worn-wheel-adaptive"] {
+        let (sc, tr, st) = run(name);
+        let a = sc.closed_loop.adaptation.unwrap();
+        let off = estimate_over_trace(&sc.closed_loop, &tr, a.stock, a.forgetting).unwrap();
+        let last = &off[off.len() - 2];
+        assert!((last.t - 9.999).abs() < 1e-9);
+        let (l, mu) = st.estimates.expect("estimates");
+        let lo = last.removal_parameter.unwrap();
+        assert!(
+            (l / lo - 1.0).abs() < 1e-9,
+            "{name}: Λ̂m {l} online vs {lo} offline"
+        );
+        assert!((mu - last.mu.unwrap()).abs() < 1e-9, "{name}: μ̂");
+    }
+}
+
+/// Planned for a wheel 4× sharper than the plant's, the adaptive plan ends within 1.5 % of the
+/// plant's Λm (the burrs' error on a 0.55 mm cut, proofs/adaptive_estimation.md §4) and cuts the
+/// contour as simulation 2 does with the right plan: mean e_n 18 µm against 419 µm fixed.
+#[test]
+fn adaptation_finds_the_unknown_wheel() {
+    let (sc, tr, st) = run("sim2-unknown-wheel-adaptive");
+    let (l, mu) = st.estimates.unwrap();
+    let truth = sc.closed_loop.grinding.removal_parameter;
+    println!("Λ̂m/Λm = {}, μ̂ = {mu}", l / truth);
+    assert!((l / truth - 1.0).abs() < 0.015);
+    assert!((mu - sc.closed_loop.grinding.mu).abs() < 1e-12);
+    let (sc2, tr2, _) = run("sim2");
+    let (scf, trf, _) = run("sim2-unknown-wheel");
+    let (adaptive, right, fixed) = (
+        mean_e_n(&sc, &tr),
+        mean_e_n(&sc2, &tr2),
+        mean_e_n(&scf, &trf),
+    );
+    println!("mean e_n: adaptive {adaptive}, right plan {right}, fixed wrong plan {fixed}");
+    assert!(
+        (adaptive - right).abs() < 0.1 * right.abs(),
+        "{adaptive} vs {right}"
+    );
+    assert!(fixed > 10.0 * adaptive);
+}
+
+/// A glazing wheel: adapting the plan (capped at 12 kgf) cuts the mean contour error by more
+/// than 2× against the plan for the fresh wheel (measured: 92 against 277 µm).
+#[test]
+fn adaptation_follows_the_worn_wheel() {
+    let (sc, tr, _) = run("sim2-worn-wheel-adaptive");
+    let (scf, trf, _) = run("sim2-worn-wheel");
+    let (adaptive, fixed) = (mean_e_n(&sc, &tr), mean_e_n(&scf, &trf));
+    println!("mean e_n: adaptive {adaptive}, fixed {fixed}");
+    assert!(adaptive > 0.0 && fixed > 2.0 * adaptive);
+}
+
+/// An adaptation needs a plan, and runs in the continuous loop only.
+#[test]
+fn bad_adaptations_are_refused() {
+    let text = include_str!("../scenarios/sim2-unknown-wheel-adaptive.toml");
+    let no_plan = text.replace(
+        "desired_force_plan = { depth_of_cut = 0.55e-3, removal_parameter_kgf = 4.0e-8 }",
+        "desired_force_kgf = [5.5, 3.85]",
+    );
+    let digital = format!("{text}\n[implementation]\nsample_period = 1e-3\n");
+    let zero = text.replace("stock = 5.32e-4", "stock = 0.0");
+    for (t, wants) in [
+        (no_plan, ["controller.adaptation", "desired_force_plan"]),
+        (digital, ["controller.adaptation", "continuous loop only"]),
+        (zero, ["controller.adaptation.stock", "> 0"]),
+    ] {
+        let e = Scenario::from_toml(&t, "t.toml", std::path::Path::new("scenarios"))
+            .unwrap_err()
+            .to_string();
+        for w in wants {
+            assert!(e.contains(w), "{e} lacks {w}");
+        }
+    }
+}
