@@ -75,6 +75,16 @@ fn adaptation_follows_the_worn_wheel() {
     assert!(adaptive > 0.0 && fixed > 2.0 * adaptive);
 }
 
+/// An adaptive loop given a digital implementation afterwards (as `--sample-rate` does) is
+/// refused by the simulator, not run with the adaptation silently dropped.
+#[test]
+fn adaptation_with_a_digital_implementation_is_refused() {
+    let mut sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
+    sc.closed_loop.implementation = Some(deburr::sim::Implementation::sampled(1e-3).unwrap());
+    let e = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap_err();
+    assert!(e.to_string().contains("continuous loop only"), "{e}");
+}
+
 /// An adaptation needs a plan, and runs in the continuous loop only.
 #[test]
 fn bad_adaptations_are_refused() {

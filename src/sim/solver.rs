@@ -137,6 +137,14 @@ pub fn simulate(
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), SimError> {
     if let Some(imp) = &cl.implementation {
+        if cl.adaptation.is_some() {
+            return Err(SimError::Solver {
+                t: 0.0,
+                message: "the adaptive plan runs in the continuous loop only, not with a digital \
+                          implementation (docs/adaptive.md)"
+                    .into(),
+            });
+        }
         return super::digital::simulate_digital(cl, imp, opts, x0, progress);
     }
     let started = Instant::now();
