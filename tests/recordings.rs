@@ -204,3 +204,53 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// An adaptive run's recording holds the estimate beside the plant's values: Λ̂m and Λm
+/// (m³/(s·kgf)), μ̂ and μ at every output sample, equal to the estimator run over the same run.
+#[test]
+fn adaptive_recording_shows_the_estimate_beside_the_truth() {
+    use deburr::model::grinding::KGF;
+    let name = "sim2-unknown-wheel-adaptive";
+    let dir = std::env::temp_dir().join(format!("deburr-rec-adaptive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rrd = dir.join("run.rrd");
+    let st = Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(["run", name, "--rerun", rrd.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let d = decode(&rrd);
+    let sc = deburr::scenario::load(name).unwrap();
+    let (tr, _) = deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    let a = sc.closed_loop.adaptation.unwrap();
+    let est = deburr::analysis::estimation::estimate_over_trace(
+        &sc.closed_loop,
+        &tr,
+        a.stock,
+        a.forgetting,
+    )
+    .unwrap();
+    let truth = &d.scalars["estimates/lambda_true"];
+    assert_eq!(truth.len(), est.len());
+    for ((t, v), e) in truth.iter().zip(&est) {
+        assert!((t - e.t).abs() < 1e-9 && v[0] == e.true_removal_parameter * KGF);
+    }
+    let hat = &d.scalars["estimates/lambda_hat"];
+    let with: Vec<_> = est
+        .iter()
+        .filter(|e| e.removal_parameter.is_some())
+        .collect();
+    assert_eq!(hat.len(), with.len());
+    for ((t, v), e) in hat.iter().zip(with) {
+        assert!(
+            (t - e.t).abs() < 1e-9 && v[0] == e.removal_parameter.unwrap() * KGF,
+            "t = {t}"
+        );
+    }
+    assert_eq!(d.scalars["estimates/mu_true"].len(), est.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -12,6 +12,7 @@ use rerun::{Arrows2D, Color, LineStrips2D, Points2D, RecordingStream, Scalars, T
 
 use super::geometry::{edge_profiles, frame_at, reference_point};
 use crate::model::contour::TaskMap;
+use crate::model::grinding::KGF;
 use crate::model::robot::Manipulator;
 use crate::sim::{ClosedLoop, Trace};
 
@@ -62,6 +63,12 @@ pub mod entity {
     pub const MODE: &str = "state/mode";
     pub const CONTACT: &str = "state/contact";
     pub const SCENARIO: &str = "scenario";
+    /// With an adaptive plan: the estimate Λ̂m and the plant's Λm, m³/(s·kgf), and μ̂ and μ
+    /// (docs/adaptive.md).
+    pub const LAMBDA_HAT: &str = "estimates/lambda_hat";
+    pub const LAMBDA_TRUE: &str = "estimates/lambda_true";
+    pub const MU_HAT: &str = "estimates/mu_hat";
+    pub const MU_TRUE: &str = "estimates/mu_true";
 }
 
 /// Every how many output samples the arm and task frame are drawn.
@@ -103,7 +110,16 @@ fn write(
     text: &str,
 ) -> Result<(), RecordError> {
     use entity::*;
-    blueprint(rec)?;
+    // The adaptive plan's estimates, recomputed from the trace: the loop's own to rounding
+    // (its last update is one sample before the end).
+    let estimates = match &cl.adaptation {
+        Some(a) => Some(
+            crate::analysis::estimation::estimate_over_trace(cl, trace, a.stock, a.forgetting)
+                .map_err(|e| RecordError::Rerun(e.to_string()))?,
+        ),
+        None => None,
+    };
+    blueprint(rec, estimates.is_some())?;
     rec.log_static(SCENARIO, &TextDocument::from_markdown(text))
         .map_err(err)?;
 
@@ -183,6 +199,15 @@ fn write(
         rec.log(TAU2_LIMIT, &Scalars::new([lim[1], -lim[1]]))
             .map_err(err)?;
         rec.log(MODE, &Scalars::new([p.mode as f64])).map_err(err)?;
+        if let Some(e) = estimates.as_ref().map(|v| &v[i]) {
+            if let (Some(l), Some(mu)) = (e.removal_parameter, e.mu) {
+                rec.log(LAMBDA_HAT, &Scalars::new([l * KGF])).map_err(err)?;
+                rec.log(MU_HAT, &Scalars::new([mu])).map_err(err)?;
+            }
+            rec.log(LAMBDA_TRUE, &Scalars::new([e.true_removal_parameter * KGF]))
+                .map_err(err)?;
+            rec.log(MU_TRUE, &Scalars::new([e.true_mu])).map_err(err)?;
+        }
         rec.log(CONTACT, &Scalars::new([f64::from(u8::from(p.depth > 0.0))]))
             .map_err(err)?;
 
@@ -249,7 +274,28 @@ fn write(
     Ok(())
 }
 
-fn blueprint(rec: &RecordingStream) -> Result<(), RecordError> {
+fn blueprint(rec: &RecordingStream, estimates: bool) -> Result<(), RecordError> {
+    let mut series: Vec<rerun::blueprint::ContainerLike> = vec![
+        TimeSeriesView::new("Position errors e = desired − actual (m)")
+            .with_origin("errors")
+            .into(),
+        TimeSeriesView::new("Grinding forces (N)")
+            .with_origin("forces")
+            .into(),
+        TimeSeriesView::new("Joint torques (N·m)")
+            .with_origin("torques")
+            .into(),
+        TimeSeriesView::new("Mode and contact")
+            .with_origin("state")
+            .into(),
+    ];
+    if estimates {
+        series.push(
+            TimeSeriesView::new("Λm (m³/(s·kgf)) and μ: estimate and plant")
+                .with_origin("estimates")
+                .into(),
+        );
+    }
     let bp = Blueprint::new(Horizontal::new([
         Vertical::new([
             Spatial2DView::new("Arm and edge (m)")
@@ -260,21 +306,7 @@ fn blueprint(rec: &RecordingStream) -> Result<(), RecordError> {
                 .into(),
         ])
         .into(),
-        Vertical::new([
-            TimeSeriesView::new("Position errors e = desired − actual (m)")
-                .with_origin("errors")
-                .into(),
-            TimeSeriesView::new("Grinding forces (N)")
-                .with_origin("forces")
-                .into(),
-            TimeSeriesView::new("Joint torques (N·m)")
-                .with_origin("torques")
-                .into(),
-            TimeSeriesView::new("Mode and contact")
-                .with_origin("state")
-                .into(),
-        ])
-        .into(),
+        Vertical::new(series).into(),
         TextDocumentView::new("Scenario")
             .with_origin("scenario")
             .into(),
