@@ -108,3 +108,28 @@ fn bad_adaptations_are_refused() {
         }
     }
 }
+
+/// `deburr run --figures DIR` on an adaptive scenario writes the errors, forces and estimate
+/// figures, each a well-formed SVG, and prints the final estimates with units.
+#[test]
+fn run_writes_the_estimate_figure() {
+    let dir = std::env::temp_dir().join(format!("deburr-adaptive-fig-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args([
+            "run",
+            "sim2-unknown-wheel-adaptive",
+            "--figures",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("Λ̂m = ") && out.contains("m³/(s·kgf)"), "{out}");
+    for f in ["errors", "forces", "estimates"] {
+        let p = dir.join(format!("sim2-unknown-wheel-adaptive_{f}.svg"));
+        roxmltree::Document::parse(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -134,6 +134,12 @@ impl Summary {
             self.solver.events,
             self.solver.wall_time_s * 1e3,
         );
+        if let Some((l, mu)) = self.solver.estimates {
+            s += &format!(
+                "adaptive plan, estimates at the end: Λ̂m = {:.4e} m³/(s·kgf), μ̂ = {mu:.4}\n",
+                l * KGF
+            );
+        }
         s
     }
 }

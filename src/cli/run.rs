@@ -37,6 +37,10 @@ pub struct RunArgs {
     /// Stream the recording to a running Rerun viewer instead of a file.
     #[arg(long)]
     connect: bool,
+    /// Write the run's SVG figures into this directory: position errors, forces, and for an
+    /// adaptive plan its estimate against the plant's Λm.
+    #[arg(long)]
+    figures: Option<PathBuf>,
 }
 
 /// The stated convergence tolerance, relative to each output's range, as a multiple of rtol:
@@ -172,6 +176,32 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
             message: e.to_string(),
         })?;
         out += &format!("wrote {} ({} rows)\n", path.display(), trace.samples.len());
+    }
+    if let Some(dir) = &args.figures {
+        super::create_dir(dir)?;
+        let (e, f) = super::recording::write_figures(dir, &sc, &trace)?;
+        let mut names = vec![e, f];
+        if let Some(a) = &sc.closed_loop.adaptation {
+            let est = crate::analysis::estimation::estimate_over_trace(
+                &sc.closed_loop,
+                &trace,
+                a.stock,
+                a.forgetting,
+            )?;
+            let name = format!("{}_estimates.svg", sc.name());
+            let path = dir.join(&name);
+            let svg = crate::record::plot_estimates(
+                &format!("{}: the adaptive plan's estimate of Λm", sc.name()),
+                &est,
+            )
+            .map_err(|e| CliError::Write {
+                path: path.display().to_string(),
+                message: e,
+            })?;
+            super::write(&path, svg.as_bytes())?;
+            names.push(name);
+        }
+        out += &format!("wrote {} in {}\n", names.join(", "), dir.display());
     }
     if args.rerun.is_some() || args.connect {
         let text = super::recording::scenario_text(

@@ -83,6 +83,37 @@ pub fn plot_errors(title: &str, trace: &Trace) -> Result<String, String> {
     )
 }
 
+/// An adaptive run's estimates against time (docs/adaptive.md): Λ̂m and the plant's Λm in
+/// 1e-9 m³/(s·kgf), from the first estimate on.
+pub fn plot_estimates(
+    title: &str,
+    est: &[crate::analysis::estimation::EstimateSample],
+) -> Result<String, String> {
+    let unit = 1e-9 / KGF;
+    let t_end = est.last().map_or(1.0, |e| e.t).max(1e-9);
+    chart(
+        title,
+        "Λm (1e-9 m³/(s·kgf))",
+        &[
+            (
+                "estimate of Λm",
+                BLUE,
+                est.iter()
+                    .filter_map(|e| e.removal_parameter.map(|l| (e.t, l / unit)))
+                    .collect(),
+            ),
+            (
+                "plant Λm",
+                BLACK,
+                est.iter()
+                    .map(|e| (e.t, e.true_removal_parameter / unit))
+                    .collect(),
+            ),
+        ],
+        t_end,
+    )
+}
+
 /// Figure (b): F_n and F_t (kgf) against time, with the force limit if there is one.
 pub fn plot_forces(title: &str, trace: &Trace, limit: Option<f64>) -> Result<String, String> {
     let s = &trace.samples;
