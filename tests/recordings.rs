@@ -61,18 +61,10 @@ fn decode(path: &Path) -> Decoded {
     out
 }
 
-#[test]
-fn reproduce_writes_recordings_and_figures_that_read_back() {
-    let dir = std::env::temp_dir().join(format!("deburr-rec-{}", std::process::id()));
-    let (rrd, out) = (dir.join("rrd"), dir.join("out"));
+/// Runs the CLI and requires success.
+fn deburr(args: &[&str]) {
     let st = Command::new(env!("CARGO_BIN_EXE_deburr"))
-        .args([
-            "reproduce",
-            "--rerun",
-            rrd.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
+        .args(args)
         .output()
         .unwrap();
     assert!(
@@ -80,6 +72,19 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
+}
+
+#[test]
+fn reproduce_writes_recordings_and_figures_that_read_back() {
+    let dir = std::env::temp_dir().join(format!("deburr-rec-{}", std::process::id()));
+    let (rrd, out) = (dir.join("rrd"), dir.join("out"));
+    deburr(&[
+        "reproduce",
+        "--rerun",
+        rrd.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
 
     for name in deburr::scenario::THESIS_SCENARIOS {
         // the recording
@@ -214,15 +219,7 @@ fn adaptive_recording_shows_the_estimate_beside_the_truth() {
     let dir = std::env::temp_dir().join(format!("deburr-rec-adaptive-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let rrd = dir.join("run.rrd");
-    let st = Command::new(env!("CARGO_BIN_EXE_deburr"))
-        .args(["run", name, "--rerun", rrd.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    deburr(&["run", name, "--rerun", rrd.to_str().unwrap()]);
     let d = decode(&rrd);
     let sc = deburr::scenario::load(name).unwrap();
     let (tr, _) = deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
