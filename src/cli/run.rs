@@ -249,10 +249,11 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
 /// `deburr list`.
 pub fn list() -> Result<String, CliError> {
     let mut out = String::new();
+    let w = BUILTIN.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
     for (name, _) in BUILTIN {
         let sc = scenario::load(name)?;
         out += &format!(
-            "{:<17} {:<9} {}\n",
+            "{:<w$} {:<9} {}\n",
             name,
             sc.options.method.name(),
             sc.file.title
