@@ -74,5 +74,26 @@ fn stability(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, scenarios, reproduce, stability);
+/// One update of the Λm and μ estimator (docs/adaptive.md): its own cost, against the
+/// right-hand side's.
+fn estimator(c: &mut Criterion) {
+    let mut g = c.benchmark_group("estimator");
+    let mut e = deburr::control::RemovalEstimator::new(0.01, 0.0508, 1.0).unwrap();
+    g.bench_function("update", |b| {
+        b.iter(|| {
+            e.update(
+                black_box(1e-3),
+                black_box(54.0),
+                black_box(37.8),
+                black_box(1e-4),
+                black_box(0.01),
+                black_box(5.3e-4),
+            );
+            e.removal_parameter()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rhs, scenarios, reproduce, stability, estimator);
 criterion_main!(benches);
