@@ -36,6 +36,19 @@ impl ModelError {
             rule: rule.into(),
         }
     }
+
+    /// The same error with an [`ModelError::Invalid`] field named within `part` (`part.field`),
+    /// for a value that belongs to one part of a larger whole.
+    pub fn within(self, part: &str) -> Self {
+        match self {
+            ModelError::Invalid { field, value, rule } => ModelError::Invalid {
+                field: format!("{part}.{field}"),
+                value,
+                rule,
+            },
+            other => other,
+        }
+    }
 }
 
 /// `value` if it is finite and > 0, else an error naming `field`.

@@ -51,12 +51,9 @@ fn flat_edge_with_exact_stock_is_exact() {
 fn stock(sc: &Scenario) -> f64 {
     let cl = &sc.closed_loop;
     let s0 = cl.physics_map_start();
-    let n = 20_000;
-    let mean = (0..n)
-        .map(|i| cl.edge.burr(s0 + (i as f64 + 0.5) * 0.1 / n as f64))
-        .sum::<f64>()
-        / n as f64;
-    cl.edge.cut_layer + mean
+    deburr::analysis::stability::flat_edge(cl, (s0, s0 + 0.1))
+        .edge
+        .cut_layer
 }
 
 /// On the rough edges the error is the burrs' term of the removal identity: with β = d − d₀

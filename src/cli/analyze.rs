@@ -17,7 +17,7 @@ use crate::record::{
     stability_report, stability_summary, z_pole_map_svg, DEPLOYMENT_HEADER,
 };
 use crate::scenario::{self, Scenario};
-use crate::sweep::maps::{self, robustness_maps};
+use crate::sweep::maps;
 
 /// Arguments of `deburr analyze`.
 #[derive(Debug, clap::Args)]
@@ -128,12 +128,9 @@ pub fn analyze_scenario(
         })?;
     let mut map_sweeps = Vec::new();
     if grid > 0 {
-        let depth = analysis.operating_point.edge_layer;
-        analysis.robustness = robustness_maps(sc, base, depth, t, grid, progress)?;
-        map_sweeps = maps::map_sweeps(sc, base, depth, t, grid)
-            .into_iter()
-            .map(|m| m.text)
-            .collect();
+        let sweeps = maps::map_sweeps(sc, base, analysis.operating_point.edge_layer, t, grid);
+        analysis.robustness = maps::run_maps(sc, &sweeps, progress)?;
+        map_sweeps = sweeps.into_iter().map(|m| m.text).collect();
     }
     Ok(ScenarioAnalysis {
         analysis,

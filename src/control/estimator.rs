@@ -109,10 +109,17 @@ pub struct Adaptation {
     pub force_limit: Option<f64>,
 }
 
+/// The normal force that removes depth d (m) at traverse speed v (m/s) with width b (m) and
+/// removal parameter Λm (m³/(s·N)) in steady traverse, chapter IV's plan from (2.6) and (2.15):
+/// F_n = b v d/Λm, N.
+pub fn planned_normal_force(width: f64, speed: f64, depth: f64, removal_parameter: f64) -> f64 {
+    width * speed * depth / removal_parameter
+}
+
 impl Adaptation {
     /// F_d (N) planned for the width b (m), the removal parameter Λm (m³/(s·N)) and the friction μ.
     pub fn plan(&self, width: f64, removal_parameter: f64, mu: f64) -> nalgebra::Vector2<f64> {
-        let planned = width * self.speed * self.depth_of_cut / removal_parameter;
+        let planned = planned_normal_force(width, self.speed, self.depth_of_cut, removal_parameter);
         let f_n = self.force_limit.map_or(planned, |l| planned.min(l));
         nalgebra::Vector2::new(f_n, mu * f_n)
     }

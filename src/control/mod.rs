@@ -12,7 +12,7 @@ mod inner_loop;
 mod schedule;
 mod simultaneous;
 
-pub use estimator::{Adaptation, RemovalEstimator, MIN_IMPULSE};
+pub use estimator::{planned_normal_force, Adaptation, RemovalEstimator, MIN_IMPULSE};
 pub use hybrid_impedance::HybridImpedance;
 pub use impedance::Impedance;
 pub use inner_loop::computed_torque;

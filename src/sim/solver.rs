@@ -15,6 +15,7 @@ use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
 use crate::control::{Controller, GainSchedule, RemovalEstimator};
 use crate::model::contour::TaskMap;
+use crate::model::edge::Edge;
 
 /// Integration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -159,6 +160,13 @@ pub fn simulate(
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
         adaptive: std::cell::RefCell::new(cl.adaptation.map(|_| cl.controller.clone())),
+        stock: match &cl.adaptation {
+            Some(a) => Some(Edge::new(a.stock, vec![]).map_err(|e| SimError::Solver {
+                t: 0.0,
+                message: e.to_string(),
+            })?),
+            None => None,
+        },
         estimator: Cell::new(match &cl.adaptation {
             Some(a) => Some(
                 RemovalEstimator::new(cl.grinding.width, cl.grinding.wheel_diameter, a.forgetting)
@@ -255,18 +263,29 @@ struct Ctx<'a> {
     /// With an adaptive plan: the controller with its current F_d, the estimator, and the time
     /// of its next update.
     adaptive: std::cell::RefCell<Option<Controller>>,
+    /// The stock model's nominal surface, a flat edge at `stock` (its depth of cut is d₀).
+    stock: Option<Edge>,
     estimator: Cell<Option<RemovalEstimator>>,
     next_adapt: Cell<f64>,
 }
 
 impl Ctx<'_> {
+    /// The closed loop's right-hand side in the current mode, with the adaptive plan's
+    /// controller where there is one.
+    fn closed_loop_rhs<T: crate::model::Scalar>(
+        &self,
+        t: f64,
+        s: &[T; STATES],
+    ) -> Result<([T; STATES], Aux<T>), super::closed_loop::RhsError> {
+        match &*self.adaptive.borrow() {
+            Some(c) => self.cl.rhs_with_controller(c, t, s, self.mode.get()),
+            None => self.cl.rhs(t, s, self.mode.get()),
+        }
+    }
+
     fn eval(&self, t: f64, x: &[f64]) -> Option<([f64; STATES], Aux<f64>)> {
         let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
-        let r = match &*self.adaptive.borrow() {
-            Some(c) => self.cl.rhs_with_controller(c, t, &s, self.mode.get()),
-            None => self.cl.rhs(t, &s, self.mode.get()),
-        };
-        match r {
+        match self.closed_loop_rhs(t, &s) {
             Ok(r) => Some(r),
             Err(_) => {
                 if self.singular_at.get().is_none() {
@@ -289,11 +308,7 @@ impl Ctx<'_> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
         self.jvp_evals.set(self.jvp_evals.get() + 1);
         let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
-        let r = match &*self.adaptive.borrow() {
-            Some(c) => self.cl.rhs_with_controller(c, t, &s, self.mode.get()),
-            None => self.cl.rhs(t, &s, self.mode.get()),
-        };
-        match r {
+        match self.closed_loop_rhs(t, &s) {
             Ok((dx, _)) => {
                 for i in 0..STATES {
                     y[i] = dx[i].eps;
@@ -529,11 +544,13 @@ fn adapt(ctx: &Ctx<'_>, t: f64, y: &[f64]) {
     // The k-th update at k·period exactly, not a sum of periods that drifts.
     let k = (ctx.next_adapt.get() / a.period).round() + 1.0;
     ctx.next_adapt.set(k * a.period);
-    let (Some((_, aux)), Some(mut est)) = (ctx.eval(t, y), ctx.estimator.get()) else {
+    let (Some((_, aux)), Some(mut est), Some(stock)) =
+        (ctx.eval(t, y), ctx.estimator.get(), &ctx.stock)
+    else {
         return;
     };
-    let n = ctx.cl.physics_map.task_coords(&aux.y)[0];
-    let d0 = n - ctx.cl.n_contour + a.stock;
+    let ns = ctx.cl.physics_map.task_coords(&aux.y);
+    let d0 = stock.depth_of_cut(ctx.cl.n_contour, ns[0], ns[1]);
     est.update(a.period, aux.f[0], aux.f[1], aux.v_n, aux.v_t, d0);
     ctx.estimator.set(Some(est));
     if let (Some(l), Some(mu)) = (est.removal_parameter(), est.mu()) {

@@ -37,11 +37,7 @@ impl Linear {
     const IDENTITY: Linear = Linear { a: 1.0, b: 0.0 };
 
     fn at(&self, v: f64) -> f64 {
-        if self.a == 1.0 && self.b == 0.0 {
-            v
-        } else {
-            self.a * v + self.b
-        }
+        self.a * v + self.b
     }
 }
 
@@ -189,7 +185,16 @@ pub fn robustness_maps(
     n: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RobustnessMap>, PointError> {
-    let maps = map_sweeps(sc, base, nominal_depth, time, n);
+    run_maps(sc, &map_sweeps(sc, base, nominal_depth, time, n), progress)
+}
+
+/// The maps of `maps` (sweeps over the scenario `sc`), each run on all cores; `progress()`
+/// once per point.
+pub fn run_maps(
+    sc: &Scenario,
+    maps: &[MapSweep],
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<RobustnessMap>, PointError> {
     let sweeps: Vec<Sweep> = maps
         .iter()
         .enumerate()

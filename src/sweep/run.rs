@@ -63,41 +63,10 @@ fn status(e: &SimError) -> &'static str {
 /// Evaluates point `index` of `sweep`: its run, or the stability of its operating point
 /// (`evaluate`).
 pub fn run_point(sweep: &Sweep, index: usize, id: &str) -> PointResult {
-    let sc = &sweep.scenarios[index];
     let started = Instant::now();
     let (status, message, metrics, claims) = match sweep.file.evaluate {
         Evaluate::Run => run_metrics(sweep, index),
-        Evaluate::Stability => {
-            let spec = OperatingPointSpec::of_run(
-                &sc.closed_loop,
-                &sc.options,
-                sc.x0,
-                sweep.file.operating_time(),
-            );
-            match stability_point(&sc.closed_loop, &spec) {
-                Ok(all) => {
-                    let m = sweep
-                        .file
-                        .metrics
-                        .iter()
-                        .map(|name| {
-                            let k = STABILITY_METRICS
-                                .iter()
-                                .position(|s| s == name)
-                                .expect("validated: a stability metric");
-                            all[k]
-                        })
-                        .collect();
-                    ("ok", String::new(), m, Vec::new())
-                }
-                Err(e) => (
-                    status(&e),
-                    e.to_string(),
-                    vec![None; sweep.file.metrics.len()],
-                    Vec::new(),
-                ),
-            }
-        }
+        Evaluate::Stability => stability_metrics(sweep, index),
     };
     let wall_time_s = started.elapsed().as_secs_f64();
     PointResult {
@@ -140,13 +109,47 @@ fn run_metrics(sweep: &Sweep, index: usize) -> Outcome {
                 .collect();
             ("ok", String::new(), m, verdicts)
         }
-        Err(e) => (
-            status(&e),
-            e.to_string(),
-            vec![None; sweep.file.metrics.len()],
-            Vec::new(),
-        ),
+        Err(e) => failed(sweep, &e),
     }
+}
+
+/// A stability point: the sweep's metrics among [`STABILITY_METRICS`], or its failure.
+fn stability_metrics(sweep: &Sweep, index: usize) -> Outcome {
+    let sc = &sweep.scenarios[index];
+    let spec = OperatingPointSpec::of_run(
+        &sc.closed_loop,
+        &sc.options,
+        sc.x0,
+        sweep.file.operating_time(),
+    );
+    match stability_point(&sc.closed_loop, &spec) {
+        Ok(all) => {
+            let m = sweep
+                .file
+                .metrics
+                .iter()
+                .map(|name| {
+                    let k = STABILITY_METRICS
+                        .iter()
+                        .position(|s| s == name)
+                        .expect("validated: a stability metric");
+                    all[k]
+                })
+                .collect();
+            ("ok", String::new(), m, Vec::new())
+        }
+        Err(e) => failed(sweep, &e),
+    }
+}
+
+/// A point that failed: its status and message, no metrics, no verdicts.
+fn failed(sweep: &Sweep, e: &SimError) -> Outcome {
+    (
+        status(e),
+        e.to_string(),
+        vec![None; sweep.file.metrics.len()],
+        Vec::new(),
+    )
 }
 
 /// Evaluates the points `mine` (indices) on all cores in memory, nothing written, and returns

@@ -130,20 +130,17 @@ pub fn assess_sampled(
 ) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), SimError> {
     let mut continuous = cl.clone();
     continuous.implementation = None;
-    let s0 = continuous.physics_map_start();
-    let t_op = time.min(opts.t_end);
-    let (flat, op) = operating_point(&continuous, opts, x0, t_op, (s0, s0 + 0.1))?;
+    let at = OperatingPointSpec::of_run(&continuous, opts, x0, time);
+    let (flat, op) = operating_point(&continuous, opts, x0, at.t, at.s_range)?;
     let gain_modes = cl.controller.mode_names();
     // Each (gain mode, contact mode) is independent: on all cores, collected in order.
     let jobs: Vec<(usize, &str, Branch)> = (0..gain_modes.len())
         .flat_map(|gm| CONTACT_MODES.iter().map(move |&(c, b)| (gm, c, b)))
         .collect();
-    let spec = |gm| OperatingPointSpec {
-        options: opts,
-        x0,
-        t: t_op,
-        s_range: (s0, s0 + 0.1),
-        gain_mode: gm,
+    let spec = |gm| {
+        let mut s = at;
+        s.gain_mode = gm;
+        s
     };
     let boxes: Vec<(usize, &str, Branch)> = (0..gain_modes.len())
         .flat_map(|gm| CONTACT_MODES.iter().take(2).map(move |&(c, b)| (gm, c, b)))

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::{
     critical_scale, eigen_analysis, environment_passivity, linearise, lyapunov_certificate,
     operating_point, passivity, Certificate, EnvironmentPassivity, GainScale, OperatingPoint,
-    Passivity, PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
+    OperatingPointSpec, Passivity, PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
 };
 use crate::control::{Controller, SimultaneousPF};
 use crate::model::grinding::Branch;
@@ -271,10 +271,8 @@ pub fn assess(
     let mut ideal = cl.clone();
     ideal.implementation = None;
     let cl = &ideal;
-    let s0 = cl.physics_map_start();
-    let s_range = (s0, s0 + 0.1);
-    let t = time.min(opts.t_end);
-    let (flat, op) = operating_point(cl, opts, x0, t, s_range)?;
+    let spec = OperatingPointSpec::of_run(cl, opts, x0, time);
+    let (flat, op) = operating_point(cl, opts, x0, spec.t, spec.s_range)?;
     let gain_modes = cl.controller.mode_names();
     let mut modes = Vec::new();
     let mut certs = Certificates::default();

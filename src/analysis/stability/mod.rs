@@ -39,6 +39,6 @@ pub use passivity::{
     verify_passivity, EnvironmentPassivity, Passivity, PassivityCertificate, PortModel, Sweep,
 };
 pub use robustness::{
-    grid_attempts, grid_operating_point, linspace, logspace, map_abscissa, stability_point,
-    OperatingPointSpec, RobustnessMap, LAMBDA_RANGE, MARGINAL, STABILITY_METRICS,
+    grid_attempts, grid_operating_point, map_abscissa, stability_point, OperatingPointSpec,
+    RobustnessMap, LAMBDA_RANGE, MARGINAL, STABILITY_METRICS,
 };

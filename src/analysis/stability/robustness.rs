@@ -41,20 +41,6 @@ pub struct OperatingPointSpec<'a> {
     pub gain_mode: usize,
 }
 
-/// n values from a to b (> 0), evenly spaced in log, both included.
-pub fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| a * (b / a).powf(i as f64 / (n.max(2) - 1) as f64))
-        .collect()
-}
-
-/// n values from a to b, evenly spaced, both included.
-pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| a + (b - a) * i as f64 / (n.max(2) - 1) as f64)
-        .collect()
-}
-
 const MODES: [(&str, Branch); 2] = [
     ("plunging", Branch::PLUNGING),
     ("retracting", Branch::RETRACTING),

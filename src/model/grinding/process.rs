@@ -127,16 +127,18 @@ pub struct ProcessVariation {
 }
 
 impl ProcessVariation {
-    /// Checked: each part's rules, and sections in order without overlap.
+    /// Checked: each part's rules, and sections in order without overlap; an error names its
+    /// field within `wear` or `sections[k]`.
     pub fn new(wear: Option<Wear>, sections: Vec<MaterialSection>) -> Result<Self, ModelError> {
         if let Some(w) = &wear {
-            w.validate()?;
+            w.validate().map_err(|e| e.within("wear"))?;
         }
         for (k, s) in sections.iter().enumerate() {
-            s.validate()?;
+            s.validate()
+                .map_err(|e| e.within(&format!("sections[{k}]")))?;
             if k > 0 && !s.follows(&sections[k - 1]) {
                 return Err(ModelError::invalid(
-                    "start",
+                    format!("sections[{k}].start"),
                     s.start,
                     "sections must be in order along the edge and must not overlap, transitions \
                      included",

@@ -5,7 +5,8 @@ use nalgebra::Vector2;
 
 use super::Builder;
 use crate::control::{
-    Adaptation, Controller, GainSchedule, HybridImpedance, Impedance, ScheduleRule, SimultaneousPF,
+    planned_normal_force, Adaptation, Controller, GainSchedule, HybridImpedance, Impedance,
+    ScheduleRule, SimultaneousPF,
 };
 use crate::model::grinding::{GrindingParams, KGF};
 use crate::model::trajectory::Path;
@@ -85,7 +86,7 @@ impl Builder<'_> {
             Some(v) => self.positive("controller.desired_force_plan.speed", v)?,
             None => path.cruise_speed(),
         };
-        let f_n = grinding.width * v * d / lambda;
+        let f_n = planned_normal_force(grinding.width, v, d, lambda);
         Ok(Vector2::new(f_n, grinding.mu * f_n))
     }
 

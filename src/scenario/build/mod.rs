@@ -109,7 +109,7 @@ impl Builder<'_> {
         let grinding = self.grinding(&f.grinding)?;
         let process = self.process(&f.grinding)?;
         let controller = self.controller(&f.controller, &grinding, &path)?;
-        let path_for_plan = path.clone();
+        let adaptation = self.adaptation(&f.controller, &path, f.implementation.is_some())?;
         let options = self.solver(&f.solver, duration)?;
         let implementation = self.implementation(&f, &arm)?;
         let closed_loop = ClosedLoop {
@@ -125,11 +125,7 @@ impl Builder<'_> {
             friction_compensation: f.robot.friction_compensation,
             forced_branch: None,
             implementation,
-            adaptation: self.adaptation(
-                &f.controller,
-                &path_for_plan,
-                f.implementation.is_some(),
-            )?,
+            adaptation,
         };
         self.check_workspace(&closed_loop, duration)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;
@@ -402,32 +398,17 @@ impl Builder<'_> {
                 floor,
             },
         });
-        if let Some(w) = &wear {
-            w.validate().map_err(self.section("grinding.wear"))?;
-        }
-        let mut sections = Vec::with_capacity(g.sections.len());
-        for (k, s) in g.sections.iter().enumerate() {
-            let m = MaterialSection {
+        let sections = g
+            .sections
+            .iter()
+            .map(|s| MaterialSection {
                 start: s.start,
                 end: s.end,
                 removal_factor: s.removal_factor,
                 mu: s.mu,
                 transition: s.transition.unwrap_or(DEFAULT_TRANSITION),
-            };
-            m.validate()
-                .map_err(self.section(&format!("grinding.sections[{k}]")))?;
-            if let Some(prev) = sections.last() {
-                if !m.follows(prev) {
-                    return Err(self.invalid(
-                        &format!("grinding.sections[{k}].start"),
-                        s.start,
-                        "sections must be in order along the edge and must not overlap, \
-                         transitions included",
-                    ));
-                }
-            }
-            sections.push(m);
-        }
+            })
+            .collect();
         ProcessVariation::new(wear, sections).map_err(self.section("grinding"))
     }
 
