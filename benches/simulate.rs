@@ -95,5 +95,39 @@ fn estimator(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, scenarios, reproduce, stability, estimator);
+/// The estimator's cost in the loop (docs/adaptive.md): simulation 2 alone, and simulation 2
+/// with the adaptive plan of sim2-unknown-wheel-adaptive added. Its estimate converges to the
+/// plan simulation 2 already has, so the two runs cut alike and differ by the estimator's three
+/// states.
+fn adaptive_overhead(c: &mut Criterion) {
+    let mut g = c.benchmark_group("adaptive_overhead");
+    g.sample_size(60)
+        .measurement_time(Duration::from_secs(8))
+        .warm_up_time(Duration::from_secs(1));
+    let fixed = scenario::load("sim2").unwrap();
+    let mut adaptive = fixed.clone();
+    adaptive.closed_loop.adaptation = scenario::load("sim2-unknown-wheel-adaptive")
+        .unwrap()
+        .closed_loop
+        .adaptation;
+    for (name, sc) in [
+        ("sim2", &fixed),
+        ("sim2 + estimator and adaptive plan", &adaptive),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    scenarios,
+    reproduce,
+    stability,
+    estimator,
+    adaptive_overhead
+);
 criterion_main!(benches);

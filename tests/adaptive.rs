@@ -17,24 +17,61 @@ fn mean_e_n(sc: &Scenario, tr: &Trace) -> f64 {
     metric(tr, "mean_e_n", (sc.transient, 10.0), sc.force_limit).unwrap()
 }
 
-/// The estimates the loop ends with equal the offline estimator's on the loop's own trace: the
-/// updates fall on the 1 ms output samples. The loop's last update is at 9.999 s: none is made
-/// at the end of the run.
+/// The loop integrates the estimator's window (4) of proofs/adaptive_estimation.md as ODE
+/// states; the offline estimator sums the same integrals over the trace by the rectangle rule.
+/// The two agree, and their gap is the rule's: first order in the output interval, so a
+/// 10× finer trace brings the offline sums at least 5× closer to the loop's estimates. The runs
+/// are solved at rtol = 1e-9, so the solver's own error is below the rule's (at the scenario's
+/// 1e-6 it is ~1e-5, and the 0.1 ms gap stops there). Measured after 1 s: 8.0e-5 and 1.7e-4 at
+/// 1 ms, 8.1e-6 and 1.6e-5 at 0.1 ms.
 #[test]
 fn the_loops_estimator_is_the_analysed_one() {
     for name in ["sim2-unknown-wheel-adaptive", "sim2-worn-wheel-adaptive"] {
-        let (sc, tr, st) = run(name);
-        let a = sc.closed_loop.adaptation.unwrap();
-        let off = estimate_over_trace(&sc.closed_loop, &tr, a.stock, a.forgetting).unwrap();
-        let last = &off[off.len() - 2];
-        assert!((last.t - 9.999).abs() < 1e-9);
-        let (l, mu) = st.estimates.expect("estimates");
-        let lo = last.removal_parameter.unwrap();
-        assert!(
-            (l / lo - 1.0).abs() < 1e-9,
-            "{name}: Λ̂m {l} online vs {lo} offline"
+        let mut gaps = Vec::new();
+        for dt in [1e-3, 1e-4] {
+            let mut sc = scenario::load(name).unwrap();
+            sc.options.output_interval = dt;
+            sc.options.rtol = 1e-9;
+            let (tr, st) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+            let a = sc.closed_loop.adaptation.unwrap();
+            let off = estimate_over_trace(&sc.closed_loop, &tr, a.stock, a.forgetting).unwrap();
+            let mut gap: f64 = 0.0;
+            for (s, e) in tr.samples.iter().zip(&off).filter(|(s, _)| s.t >= 1.0) {
+                let [l, mu] = s.estimates.expect("the loop's estimate after 1 s");
+                gap = gap.max((l / e.removal_parameter.unwrap() - 1.0).abs());
+                gap = gap.max((mu / e.mu.unwrap() - 1.0).abs());
+            }
+            let last = tr.samples.last().unwrap().estimates.unwrap();
+            assert_eq!(st.estimates, Some((last[0], last[1])));
+            gaps.push(gap);
+        }
+        println!(
+            "{name}: largest relative gap after 1 s, 1 ms trace {:.2e}, 0.1 ms {:.2e}",
+            gaps[0], gaps[1]
         );
-        assert!((mu - last.mu.unwrap()).abs() < 1e-9, "{name}: μ̂");
+        assert!(gaps[0] < 1e-3, "{name}: {gaps:?}");
+        assert!(gaps[1] < gaps[0] / 5.0, "{name}: {gaps:?}");
+    }
+}
+
+/// The adaptive loop's solution is the solver's to its tolerance, not an artefact of the
+/// block-triangular Jacobian the implicit methods are given (docs/adaptive.md): BDF, with that
+/// Jacobian, and Dopri5, with none, end with the same estimate and the same contour error.
+/// Measured gaps 1.6e-4 and 2e-5 in mean e_n, against 5.6e-5 for simulation 2 without
+/// adaptation: all at the tolerance rtol = 1e-6 reaches over 10 s.
+#[test]
+fn the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5() {
+    for name in ["sim2-unknown-wheel-adaptive", "sim2-worn-wheel-adaptive"] {
+        let (sc, tr, st) = run(name);
+        let mut explicit = sc.clone();
+        explicit.options.method = deburr::sim::Method::Dopri5;
+        let (tr5, st5) =
+            simulate(&explicit.closed_loop, &explicit.options, sc.x0, &mut |_| {}).unwrap();
+        let (l, l5) = (st.estimates.unwrap().0, st5.estimates.unwrap().0);
+        let (e, e5) = (mean_e_n(&sc, &tr), mean_e_n(&sc, &tr5));
+        println!("{name}: Λ̂m {l:e} / {l5:e}, mean e_n {e:e} / {e5:e}");
+        assert!((l / l5 - 1.0).abs() < 1e-4, "{name}: Λ̂m {l} vs {l5}");
+        assert!((e / e5 - 1.0).abs() < 5e-4, "{name}: mean e_n {e} vs {e5}");
     }
 }
 
@@ -95,10 +132,12 @@ fn bad_adaptations_are_refused() {
     );
     let digital = format!("{text}\n[implementation]\nsample_period = 1e-3\n");
     let zero = text.replace("stock = 5.32e-4", "stock = 0.0");
+    let period = text.replace("stock = 5.32e-4", "stock = 5.32e-4, period = 1e-3");
     for (t, wants) in [
         (no_plan, ["controller.adaptation", "desired_force_plan"]),
         (digital, ["controller.adaptation", "continuous loop only"]),
         (zero, ["controller.adaptation.stock", "> 0"]),
+        (period, ["unknown field `period`", "`forgetting`"]),
     ] {
         let e = Scenario::from_toml(&t, "t.toml", std::path::Path::new("scenarios"))
             .unwrap_err()

@@ -211,7 +211,7 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
 }
 
 /// An adaptive run's recording holds the estimate beside the plant's values: Λ̂m and Λm
-/// (m³/(s·kgf)), μ̂ and μ at every output sample, equal to the estimator run over the same run.
+/// (m³/(s·kgf)), μ̂ and μ at every output sample, the loop's own estimates.
 #[test]
 fn adaptive_recording_shows_the_estimate_beside_the_truth() {
     use deburr::model::grinding::KGF;
@@ -223,14 +223,12 @@ fn adaptive_recording_shows_the_estimate_beside_the_truth() {
     let d = decode(&rrd);
     let sc = deburr::scenario::load(name).unwrap();
     let (tr, _) = deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
-    let a = sc.closed_loop.adaptation.unwrap();
-    let est = deburr::analysis::estimation::estimate_over_trace(
-        &sc.closed_loop,
-        &tr,
-        a.stock,
-        a.forgetting,
-    )
-    .unwrap();
+    let est = deburr::analysis::estimation::loop_estimates(&sc.closed_loop, &tr).unwrap();
+    assert!(est
+        .iter()
+        .zip(&tr.samples)
+        .all(|(e, s)| e.removal_parameter == s.estimates.map(|x| x[0])
+            && e.mu == s.estimates.map(|x| x[1])));
     let truth = &d.scalars["estimates/lambda_true"];
     assert_eq!(truth.len(), est.len());
     for ((t, v), e) in truth.iter().zip(&est) {

@@ -1,6 +1,6 @@
 //! The Λm and μ estimator ([`RemovalEstimator`], docs/adaptive.md) run over a trace, as a cell
-//! would run it on its measurements at the output interval, with the plant's true values beside
-//! it.
+//! would run it on its measurements at the output interval, and an adaptive loop's own
+//! estimates, each with the plant's true values beside it.
 
 use nalgebra::Vector2;
 
@@ -44,14 +44,41 @@ pub fn estimate_over_trace(
         let d0 = nominal.depth_of_cut(cl.n_contour, ns[0], ns[1]);
         est.update(s.t - t_prev, s.f_sensor[0], s.f_sensor[1], s.v_n, s.v_t, d0);
         t_prev = s.t;
-        let (m, mu) = cl.process.material(ns[1], cl.grinding.mu);
-        out.push(EstimateSample {
-            t: s.t,
-            removal_parameter: est.removal_parameter(),
-            mu: est.mu(),
-            true_removal_parameter: cl.process.at(&cl.grinding, s.t).removal_parameter * m,
-            true_mu: mu,
-        });
+        out.push(with_truth(cl, s, est.removal_parameter(), est.mu()));
     }
     Ok(out)
+}
+
+/// The estimates an adaptive loop planned with, at each output sample of its trace, with the
+/// plant's values there; `None` for a loop without an adaptive plan.
+pub fn loop_estimates(cl: &ClosedLoop, trace: &Trace) -> Option<Vec<EstimateSample>> {
+    cl.adaptation?;
+    Some(
+        trace
+            .samples
+            .iter()
+            .map(|s| {
+                let e = s.estimates;
+                with_truth(cl, s, e.map(|e| e[0]), e.map(|e| e[1]))
+            })
+            .collect(),
+    )
+}
+
+/// An estimate at sample `s` with the plant's Λm (wear and material) and μ there.
+fn with_truth(
+    cl: &ClosedLoop,
+    s: &crate::sim::Sample,
+    removal_parameter: Option<f64>,
+    mu: Option<f64>,
+) -> EstimateSample {
+    let ns = cl.physics_map.task_coords(&Vector2::new(s.x, s.y));
+    let (m, true_mu) = cl.process.material(ns[1], cl.grinding.mu);
+    EstimateSample {
+        t: s.t,
+        removal_parameter,
+        mu,
+        true_removal_parameter: cl.process.at(&cl.grinding, s.t).removal_parameter * m,
+        true_mu,
+    }
 }

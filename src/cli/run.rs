@@ -181,13 +181,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         super::create_dir(dir)?;
         let (e, f) = super::recording::write_figures(dir, &sc, &trace)?;
         let mut names = vec![e, f];
-        if let Some(a) = &sc.closed_loop.adaptation {
-            let est = crate::analysis::estimation::estimate_over_trace(
-                &sc.closed_loop,
-                &trace,
-                a.stock,
-                a.forgetting,
-            )?;
+        if let Some(est) = crate::analysis::estimation::loop_estimates(&sc.closed_loop, &trace) {
             let name = format!("{}_estimates.svg", sc.name());
             let path = dir.join(&name);
             let svg = crate::record::plot_estimates(

@@ -24,8 +24,9 @@ impl OuterLoop for Impedance {
         m: &Measurement<T>,
         _z: &[T; INTEGRATORS],
     ) -> (Vector2<T>, [T; INTEGRATORS]) {
+        let fd = r.desired_force(&self.desired_force);
         let v = Vector2::from_fn(|i, _| {
-            -((m.f[i] - c(self.desired_force[i]))
+            -((m.f[i] - fd[i])
                 + c::<T>(self.damping[i]) * (m.xd[i] - r.xd[i])
                 + c::<T>(self.stiffness[i]) * (m.x[i] - r.x[i]))
                 / c(self.mass[i])

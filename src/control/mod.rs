@@ -12,7 +12,10 @@ mod inner_loop;
 mod schedule;
 mod simultaneous;
 
-pub use estimator::{planned_normal_force, Adaptation, RemovalEstimator, MIN_IMPULSE};
+pub use estimator::{
+    estimates_of, estimator_rates, nominal_removal_rate, planned_normal_force, Adaptation,
+    RemovalEstimator, ESTIMATOR_STATES, MIN_IMPULSE,
+};
 pub use hybrid_impedance::HybridImpedance;
 pub use impedance::Impedance;
 pub use inner_loop::computed_torque;
@@ -26,12 +29,23 @@ use crate::model::scalar::Scalar;
 /// Number of integrator states any outer loop may use: ∫e_pn, ∫e_pt, ∫e_fn, ∫e_ft.
 pub const INTEGRATORS: usize = 4;
 
-/// The desired motion in the controller's task coordinates: X_d (m), Ẋ_d (m/s), Ẍ_d (m/s²).
+/// The desired motion in the controller's task coordinates: X_d (m), Ẋ_d (m/s), Ẍ_d (m/s²),
+/// and the desired force F_d (N) where a plan sets it online (an adaptive plan,
+/// docs/adaptive.md); `None`: the controller's own F_d.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference<T: Scalar> {
     pub x: Vector2<T>,
     pub xd: Vector2<T>,
     pub xdd: Vector2<T>,
+    pub f_d: Option<Vector2<T>>,
+}
+
+impl<T: Scalar> Reference<T> {
+    /// F_d (N): the reference's where it has one, else `own`.
+    pub fn desired_force(&self, own: &Vector2<f64>) -> Vector2<T> {
+        self.f_d
+            .unwrap_or_else(|| own.map(crate::model::scalar::c::<T>))
+    }
 }
 
 /// What the outer loop measures: X (m), Ẋ (m/s) and the contact force F = [F_n, F_t] (N) in the

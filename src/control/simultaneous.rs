@@ -29,7 +29,7 @@ impl OuterLoop for SimultaneousPF {
     ) -> (Vector2<T>, [T; INTEGRATORS]) {
         let ep = r.x - m.x;
         let epd = r.xd - m.xd;
-        let ef = self.desired_force.map(c::<T>) - m.f;
+        let ef = r.desired_force(&self.desired_force) - m.f;
         let v = Vector2::from_fn(|i, _| {
             r.xdd[i]
                 + c::<T>(self.kp[i]) * ep[i]

@@ -110,15 +110,8 @@ fn write(
     text: &str,
 ) -> Result<(), RecordError> {
     use entity::*;
-    // The adaptive plan's estimates, recomputed from the trace: the loop's own to rounding
-    // (its last update is one sample before the end).
-    let estimates = match &cl.adaptation {
-        Some(a) => Some(
-            crate::analysis::estimation::estimate_over_trace(cl, trace, a.stock, a.forgetting)
-                .map_err(|e| RecordError::Rerun(e.to_string()))?,
-        ),
-        None => None,
-    };
+    // The adaptive plan's estimates, as the loop planned with them.
+    let estimates = crate::analysis::estimation::loop_estimates(cl, trace);
     blueprint(rec, estimates.is_some())?;
     rec.log_static(SCENARIO, &TextDocument::from_markdown(text))
         .map_err(err)?;

@@ -359,14 +359,13 @@ pub struct ForcePlanSpec {
 }
 
 /// The force plan adapted online (docs/adaptive.md): the stock's nominal surface `stock` (m
-/// beyond the desired contour: h_c plus the burrs' mean height), the estimator's forgetting time
-/// constant (s, default 1) and its update period (s, default 1 ms).
+/// beyond the desired contour: h_c plus the burrs' mean height) and the estimator's forgetting
+/// time constant (s, default 1).
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptationSpec {
     pub stock: f64,
     pub forgetting: Option<f64>,
-    pub period: Option<f64>,
     /// The most normal force the plan may ask for, kgf.
     pub force_limit_kgf: Option<f64>,
 }

@@ -65,7 +65,9 @@ pub struct Aux<T: Scalar> {
     pub e: Vector2<T>,
     /// Grinding force [F_n, F_t] (2.17), N.
     pub f: Vector2<T>,
-    /// Position along the edge s, m.
+    /// The tool's normal coordinate n and position along the edge s in the physics' task
+    /// coordinates, m.
+    pub n: T,
     pub s: T,
     /// Depth of cut d, m.
     pub depth: T,
@@ -105,6 +107,7 @@ impl ClosedLoop {
             x: self.control_map.task_coords(&yd),
             xd: j * yv,
             xdd: j * ya + self.control_map.jacobian_dot(&yd, &yv) * yv,
+            f_d: None,
         }
     }
 
@@ -144,6 +147,7 @@ impl ClosedLoop {
         Contact {
             measured: Vector2::new(f_vec.dot(&nc), f_vec.dot(&tc)),
             ctl,
+            n,
             s,
             v_n,
             v_t,
@@ -190,28 +194,29 @@ impl ClosedLoop {
         mode: usize,
         f_env: &Vector2<T>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
-        self.rhs_with(&self.controller, t, state, mode, f_env)
+        self.rhs_with(t, state, mode, f_env, None)
     }
 
-    /// [`ClosedLoop::rhs`] with the outer loop `controller` in place of the scenario's (an
-    /// adaptive plan's F_d, [`Controller::with_desired_force`]).
-    pub fn rhs_with_controller<T: Scalar>(
+    /// [`ClosedLoop::rhs`] with the desired force F_d (N, controller frame) set online, in
+    /// place of the controller's own where `f_d` is given (an adaptive plan's,
+    /// docs/adaptive.md).
+    pub fn rhs_with_desired_force<T: Scalar>(
         &self,
-        controller: &Controller,
         t: f64,
         state: &[T; STATES],
         mode: usize,
+        f_d: Option<Vector2<T>>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
-        self.rhs_with(controller, t, state, mode, &Vector2::zeros())
+        self.rhs_with(t, state, mode, &Vector2::zeros(), f_d)
     }
 
     fn rhs_with<T: Scalar>(
         &self,
-        controller: &Controller,
         t: f64,
         state: &[T; STATES],
         mode: usize,
         f_env: &Vector2<T>,
+        f_d: Option<Vector2<T>>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
         let q = Vector2::new(state[0], state[1]);
         let qd = Vector2::new(state[2], state[3]);
@@ -221,7 +226,6 @@ impl ClosedLoop {
         let m = arm.mass_matrix(&q);
         let cor = arm.coriolis(&q, &qd);
         let cmd = self.command(
-            controller,
             arm,
             t,
             &qd,
@@ -232,6 +236,7 @@ impl ClosedLoop {
             &cor,
             &z,
             mode,
+            f_d,
         )?;
         let (v, zdot, tau_cmd, tau, r) = (cmd.v, cmd.zdot, cmd.tau_cmd, cmd.tau, cmd.reference);
         let (qdd, _) = self.plant(&qd, &m, &cor, &tau, &k.torque, [false; 2]);
@@ -251,6 +256,7 @@ impl ClosedLoop {
                 x: k.ctl.x,
                 e: r.x - k.ctl.x,
                 f: k.f,
+                n: k.n,
                 s: k.s,
                 depth: k.depth,
                 v_n: k.v_n,
@@ -265,13 +271,13 @@ impl ClosedLoop {
     /// The controller's output from what it measures: the outer loop's v and ż, then the
     /// computed-torque inner loop (3.4) with the controller's own arm model `model` (M̂, Ĉ,
     /// friction F̂_s; the plant's arm in the ideal loop), then the actuators' saturation.
+    /// `f_d` is a desired force set online (N), in place of the controller's own.
     /// `ctl` is the measured task state, `f_meas` the force reading in the controller's frame
     /// (N), `contact_torque` the compensated Jᵀ F (N·m), `m` and `cor` the model's M̂(q̃) and
     /// Ĉ(q̃, q̃̇) at the measured joint state.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn command<T: Scalar>(
         &self,
-        controller: &Controller,
         model: &Scara,
         t: f64,
         qd: &Vector2<T>,
@@ -282,15 +288,19 @@ impl ClosedLoop {
         cor: &Matrix2<T>,
         z: &[T; INTEGRATORS],
         mode: usize,
+        f_d: Option<Vector2<T>>,
     ) -> Result<Command<T>, RhsError> {
         // Outer loop, inner loop (3.4), saturation.
-        let r = self.reference::<T>(t);
+        let r = Reference {
+            f_d,
+            ..self.reference::<T>(t)
+        };
         let meas = Measurement {
             x: ctl.x,
             xd: ctl.xd,
             f: *f_meas,
         };
-        let (v, zdot) = controller.command(mode, &r, &meas, z);
+        let (v, zdot) = self.controller.command(mode, &r, &meas, z);
         let th = model.params().friction;
         let f_hat = if self.friction_compensation {
             Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
@@ -419,6 +429,7 @@ pub struct PlantResponse<T: Scalar> {
 /// The contact at one state.
 struct Contact<T: Scalar> {
     ctl: crate::model::contour::TaskState<T>,
+    n: T,
     s: T,
     v_n: T,
     v_t: T,

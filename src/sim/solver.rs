@@ -13,8 +13,9 @@ use num_dual::Dual64;
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
-use crate::control::{Controller, GainSchedule, RemovalEstimator};
-use crate::model::contour::TaskMap;
+use crate::control::{
+    estimator_rates, Adaptation, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE,
+};
 use crate::model::edge::Edge;
 
 /// Integration method.
@@ -87,8 +88,9 @@ pub struct SolverStats {
     pub rhs_evaluations: usize,
     pub jacobian_vector_products: usize,
     pub events: usize,
-    /// Events by surface: [d = 0, v_n = 0, v_t = 0, mode switch, edge discontinuity].
-    pub events_by_surface: [usize; 5],
+    /// Events by surface: [d = 0, v_n = 0, v_t = 0, mode switch, edge discontinuity, an
+    /// adaptive plan's estimate becoming available].
+    pub events_by_surface: [usize; 6],
     pub mode_switches: usize,
     pub wall_time_s: f64,
     /// With an adaptive plan: the estimates Λ̂m (m³/(s·N)) and μ̂ at the end of the run.
@@ -149,6 +151,18 @@ pub fn simulate(
         return super::digital::simulate_digital(cl, imp, opts, x0, progress);
     }
     let started = Instant::now();
+    let adaptive = match &cl.adaptation {
+        Some(a) => Some(Adaptive {
+            plan: *a,
+            stock: Edge::new(a.stock, vec![]).map_err(|e| SimError::Solver {
+                t: 0.0,
+                message: e.to_string(),
+            })?,
+            ready: Cell::new(false),
+        }),
+        None => None,
+    };
+    let n = STATES + adaptive.as_ref().map_or(0, |_| ESTIMATOR_STATES);
     let ctx = Ctx {
         cl,
         mode: Cell::new(0),
@@ -159,28 +173,15 @@ pub fn simulate(
         singular_at: Cell::new(None),
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
-        adaptive: std::cell::RefCell::new(cl.adaptation.map(|_| cl.controller.clone())),
-        stock: match &cl.adaptation {
-            Some(a) => Some(Edge::new(a.stock, vec![]).map_err(|e| SimError::Solver {
-                t: 0.0,
-                message: e.to_string(),
-            })?),
-            None => None,
-        },
-        estimator: Cell::new(match &cl.adaptation {
-            Some(a) => Some(
-                RemovalEstimator::new(cl.grinding.width, cl.grinding.wheel_diameter, a.forgetting)
-                    .map_err(|e| SimError::Solver {
-                        t: 0.0,
-                        message: e.to_string(),
-                    })?,
-            ),
-            None => None,
-        }),
-        next_adapt: Cell::new(cl.adaptation.map_or(f64::INFINITY, |a| a.period)),
+        adaptive,
     };
-    let nroots = BASE_ROOTS + ctx.breaks.len();
-    let atol: Vec<f64> = opts.atol_scale.iter().map(|s| s * opts.rtol).collect();
+    let nroots = BASE_ROOTS + ctx.breaks.len() + usize::from(ctx.adaptive.is_some());
+    let atol: Vec<f64> = opts
+        .atol_scale
+        .iter()
+        .chain(&ESTIMATOR_ATOL_SCALE[..n - STATES])
+        .map(|s| s * opts.rtol)
+        .collect();
     let build = OdeBuilder::<NalgebraMat<f64>>::new()
         .rtol(opts.rtol)
         .atol(atol)
@@ -188,7 +189,13 @@ pub fn simulate(
             |x, _p, t, y| ctx.rhs(t, x, y),
             |x, _p, t, v, y| ctx.jvp(t, x, v, y),
         )
-        .init(move |_p, _t, y| y.copy_from_slice(&x0), STATES)
+        .init(
+            move |_p, _t, y| {
+                y[..STATES].copy_from_slice(&x0);
+                y[STATES..].iter_mut().for_each(|v| *v = 0.0);
+            },
+            n,
+        )
         .root(|x, _p, t, g| ctx.roots(t, x, g), nroots)
         .reset(|x, _p, _t, y| {
             y.copy_from_slice(x);
@@ -238,10 +245,11 @@ pub fn simulate(
             progress,
         )?,
     };
-    stats.estimates = ctx
-        .estimator
-        .get()
-        .and_then(|e| e.removal_parameter().zip(e.mu()));
+    stats.estimates = trace
+        .samples
+        .last()
+        .and_then(|s| s.estimates)
+        .map(|[l, mu]| (l, mu));
     stats.rhs_evaluations = ctx.rhs_evals.get();
     stats.jacobian_vector_products = ctx.jvp_evals.get();
     stats.wall_time_s = started.elapsed().as_secs_f64();
@@ -260,32 +268,69 @@ struct Ctx<'a> {
     breaks: Vec<f64>,
     /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
     side: Cell<[bool; 3]>,
-    /// With an adaptive plan: the controller with its current F_d, the estimator, and the time
-    /// of its next update.
-    adaptive: std::cell::RefCell<Option<Controller>>,
-    /// The stock model's nominal surface, a flat edge at `stock` (its depth of cut is d₀).
-    stock: Option<Edge>,
-    estimator: Cell<Option<RemovalEstimator>>,
-    next_adapt: Cell<f64>,
+    adaptive: Option<Adaptive>,
 }
 
+/// An adaptive plan in the loop: the estimator's integrals are the states after the loop's
+/// [`STATES`] (docs/adaptive.md).
+struct Adaptive {
+    plan: Adaptation,
+    /// The stock model's nominal surface, a flat edge at `stock` (its depth of cut is d₀).
+    stock: Edge,
+    /// Whether ∫ w F_n has reached [`MIN_IMPULSE`] (a root sets it). From then on F_d is
+    /// planned from the estimates; out of contact both integrals decay alike, so the ratio
+    /// holds its last value.
+    ready: Cell<bool>,
+}
+
+/// Absolute tolerances of the estimator's integrals, × rtol: ∫ w Z₀ 1e-12 m³, ∫ w F_n and
+/// ∫ w F_t 1e-2 N·s, as the impulses' (a 1 s window of a 5 kgf cut holds 2.5e-8 m³ and 50 N·s).
+const ESTIMATOR_ATOL_SCALE: [f64; ESTIMATOR_STATES] = [1e-12, 1e-2, 1e-2];
+
+/// The loop's rates, the auxiliary quantities, and with an adaptive plan the estimator's
+/// rates.
+type Rates<T> = ([T; STATES], Aux<T>, [T; ESTIMATOR_STATES]);
+
 impl Ctx<'_> {
-    /// The closed loop's right-hand side in the current mode, with the adaptive plan's
-    /// controller where there is one.
+    /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
+    /// states, then the estimator's with an adaptive plan): with an adaptive plan that has its
+    /// estimate, F_d is planned from it (eq. (4) of proofs/adaptive_estimation.md).
     fn closed_loop_rhs<T: crate::model::Scalar>(
         &self,
         t: f64,
-        s: &[T; STATES],
-    ) -> Result<([T; STATES], Aux<T>), super::closed_loop::RhsError> {
-        match &*self.adaptive.borrow() {
-            Some(c) => self.cl.rhs_with_controller(c, t, s, self.mode.get()),
-            None => self.cl.rhs(t, s, self.mode.get()),
-        }
+        x: &[T],
+    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
+        let s: [T; STATES] = std::array::from_fn(|i| x[i]);
+        let Some(a) = &self.adaptive else {
+            let (dx, aux) = self.cl.rhs(t, &s, self.mode.get())?;
+            return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
+        };
+        let e: [T; ESTIMATOR_STATES] = std::array::from_fn(|i| x[STATES + i]);
+        let g = &self.cl.grinding;
+        let f_d = a
+            .ready
+            .get()
+            .then(|| a.plan.plan(g.width, e[0] / e[1], e[2] / e[1]));
+        let (dx, aux) = self
+            .cl
+            .rhs_with_desired_force(t, &s, self.mode.get(), f_d)?;
+        let d0 = a.stock.depth_of_cut(self.cl.n_contour, aux.n, aux.s);
+        let de = estimator_rates(
+            &e,
+            aux.f[0],
+            aux.f[1],
+            aux.v_n,
+            aux.v_t,
+            d0,
+            g.width,
+            g.wheel_diameter,
+            a.plan.forgetting,
+        );
+        Ok((dx, aux, de))
     }
 
-    fn eval(&self, t: f64, x: &[f64]) -> Option<([f64; STATES], Aux<f64>)> {
-        let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
-        match self.closed_loop_rhs(t, &s) {
+    fn eval(&self, t: f64, x: &[f64]) -> Option<Rates<f64>> {
+        match self.closed_loop_rhs(t, x) {
             Ok(r) => Some(r),
             Err(_) => {
                 if self.singular_at.get().is_none() {
@@ -299,19 +344,46 @@ impl Ctx<'_> {
     fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         self.rhs_evals.set(self.rhs_evals.get() + 1);
         match self.eval(t, x) {
-            Some((dx, _)) => y.copy_from_slice(&dx),
+            Some((dx, _, de)) => {
+                y[..STATES].copy_from_slice(&dx);
+                let k = y.len() - STATES;
+                y[STATES..].copy_from_slice(&de[..k]);
+            }
             None => y.iter_mut().for_each(|v| *v = f64::NAN),
         }
     }
 
-    /// J·v as the directional derivative of the right-hand side with a dual number.
+    /// J·v as the directional derivative of the right-hand side with a dual number. With an
+    /// adaptive plan the Jacobian is block lower-triangular: the loop's rates are
+    /// differentiated in the loop's states only, and F_d's dependence on the estimator's
+    /// states is left out (docs/adaptive.md, "The adaptive plan"). That block only speeds up
+    /// Newton's convergence, not the solution, which the error control sets
+    /// (`adaptive::the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5`); leaving it out makes
+    /// the estimator's columns free, −v_e/T_f, instead of a dual evaluation each.
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
         self.jvp_evals.set(self.jvp_evals.get() + 1);
-        let s: [Dual64; STATES] = std::array::from_fn(|i| Dual64::new(x[i], v[i]));
-        match self.closed_loop_rhs(t, &s) {
-            Ok((dx, _)) => {
+        let decay = self
+            .adaptive
+            .as_ref()
+            .map_or(0.0, |a| -1.0 / a.plan.forgetting);
+        for i in STATES..y.len() {
+            y[i] = decay * v[i];
+        }
+        if v[..STATES].iter().all(|vi| *vi == 0.0) {
+            y[..STATES].iter_mut().for_each(|yi| *yi = 0.0);
+            return;
+        }
+        let mut s = [Dual64::from(0.0); STATES + ESTIMATOR_STATES];
+        for (i, si) in s.iter_mut().enumerate().take(x.len()) {
+            *si = Dual64::new(x[i], if i < STATES { v[i] } else { 0.0 });
+        }
+        match self.closed_loop_rhs(t, &s[..x.len()]) {
+            Ok((dx, _, de)) => {
                 for i in 0..STATES {
                     y[i] = dx[i].eps;
+                }
+                for i in STATES..y.len() {
+                    y[i] += de[i - STATES].eps;
                 }
             }
             Err(_) => y.iter_mut().for_each(|v| *v = f64::NAN),
@@ -321,7 +393,7 @@ impl Ctx<'_> {
     /// Root functions: d, v_n, v_t, the schedule's switching function, s − s_k at the edge's
     /// discontinuities.
     fn roots(&self, t: f64, x: &[f64], g: &mut [f64]) {
-        let Some((_, aux)) = self.eval(t, x) else {
+        let Some((_, aux, _)) = self.eval(t, x) else {
             g.iter_mut().for_each(|v| *v = 1.0);
             return;
         };
@@ -338,6 +410,13 @@ impl Ctx<'_> {
         g[3] = self.switch_function(t, &aux);
         for (k, b) in self.breaks.iter().enumerate() {
             g[BASE_ROOTS + k] = aux.s - b;
+        }
+        if let Some(a) = &self.adaptive {
+            g[BASE_ROOTS + self.breaks.len()] = if a.ready.get() {
+                1.0
+            } else {
+                x[STATES + 1] - MIN_IMPULSE
+            };
         }
     }
 
@@ -356,7 +435,13 @@ impl Ctx<'_> {
     }
 
     fn sample(&self, t: f64, x: &[f64]) -> Option<Sample> {
-        let (_, aux) = self.eval(t, x)?;
+        let (_, aux, _) = self.eval(t, x)?;
+        let estimates = match &self.adaptive {
+            Some(a) if a.ready.get() => {
+                Some([x[STATES] / x[STATES + 1], x[STATES + 2] / x[STATES + 1]])
+            }
+            _ => None,
+        };
         let tau = [aux.tau[0], aux.tau[1]];
         Some(Sample {
             t,
@@ -378,6 +463,7 @@ impl Ctx<'_> {
             impulse: [x[IMPULSE], x[IMPULSE + 1]],
             z: [x[4], x[5], x[6], x[7]],
             f_sensor: [aux.f[0], aux.f[1]],
+            estimates,
         })
     }
 
@@ -386,7 +472,7 @@ impl Ctx<'_> {
         let Controller::Scheduled(s) = &self.cl.controller else {
             return None;
         };
-        let (_, aux) = self.eval(t, x)?;
+        let (_, aux, _) = self.eval(t, x)?;
         s.next_mode(
             self.mode.get(),
             t - self.mode_since.get(),
@@ -411,7 +497,8 @@ where
     let n_out = (opts.t_end / opts.output_interval).round() as usize;
     let mut samples = Vec::with_capacity(n_out + 1);
     let mut next_out = 0usize;
-    let mut buf = NalgebraVec::zeros(STATES, Default::default());
+    let n = solver.state().y.len();
+    let mut buf = NalgebraVec::zeros(n, Default::default());
     let fail = |t: f64, e: diffsol::DiffsolError| match ctx.singular_at.get() {
         Some(ts) => SimError::Singular { t: ts },
         None => SimError::Solver {
@@ -422,7 +509,7 @@ where
 
     // Initial mode from the initial state (a run may start above a switching threshold).
     let x0: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
-    if let Some((_, aux)) = ctx.eval(0.0, &x0) {
+    if let Some((_, aux, _)) = ctx.eval(0.0, &x0) {
         ctx.side
             .set([aux.depth > 0.0, aux.v_n > 0.0, aux.v_t > 0.0]);
     }
@@ -431,11 +518,6 @@ where
     }
     let next_stop = |ctx: &Ctx<'_>, now: f64| -> f64 {
         let mut stop = opts.t_end;
-        // An update closer than 1e-9 s to the end is not made: the run ends there.
-        let adapt = ctx.next_adapt.get();
-        if adapt > now + 1e-12 && adapt < stop - 1e-9 * stop.max(1.0) {
-            stop = adapt;
-        }
         if let Controller::Scheduled(s) = &ctx.cl.controller {
             if ctx.mode.get() == GainSchedule::FORCE {
                 let expiry = ctx.mode_since.get() + s.rule.min_dwell;
@@ -493,7 +575,15 @@ where
                     });
                 }
                 solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
-                stats.events_by_surface[idx.min(BASE_ROOTS)] += 1;
+                let edge_roots = BASE_ROOTS + ctx.breaks.len();
+                stats.events_by_surface[if idx < edge_roots {
+                    idx.min(BASE_ROOTS)
+                } else {
+                    BASE_ROOTS + 1
+                }] += 1;
+                if let (Some(a), true) = (&ctx.adaptive, idx == edge_roots) {
+                    a.ready.set(true);
+                }
                 if idx < 3 {
                     let mut side = ctx.side.get();
                     side[idx] = !side[idx];
@@ -512,7 +602,6 @@ where
             if let Some(m) = ctx.due_switch(t_now, &y) {
                 switch_mode(ctx, m, t_now, &mut stats);
             }
-            adapt(ctx, t_now, &y);
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
             stop = next_stop(ctx, t_now);
@@ -529,34 +618,6 @@ where
     stats.steps = st.number_of_steps;
     stats.rejected_steps = st.number_of_error_test_failures;
     Ok((Trace::new(&ctx.cl.controller, samples), stats))
-}
-
-/// At an update time of an adaptive plan: the estimator takes the loop's measurements (the
-/// force sensor, the tool's speeds, the stock's nominal depth) over the period just ended, and
-/// F_d is planned again from its estimates (docs/adaptive.md).
-fn adapt(ctx: &Ctx<'_>, t: f64, y: &[f64]) {
-    let Some(a) = &ctx.cl.adaptation else {
-        return;
-    };
-    if t < ctx.next_adapt.get() - 1e-12 {
-        return;
-    }
-    // The k-th update at k·period exactly, not a sum of periods that drifts.
-    let k = (ctx.next_adapt.get() / a.period).round() + 1.0;
-    ctx.next_adapt.set(k * a.period);
-    let (Some((_, aux)), Some(mut est), Some(stock)) =
-        (ctx.eval(t, y), ctx.estimator.get(), &ctx.stock)
-    else {
-        return;
-    };
-    let ns = ctx.cl.physics_map.task_coords(&aux.y);
-    let d0 = stock.depth_of_cut(ctx.cl.n_contour, ns[0], ns[1]);
-    est.update(a.period, aux.f[0], aux.f[1], aux.v_n, aux.v_t, d0);
-    ctx.estimator.set(Some(est));
-    if let (Some(l), Some(mu)) = (est.removal_parameter(), est.mu()) {
-        let fd = a.plan(ctx.cl.grinding.width, l, mu);
-        *ctx.adaptive.borrow_mut() = Some(ctx.cl.controller.with_desired_force(fd));
-    }
 }
 
 fn switch_mode(ctx: &Ctx<'_>, mode: usize, t: f64, stats: &mut SolverStats) {

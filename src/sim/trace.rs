@@ -37,6 +37,9 @@ pub struct Sample {
     /// (or, without a filter, the unfiltered) contact force in the controller's frame; in the
     /// continuous loop the grinding force [F_n, F_t] itself.
     pub f_sensor: [f64; 2],
+    /// An adaptive loop's estimates [Λ̂m (m³/(s·N)), μ̂] once they exist (docs/adaptive.md);
+    /// `None` without an adaptive plan.
+    pub estimates: Option<[f64; 2]>,
 }
 
 /// The samples of one run and the names of its controller's modes.

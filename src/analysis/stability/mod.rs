@@ -9,6 +9,7 @@ mod certificate;
 mod common;
 mod critical;
 mod eigen;
+mod frozen;
 mod linearise;
 mod passivity;
 mod robustness;
@@ -30,6 +31,9 @@ pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, Cer
 pub use common::{common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, Common};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
+pub use frozen::{
+    frozen_estimates, lyapunov_decay_rate, FrozenError, FrozenEstimate, FrozenFamily,
+};
 pub use linearise::{
     flat_edge, joint_state, linearise, operating_point, reduce, task_point, task_rhs,
     task_rhs_port, LinearModel, OperatingPoint, STATE_NAMES,

@@ -120,23 +120,11 @@ impl Builder<'_> {
             ));
         }
         let forgetting = a.forgetting.unwrap_or(1.0);
-        let period = a.period.unwrap_or(1e-3);
         self.positive("controller.adaptation.stock", a.stock)?;
         self.positive("controller.adaptation.forgetting", forgetting)?;
-        if !(period.is_finite() && period >= crate::sim::digital::MIN_SAMPLE_PERIOD) {
-            return Err(self.invalid(
-                "controller.adaptation.period",
-                period,
-                &format!(
-                    "must be finite and ≥ {} s",
-                    crate::sim::digital::MIN_SAMPLE_PERIOD
-                ),
-            ));
-        }
         Ok(Some(Adaptation {
             stock: a.stock,
             forgetting,
-            period,
             depth_of_cut: plan.depth_of_cut,
             speed: plan.speed.unwrap_or_else(|| path.cruise_speed()),
             force_limit: match a.force_limit_kgf {

@@ -49,7 +49,6 @@ pub(crate) fn sample_command_at<T: Scalar>(
     let m_hat = model.mass_matrix(qm);
     let c_hat = model.coriolis(qm, qdm);
     cl.command(
-        &cl.controller,
         model,
         t,
         qdm,
@@ -60,5 +59,6 @@ pub(crate) fn sample_command_at<T: Scalar>(
         &c_hat,
         z,
         mode,
+        None,
     )
 }

@@ -351,5 +351,6 @@ fn sample(
         impulse: [p[PLANT_IMPULSE], p[PLANT_IMPULSE + 1]],
         z: *z,
         f_sensor: [f_sensor[0], f_sensor[1]],
+        estimates: None,
     }
 }
