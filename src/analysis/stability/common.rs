@@ -148,6 +148,12 @@ fn common_quadratic(
 
 /// Verifies a common P for every mode exactly (α = 0: P ≻ 0, AᵢᵀP + PAᵢ ≺ 0).
 pub fn verify_common(p: &DMatrix<f64>, modes: &[DMatrix<f64>]) -> bool {
+    verify_common_decay(p, modes, 0.0)
+}
+
+/// Verifies exactly, in rationals, that P ≻ 0 and AᵢᵀP + PAᵢ + 2αP ≺ 0 for every mode: V = xᵀPx
+/// decays at least as e^(−2αt) in each (α ≥ 0, 1/s, taken as the rational it is).
+pub fn verify_common_decay(p: &DMatrix<f64>, modes: &[DMatrix<f64>], alpha: f64) -> bool {
     use num_rational::BigRational;
     use num_traits::FromPrimitive;
     let n = p.nrows();
@@ -161,7 +167,7 @@ pub fn verify_common(p: &DMatrix<f64>, modes: &[DMatrix<f64>]) -> bool {
                 .map(|i| (0..n).map(|j| r(a[(i, j)])).collect())
                 .collect(),
             p: pr.clone(),
-            alpha: BigRational::from_integer(0.into()),
+            alpha: r(alpha),
         };
         verify_certificate(&c).is_ok()
     })

@@ -7,7 +7,7 @@
 use nalgebra::DMatrix;
 
 use super::{
-    common_lyapunov, linearise, operating_point, spectral_abscissa, verify_common, Common,
+    common_lyapunov, linearise, operating_point, spectral_abscissa, verify_common_decay, Common,
     OperatingPoint, CONTACT_MODES, STATE_NAMES,
 };
 use crate::sim::{ClosedLoop, RhsError, SimError, SolverOptions, STATES};
@@ -52,30 +52,28 @@ pub struct FrozenFamily {
     pub states: Vec<&'static str>,
     /// A on those states: per point, plunging then retracting.
     pub models: Vec<DMatrix<f64>>,
-    /// P ⪰ I with AᵢᵀP + PAᵢ ⪯ −I for every model, as the SDP returned it.
+    /// P ≻ 0 with AᵢᵀP + PAᵢ + 2αP ≺ 0 for every model, verified exactly ([`common_decay`]);
+    /// `None` where there is none.
     pub common: Option<DMatrix<f64>>,
-    /// Whether P ≻ 0 and AᵢᵀP + PAᵢ ≺ 0 hold exactly, in rationals, for every model.
-    pub verified: bool,
-    /// With a verified P: the decay rate of V = ξᵀPξ it guarantees for every frozen model,
-    /// α = minᵢ λ_min(−(AᵢᵀP + PAᵢ))/λ_max(P), 1/s (floating point).
+    /// Its decay rate α, 1/s: V = ξᵀPξ decays at least as e^(−2αt) in every frozen model.
     pub decay_rate: Option<f64>,
 }
 
-/// The frozen-estimate family of the adaptive loop `cl` at the estimates `estimates`
-/// (m³/(s·N)), each operating point the flat-edge run with the frozen F_d to `operating_time`
-/// (s) with the options `opts` from `x0`.
+/// The frozen-estimate family of `cases`, each an adaptive loop (its plant: a wheel frozen at
+/// some wear, say) and a frozen estimate Λ̂m (m³/(s·N)) for its plan. Each operating point is
+/// the flat-edge run with the frozen F_d to `operating_time` (s), with the options `opts` from
+/// `x0`.
 pub fn frozen_estimates(
-    cl: &ClosedLoop,
+    cases: &[(&ClosedLoop, f64)],
     opts: &SolverOptions,
     x0: [f64; STATES],
     operating_time: f64,
-    estimates: &[f64],
 ) -> Result<FrozenFamily, FrozenError> {
-    let plan = cl.adaptation.ok_or(FrozenError::NotAdaptive)?;
-    let s0 = cl.physics_map_start();
-    let mut points = Vec::with_capacity(estimates.len());
-    let mut lins = Vec::with_capacity(2 * estimates.len());
-    for &l in estimates {
+    let mut points = Vec::with_capacity(cases.len());
+    let mut lins = Vec::with_capacity(2 * cases.len());
+    for &(cl, l) in cases {
+        let plan = cl.adaptation.ok_or(FrozenError::NotAdaptive)?;
+        let s0 = cl.physics_map_start();
         if !(l.is_finite() && l > 0.0) {
             return Err(FrozenError::BadEstimate { value: l });
         }
@@ -113,36 +111,55 @@ pub fn frozen_estimates(
         .iter()
         .map(|l| DMatrix::from_fn(kept.len(), kept.len(), |i, j| l.full[(kept[i], kept[j])]))
         .collect();
-    let stable = models.iter().all(|a| spectral_abscissa(a) < 0.0);
-    let common = match stable.then(|| common_lyapunov(&models)) {
-        Some(Common::Found(p)) => Some(p),
-        _ => None,
+    let (common, decay_rate) = match common_decay(&models) {
+        Some((p, alpha)) => (Some(p), Some(alpha)),
+        None => (None, None),
     };
-    let verified = common.as_ref().is_some_and(|p| verify_common(p, &models));
-    let decay_rate = common
-        .as_ref()
-        .filter(|_| verified)
-        .map(|p| lyapunov_decay_rate(p, &models));
     Ok(FrozenFamily {
         points,
         states: kept.iter().map(|&k| STATE_NAMES[k]).collect(),
         models,
         common,
-        verified,
         decay_rate,
     })
 }
 
-/// α = minᵢ λ_min(Qᵢ)/λ_max(P) with Qᵢ = −(AᵢᵀP + PAᵢ): V̇ = −ξᵀQᵢξ ≤ −α V for V = ξᵀPξ
-/// (proofs/adaptive_stability.md (3)), 1/s.
-pub fn lyapunov_decay_rate(p: &DMatrix<f64>, models: &[DMatrix<f64>]) -> f64 {
-    let sym = |m: DMatrix<f64>| 0.5 * (&m + m.transpose());
-    let p_max = sym(p.clone()).symmetric_eigenvalues().max();
-    models
+/// The largest decay rate α (1/s) that one quadratic Lyapunov function certifies for every
+/// model, and that P: P ≻ 0 with AᵢᵀP + PAᵢ + 2αP ≺ 0 for all i, verified exactly in rationals
+/// (proofs/adaptive_stability.md (3)). α is bisected (12 halvings) on [0, minᵢ(−abscissa(Aᵢ))),
+/// each candidate the SDP of [`common_lyapunov`] on the shifted models Aᵢ + αI, its P then
+/// verified against the models themselves. `None`: no P verifies even at α = 0 (the SDP is
+/// infeasible, or a model is not Hurwitz).
+pub fn common_decay(models: &[DMatrix<f64>]) -> Option<(DMatrix<f64>, f64)> {
+    let slowest = models
         .iter()
-        .map(|a| {
-            let q = -(a.transpose() * p + p * a);
-            sym(q).symmetric_eigenvalues().min() / p_max
-        })
-        .fold(f64::INFINITY, f64::min)
+        .map(|a| -spectral_abscissa(a))
+        .fold(f64::INFINITY, f64::min);
+    if models.is_empty() || !(slowest > 0.0) {
+        return None;
+    }
+    let found = |alpha: f64| -> Option<DMatrix<f64>> {
+        let n = models[0].nrows();
+        let shifted: Vec<DMatrix<f64>> = models
+            .iter()
+            .map(|a| a + DMatrix::<f64>::identity(n, n) * alpha)
+            .collect();
+        match common_lyapunov(&shifted) {
+            Common::Found(p) if verify_common_decay(&p, models, alpha) => Some(p),
+            _ => None,
+        }
+    };
+    let mut best = (found(0.0)?, 0.0);
+    let (mut lo, mut hi) = (0.0, slowest);
+    for _ in 0..12 {
+        let mid = 0.5 * (lo + hi);
+        match found(mid) {
+            Some(p) => {
+                best = (p, mid);
+                lo = mid;
+            }
+            None => hi = mid,
+        }
+    }
+    Some(best)
 }

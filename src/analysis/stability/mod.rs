@@ -28,12 +28,13 @@ pub use assess::{
     CONTACT_MODES,
 };
 pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
-pub use common::{common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, Common};
+pub use common::{
+    common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, verify_common_decay,
+    Common,
+};
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
-pub use frozen::{
-    frozen_estimates, lyapunov_decay_rate, FrozenError, FrozenEstimate, FrozenFamily,
-};
+pub use frozen::{common_decay, frozen_estimates, FrozenError, FrozenEstimate, FrozenFamily};
 pub use linearise::{
     flat_edge, joint_state, linearise, operating_point, reduce, task_point, task_rhs,
     task_rhs_port, LinearModel, OperatingPoint, STATE_NAMES,
