@@ -109,3 +109,22 @@ fn the_adaptive_runs_stay_in_the_certified_range() {
         assert!(min > lo && max < hi, "{name}: [{min}, {max}]");
     }
 }
+
+/// `deburr analyze` of an adaptive scenario reports the frozen-estimate check: for the unknown
+/// wheel (no wear, so the plant frozen at 5 s is the plant) the same α as the family built
+/// directly, to the bit; a scenario without an adaptive plan has no such line.
+#[test]
+fn analyze_reports_the_frozen_estimates() {
+    use deburr::analysis::stability::{assess, REPORT_RATIOS};
+    let sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
+    let (a, _) = assess("u", &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
+    let r = a.adaptive.clone().expect("an adaptive report");
+    let direct = family(&sc, &sc.closed_loop, &REPORT_RATIOS);
+    assert_eq!(r.decay_rate, direct.decay_rate);
+    assert!(r.note.contains("verified exactly"), "{}", r.note);
+    let text = deburr::record::stability_summary(&a);
+    assert!(text.contains("adaptive plan at frozen estimates"));
+    let sc2 = scenario::load("sim2").unwrap();
+    let (a2, _) = assess("s", &sc2.closed_loop, &sc2.options, sc2.x0, 5.0).unwrap();
+    assert!(a2.adaptive.is_none());
+}

@@ -55,6 +55,9 @@ pub fn stability_summary(a: &Analysis) -> String {
         }
     }
     s += &format!("\ncommon Lyapunov function: {}\n", a.common_lyapunov_note);
+    if let Some(f) = &a.adaptive {
+        s += &format!("{}\n", f.note);
+    }
     for p in &a.passivity {
         s += &format!(
             "passivity at the contact port: {}{}\n",

@@ -71,6 +71,9 @@ pub struct Analysis {
     /// the maps are sweeps over the scenario, added above (docs/stability.md).
     pub robustness: Vec<RobustnessMap>,
     pub robustness_gain_mode: String,
+    /// With an adaptive plan: the loop at frozen estimates (proofs/adaptive_stability.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptive: Option<super::FrozenReport>,
 }
 
 /// The certificates an assessment found, each verified exactly, by mode name.
@@ -407,6 +410,7 @@ pub fn assess(
             environment,
             robustness_gain_mode: gain_modes[0].to_string(),
             robustness: Vec::new(),
+            adaptive: super::frozen_report(cl, opts, x0, spec.t),
         },
         certs,
     ))

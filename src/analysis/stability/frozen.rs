@@ -163,3 +163,83 @@ pub fn common_decay(models: &[DMatrix<f64>]) -> Option<(DMatrix<f64>, f64)> {
     }
     Some(best)
 }
+
+/// The frozen-estimate check of an adaptive scenario as `deburr analyze` reports it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FrozenReport {
+    /// The frozen estimates as ratios Λ̂m/Λm to the plant's Λm at the operating time.
+    pub ratios: Vec<f64>,
+    /// The verified common decay rate, 1/s; `None`: no common quadratic Lyapunov function.
+    pub decay_rate: Option<f64>,
+    /// The slowest model's own decay rate min(−Re λ), 1/s.
+    pub slowest_model: Option<f64>,
+    pub note: String,
+}
+
+/// The ratios Λ̂m/Λm that `deburr analyze` freezes: ½ … 2, log-spaced.
+pub const REPORT_RATIOS: [f64; 5] = [
+    0.5,
+    std::f64::consts::FRAC_1_SQRT_2,
+    1.0,
+    std::f64::consts::SQRT_2,
+    2.0,
+];
+
+/// For a loop with an adaptive plan: the plant frozen as it is at `time` (s; its wear and
+/// the material at the start of the edge), the estimates Λm × [`REPORT_RATIOS`], and their common
+/// Lyapunov function (proofs/adaptive_stability.md). `None` for a loop without one.
+pub fn frozen_report(
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    time: f64,
+) -> Option<FrozenReport> {
+    cl.adaptation?;
+    let mut plant = cl.clone();
+    let s0 = cl.physics_map_start();
+    let (m, mu) = cl.process.material(s0, cl.grinding.mu);
+    plant.grinding.removal_parameter = cl.process.at(&cl.grinding, time).removal_parameter * m;
+    plant.grinding.mu = mu;
+    plant.process = crate::model::grinding::ProcessVariation::default();
+    let l = plant.grinding.removal_parameter;
+    let cases: Vec<_> = REPORT_RATIOS.iter().map(|r| (&plant, l * r)).collect();
+    let head = format!(
+        "adaptive plan at frozen estimates Λ̂m = ½ … 2 × the plant's Λm at t = {time:.1} s \
+         ({} estimates, plunging and retracting)",
+        REPORT_RATIOS.len()
+    );
+    Some(match frozen_estimates(&cases, opts, x0, time) {
+        Ok(f) => {
+            let slowest = f
+                .points
+                .iter()
+                .flat_map(|p| p.abscissa)
+                .map(|a| -a)
+                .fold(f64::INFINITY, f64::min);
+            FrozenReport {
+                ratios: REPORT_RATIOS.to_vec(),
+                decay_rate: f.decay_rate,
+                slowest_model: Some(slowest),
+                note: match f.decay_rate {
+                    Some(a) => format!(
+                        "{head}: one quadratic Lyapunov function for all {} models, decay rate \
+                         α = {a:.4e} 1/s verified exactly (the slowest model's own rate is \
+                         {slowest:.4e} 1/s; proofs/adaptive_stability.md)",
+                        f.models.len()
+                    ),
+                    None if slowest > 0.0 => format!(
+                        "{head}: each model is stable, but no common quadratic Lyapunov \
+                         function exists (the SDP is infeasible; proofs/adaptive_stability.md)"
+                    ),
+                    None => format!("{head}: a frozen model is NOT stable ({slowest:.4e} 1/s)"),
+                },
+            }
+        }
+        Err(e) => FrozenReport {
+            ratios: REPORT_RATIOS.to_vec(),
+            decay_rate: None,
+            slowest_model: None,
+            note: format!("{head}: not checkable: {e}"),
+        },
+    })
+}

@@ -34,7 +34,10 @@ pub use common::{
 };
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
-pub use frozen::{common_decay, frozen_estimates, FrozenError, FrozenEstimate, FrozenFamily};
+pub use frozen::{
+    common_decay, frozen_estimates, frozen_report, FrozenError, FrozenEstimate, FrozenFamily,
+    FrozenReport, REPORT_RATIOS,
+};
 pub use linearise::{
     flat_edge, joint_state, linearise, operating_point, reduce, task_point, task_rhs,
     task_rhs_port, LinearModel, OperatingPoint, STATE_NAMES,
