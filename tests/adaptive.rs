@@ -112,6 +112,50 @@ fn adaptation_follows_the_worn_wheel() {
     assert!(adaptive > 0.0 && fixed > 2.0 * adaptive);
 }
 
+/// The P/F set-point adapted (sim6-sharp-wheel-adaptive): simulation 6 holds its 12 kgf set-point
+/// on a wheel twice as sharp as the table's and gouges the part, 0.75 mm past the contour. Planned
+/// from the estimates, the set-point falls to 7.75 kgf, Λ̂m ends within 1.5 % of the plant's, and
+/// the contour is cut as the same controller cuts it with the set-point planned for the right
+/// wheel (mean e_n within 10 %). The force limit holds throughout.
+#[test]
+fn adaptation_plans_the_pf_set_point() {
+    let (sc, tr, st) = run("sim6-sharp-wheel-adaptive");
+    let (l, _) = st.estimates.unwrap();
+    let truth = sc.closed_loop.grinding.removal_parameter;
+    assert!((l / truth - 1.0).abs() < 0.015, "Λ̂m/Λm = {}", l / truth);
+    let text = include_str!("../scenarios/sim6-sharp-wheel-adaptive.toml");
+    let right = text.replace(
+        "removal_parameter_kgf = 1.0e-8 }",
+        "removal_parameter_kgf = 2.0e-8 }",
+    );
+    let right = right.replace(
+        "adaptation = { stock = 1.532e-3, force_limit_kgf = 12.0 }",
+        "",
+    );
+    let scr = Scenario::from_toml(&right, "right.toml", std::path::Path::new("scenarios")).unwrap();
+    assert!(scr.closed_loop.adaptation.is_none());
+    let (trr, _) = simulate(&scr.closed_loop, &scr.options, scr.x0, &mut |_| {}).unwrap();
+    let (scf, trf, _) = run("sim6-sharp-wheel");
+    let (adaptive, planned, fixed) = (
+        mean_e_n(&sc, &tr),
+        mean_e_n(&scr, &trr),
+        mean_e_n(&scf, &trf),
+    );
+    println!("mean e_n: adaptive {adaptive}, right plan {planned}, fixed 12 kgf {fixed}");
+    assert!(
+        (adaptive - planned).abs() < 0.1 * planned.abs(),
+        "{adaptive} vs {planned}"
+    );
+    assert!(
+        fixed < -10.0 * adaptive.abs(),
+        "the fixed set-point gouges: {fixed}"
+    );
+    let limit = sc.force_limit.unwrap();
+    let above = metric(&tr, "time_above_limit", (0.0, 10.0), sc.force_limit).unwrap();
+    println!("limit {limit} N, time above it {above} s");
+    assert_eq!(above, 0.0);
+}
+
 /// An adaptive loop given a digital implementation afterwards (as `--sample-rate` does) is
 /// refused by the simulator, not run with the adaptation silently dropped.
 #[test]

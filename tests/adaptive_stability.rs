@@ -47,6 +47,30 @@ fn frozen_estimates_of_the_unknown_wheel_share_a_lyapunov_function() {
     assert!(slowest(&wide) > 0.0, "each model is stable on its own");
 }
 
+/// Simulation 6's P/F controller with its set-point adapted (sim6-sharp-wheel-adaptive): its
+/// force integral makes the loop all but independent of the set-point, so one P covers every
+/// frozen estimate from Λm/4 to 4Λm, where the impedance loop has none. Its rate is that of
+/// the force integral's mode, 1.17e-3 1/s (a time constant of 14 minutes): the guarantee is
+/// real but slow. The SDP needs the models balanced first (∫e_f in N·s beside positions in m):
+/// unbalanced, clarabel stops with a numerical error even for one model.
+#[test]
+fn frozen_set_points_of_the_pf_controller_share_a_lyapunov_function() {
+    let sc = scenario::load("sim6-sharp-wheel-adaptive").unwrap();
+    let f = family(&sc, &sc.closed_loop, &[0.25, 0.5, 1.0, 2.0, 4.0]);
+    assert_eq!(
+        f.states,
+        ["n", "t", "n_dot", "t_dot", "int_e_pt", "int_e_fn"]
+    );
+    let alpha = f.decay_rate.unwrap();
+    println!("α = {alpha} 1/s, slowest model {} 1/s", slowest(&f));
+    assert!(alpha > 0.99 * slowest(&f) && alpha < slowest(&f));
+    assert!(verify_common_decay(
+        f.common.as_ref().unwrap(),
+        &f.models,
+        alpha
+    ));
+}
+
 /// The worn wheel, frozen at Λm/Λm₀ = 1, ½ and ¼: at each, the estimates 0.8 … 1.25 × Λm share
 /// one P whose verified rate is within 1 % of the slowest model's. Across the wear levels
 /// themselves there is none (the plant's own fourfold change; proofs/adaptive_stability.md §5).

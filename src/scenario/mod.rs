@@ -48,6 +48,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../scenarios/sim5-deployed.toml"),
     ),
     ("sim6", include_str!("../../scenarios/sim6.toml")),
+    (
+        "sim6-sharp-wheel",
+        include_str!("../../scenarios/sim6-sharp-wheel.toml"),
+    ),
+    (
+        "sim6-sharp-wheel-adaptive",
+        include_str!("../../scenarios/sim6-sharp-wheel-adaptive.toml"),
+    ),
     ("sim7", include_str!("../../scenarios/sim7.toml")),
     ("sim8", include_str!("../../scenarios/sim8.toml")),
     (

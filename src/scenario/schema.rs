@@ -424,6 +424,11 @@ pub struct GainsSpec {
     pub kfi: [f64; 2],
     pub desired_force_kgf: Option<[f64; 2]>,
     pub desired_force: Option<[f64; 2]>,
+    /// The force set-point planned from the wheel the controller assumes (a simultaneous
+    /// controller only, not a schedule's mode).
+    pub desired_force_plan: Option<ForcePlanSpec>,
+    /// Re-plan the set-point online from estimates of Λm and μ (needs `desired_force_plan`).
+    pub adaptation: Option<AdaptationSpec>,
 }
 
 /// The switching rule (docs/conventions.md defaults).

@@ -138,14 +138,21 @@ pub fn common_decay(models: &[DMatrix<f64>]) -> Option<(DMatrix<f64>, f64)> {
     if models.is_empty() || !(slowest > 0.0) {
         return None;
     }
+    let n = models[0].nrows();
+    let d = balance(models);
+    let dinv = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(n, |i, _| 1.0 / d[i]));
+    let dm = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d));
+    let balanced: Vec<DMatrix<f64>> = models.iter().map(|a| &dinv * a * &dm).collect();
     let found = |alpha: f64| -> Option<DMatrix<f64>> {
-        let n = models[0].nrows();
-        let shifted: Vec<DMatrix<f64>> = models
+        let shifted: Vec<DMatrix<f64>> = balanced
             .iter()
             .map(|a| a + DMatrix::<f64>::identity(n, n) * alpha)
             .collect();
         match common_lyapunov(&shifted) {
-            Common::Found(p) if verify_common_decay(&p, models, alpha) => Some(p),
+            Common::Found(pb) => {
+                let p = &dinv * pb * &dinv;
+                verify_common_decay(&p, models, alpha).then_some(p)
+            }
             _ => None,
         }
     };
@@ -162,6 +169,54 @@ pub fn common_decay(models: &[DMatrix<f64>]) -> Option<(DMatrix<f64>, f64)> {
         }
     }
     Some(best)
+}
+
+/// A diagonal scaling D, powers of 2, that balances the models' rows against their columns
+/// (Osborne's iteration on Σᵢ|Aᵢ|, as LAPACK's gebal): D⁻¹AᵢD has rows and columns of like size.
+/// A P̃ for the scaled models is P = D⁻¹P̃D⁻¹ for the models themselves; powers of 2 keep the
+/// scaling exact in floating point. The SDP needs it where the states' units differ by many
+/// orders (∫e_f in N·s beside positions in m).
+fn balance(models: &[DMatrix<f64>]) -> Vec<f64> {
+    let n = models[0].nrows();
+    let mut m = DMatrix::<f64>::zeros(n, n);
+    for a in models {
+        m += a.abs();
+    }
+    let mut d = vec![1.0f64; n];
+    for _ in 0..100 {
+        let mut changed = false;
+        for i in 0..n {
+            let c: f64 = (0..n).filter(|&j| j != i).map(|j| m[(j, i)]).sum();
+            let r: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)]).sum();
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / 2.0 {
+                cc *= 2.0;
+                rr /= 2.0;
+                f *= 2.0;
+            }
+            while cc >= rr * 2.0 {
+                cc /= 2.0;
+                rr *= 2.0;
+                f /= 2.0;
+            }
+            if cc + rr < 0.95 * (c + r) {
+                changed = true;
+                d[i] *= f;
+                for j in 0..n {
+                    m[(j, i)] *= f;
+                    m[(i, j)] /= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    d
 }
 
 /// The frozen-estimate check of an adaptive scenario as `deburr analyze` reports it.

@@ -51,18 +51,53 @@ impl Builder<'_> {
         Ok(Vector2::from(v))
     }
 
-    fn gains(&self, sec: &str, g: &GainsSpec) -> Result<SimultaneousPF, ScenarioError> {
+    /// The gains of a simultaneous controller, its set-point given or planned (`planned`: the
+    /// plant's b and μ and the path, for a controller of its own; `None` in a schedule's mode,
+    /// which may not plan: the force mode's set-point is the schedule's limit rule).
+    fn gains(
+        &self,
+        sec: &str,
+        g: &GainsSpec,
+        planned: Option<(&GrindingParams, &Path)>,
+    ) -> Result<SimultaneousPF, ScenarioError> {
+        let desired_force =
+            match (&g.desired_force_plan, planned) {
+                (None, _) => self.force_pair(
+                    &format!("{sec}.desired_force"),
+                    g.desired_force_kgf,
+                    g.desired_force,
+                )?,
+                (Some(_), None) => return Err(self.invalid(
+                    &format!("{sec}.desired_force_plan"),
+                    "a plan in a schedule's gain mode",
+                    "plan the set-point of an impedance or simultaneous controller; a schedule's \
+                     force mode holds the fraction of its limit",
+                )),
+                (Some(plan), Some((grinding, path))) => {
+                    if g.desired_force_kgf.is_some() || g.desired_force.is_some() {
+                        return Err(self.invalid(
+                            &format!("{sec}.desired_force_plan"),
+                            "a plan and a desired force",
+                            "give one of them",
+                        ));
+                    }
+                    self.planned_force(plan, grinding, path)?
+                }
+            };
+        if planned.is_none() && g.adaptation.is_some() {
+            return Err(self.invalid(
+                &format!("{sec}.adaptation"),
+                "an adaptation in a schedule's gain mode",
+                "adapt the plan of an impedance or simultaneous controller (docs/adaptive.md)",
+            ));
+        }
         Ok(SimultaneousPF {
             kp: self.pair(&format!("{sec}.kp"), g.kp, false)?,
             kd: self.pair(&format!("{sec}.kd"), g.kd, false)?,
             ki: self.pair(&format!("{sec}.ki"), g.ki, false)?,
             kf: self.pair(&format!("{sec}.kf"), g.kf, false)?,
             kfi: self.pair(&format!("{sec}.kfi"), g.kfi, false)?,
-            desired_force: self.force_pair(
-                &format!("{sec}.desired_force"),
-                g.desired_force_kgf,
-                g.desired_force,
-            )?,
+            desired_force,
         })
     }
 
@@ -90,20 +125,25 @@ impl Builder<'_> {
         Ok(Vector2::new(f_n, grinding.mu * f_n))
     }
 
-    /// The online adaptation of an impedance controller's plan, if it has one.
+    /// The online adaptation of an impedance or simultaneous controller's plan, if it has one.
     pub(super) fn adaptation(
         &self,
         c: &ControllerSpec,
         path: &Path,
         implemented: bool,
     ) -> Result<Option<Adaptation>, ScenarioError> {
-        let ControllerSpec::Impedance {
-            adaptation: Some(a),
-            desired_force_plan,
-            ..
-        } = c
-        else {
-            return Ok(None);
+        let (a, desired_force_plan) = match c {
+            ControllerSpec::Impedance {
+                adaptation: Some(a),
+                desired_force_plan,
+                ..
+            } => (a, desired_force_plan),
+            ControllerSpec::Simultaneous(GainsSpec {
+                adaptation: Some(a),
+                desired_force_plan,
+                ..
+            }) => (a, desired_force_plan),
+            _ => return Ok(None),
         };
         let Some(plan) = desired_force_plan else {
             return Err(self.invalid(
@@ -190,7 +230,7 @@ impl Builder<'_> {
                 )?,
             }),
             ControllerSpec::Simultaneous(g) => {
-                Controller::Simultaneous(self.gains("controller", g)?)
+                Controller::Simultaneous(self.gains("controller", g, Some((grinding, path)))?)
             }
             ControllerSpec::Scheduled {
                 position,
@@ -218,8 +258,8 @@ impl Builder<'_> {
                 };
                 Controller::Scheduled(
                     GainSchedule::new(
-                        self.gains("controller.position", position)?,
-                        self.gains("controller.force", force)?,
+                        self.gains("controller.position", position, None)?,
+                        self.gains("controller.force", force, None)?,
                         rule,
                     )
                     .map_err(self.section("controller.schedule"))?,
