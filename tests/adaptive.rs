@@ -177,11 +177,32 @@ fn bad_adaptations_are_refused() {
     let digital = format!("{text}\n[implementation]\nsample_period = 1e-3\n");
     let zero = text.replace("stock = 5.32e-4", "stock = 0.0");
     let period = text.replace("stock = 5.32e-4", "stock = 5.32e-4, period = 1e-3");
+    let sim7 = include_str!("../scenarios/sim7.toml");
+    let plan = "desired_force_plan = { depth_of_cut = 0.55e-3, removal_parameter_kgf = 1e-8 }\n";
+    let in_mode = sim7.replace(
+        "[controller.schedule]",
+        &format!("{plan}[controller.schedule]"),
+    );
+    let adapt_mode = sim7.replace(
+        "[controller.schedule]",
+        "adaptation = { stock = 5.32e-4 }\n[controller.schedule]",
+    );
     for (t, wants) in [
         (no_plan, ["controller.adaptation", "desired_force_plan"]),
         (digital, ["controller.adaptation", "continuous loop only"]),
         (zero, ["controller.adaptation.stock", "> 0"]),
         (period, ["unknown field `period`", "`forgetting`"]),
+        (
+            in_mode,
+            [
+                "controller.force.desired_force_plan",
+                "schedule's gain mode",
+            ],
+        ),
+        (
+            adapt_mode,
+            ["controller.force.adaptation", "schedule's gain mode"],
+        ),
     ] {
         let e = Scenario::from_toml(&t, "t.toml", std::path::Path::new("scenarios"))
             .unwrap_err()

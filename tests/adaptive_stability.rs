@@ -26,7 +26,7 @@ fn slowest(f: &FrozenFamily) -> f64 {
 }
 
 /// The unknown wheel: every frozen estimate from Λm/2 to 2Λm (five, log-spaced), plunging and
-/// retracting, shares one P, verified exactly with decay rate α ≈ 0.100 1/s (the slowest model
+/// retracting, shares one P, verified exactly with decay rate α ≈ 0.101 1/s (the slowest model
 /// decays at 0.358 1/s: one P for ten models costs margin). No P can certify a rate faster than
 /// the slowest model's. From Λm/4 to 4Λm the SDP is infeasible: no common quadratic Lyapunov
 /// function exists there, and the check says so instead of passing.
