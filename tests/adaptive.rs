@@ -17,6 +17,20 @@ fn mean_e_n(sc: &Scenario, tr: &Trace) -> f64 {
     metric(tr, "mean_e_n", (sc.transient, 10.0), sc.force_limit).unwrap()
 }
 
+/// The mean e_n (m) of the adaptive run, the run with the right plan and the fixed run; asserts
+/// that the adaptive one cuts as the right plan does, within 10 %.
+fn cut_as_planned(
+    adaptive: (&Scenario, &Trace),
+    right: (&Scenario, &Trace),
+    fixed: (&Scenario, &Trace),
+) -> (f64, f64, f64) {
+    let m = |(sc, tr): (&Scenario, &Trace)| mean_e_n(sc, tr);
+    let (a, r, f) = (m(adaptive), m(right), m(fixed));
+    println!("mean e_n: adaptive {a}, right plan {r}, fixed plan {f}");
+    assert!((a - r).abs() < 0.1 * r.abs(), "{a} vs {r}");
+    (a, r, f)
+}
+
 /// The loop integrates the estimator's window (4) of proofs/adaptive_estimation.md as ODE
 /// states; the offline estimator sums the same integrals over the trace by the rectangle rule.
 /// The two agree, and their gap is the rule's: first order in the output interval, so a
@@ -88,16 +102,7 @@ fn adaptation_finds_the_unknown_wheel() {
     assert!((mu - sc.closed_loop.grinding.mu).abs() < 1e-12);
     let (sc2, tr2, _) = run("sim2");
     let (scf, trf, _) = run("sim2-unknown-wheel");
-    let (adaptive, right, fixed) = (
-        mean_e_n(&sc, &tr),
-        mean_e_n(&sc2, &tr2),
-        mean_e_n(&scf, &trf),
-    );
-    println!("mean e_n: adaptive {adaptive}, right plan {right}, fixed wrong plan {fixed}");
-    assert!(
-        (adaptive - right).abs() < 0.1 * right.abs(),
-        "{adaptive} vs {right}"
-    );
+    let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&sc2, &tr2), (&scf, &trf));
     assert!(fixed > 10.0 * adaptive);
 }
 
@@ -136,16 +141,7 @@ fn adaptation_plans_the_pf_set_point() {
     assert!(scr.closed_loop.adaptation.is_none());
     let (trr, _) = simulate(&scr.closed_loop, &scr.options, scr.x0, &mut |_| {}).unwrap();
     let (scf, trf, _) = run("sim6-sharp-wheel");
-    let (adaptive, planned, fixed) = (
-        mean_e_n(&sc, &tr),
-        mean_e_n(&scr, &trr),
-        mean_e_n(&scf, &trf),
-    );
-    println!("mean e_n: adaptive {adaptive}, right plan {planned}, fixed 12 kgf {fixed}");
-    assert!(
-        (adaptive - planned).abs() < 0.1 * planned.abs(),
-        "{adaptive} vs {planned}"
-    );
+    let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&scr, &trr), (&scf, &trf));
     assert!(
         fixed < -10.0 * adaptive.abs(),
         "the fixed set-point gouges: {fixed}"
