@@ -1,6 +1,7 @@
 //! Simulation of the closed loop: the ODE, its integration with event location, and the
 //! sampled trace.
 
+mod adaptive;
 mod closed_loop;
 pub mod digital;
 pub(crate) mod dopri5;

@@ -10,12 +10,11 @@ use diffsol::{
 };
 use num_dual::Dual64;
 
+use super::adaptive::{Adaptive, Rates, ESTIMATOR_ATOL_SCALE};
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
-use crate::control::{
-    estimator_rates, Adaptation, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE,
-};
+use crate::control::{Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 use crate::model::edge::Edge;
 
 /// Integration method.
@@ -271,26 +270,6 @@ struct Ctx<'a> {
     adaptive: Option<Adaptive>,
 }
 
-/// An adaptive plan in the loop: the estimator's integrals are the states after the loop's
-/// [`STATES`] (docs/adaptive.md).
-struct Adaptive {
-    plan: Adaptation,
-    /// The stock model's nominal surface, a flat edge at `stock` (its depth of cut is d₀).
-    stock: Edge,
-    /// Whether ∫ w F_n has reached [`MIN_IMPULSE`] (a root sets it). From then on F_d is
-    /// planned from the estimates; out of contact both integrals decay alike, so the ratio
-    /// holds its last value.
-    ready: Cell<bool>,
-}
-
-/// Absolute tolerances of the estimator's integrals, × rtol: ∫ w Z₀ 1e-12 m³, ∫ w F_n and
-/// ∫ w F_t 1e-2 N·s, as the impulses' (a 1 s window of a 5 kgf cut holds 2.5e-8 m³ and 50 N·s).
-const ESTIMATOR_ATOL_SCALE: [f64; ESTIMATOR_STATES] = [1e-12, 1e-2, 1e-2];
-
-/// The loop's rates, the auxiliary quantities, and with an adaptive plan the estimator's
-/// rates.
-type Rates<T> = ([T; STATES], Aux<T>, [T; ESTIMATOR_STATES]);
-
 impl Ctx<'_> {
     /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
     /// states, then the estimator's with an adaptive plan): with an adaptive plan that has its
@@ -305,28 +284,7 @@ impl Ctx<'_> {
             let (dx, aux) = self.cl.rhs(t, &s, self.mode.get())?;
             return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
         };
-        let e: [T; ESTIMATOR_STATES] = std::array::from_fn(|i| x[STATES + i]);
-        let g = &self.cl.grinding;
-        let f_d = a
-            .ready
-            .get()
-            .then(|| a.plan.plan(g.width, e[0] / e[1], e[2] / e[1]));
-        let (dx, aux) = self
-            .cl
-            .rhs_with_desired_force(t, &s, self.mode.get(), f_d)?;
-        let d0 = a.stock.depth_of_cut(self.cl.n_contour, aux.n, aux.s);
-        let de = estimator_rates(
-            &e,
-            aux.f[0],
-            aux.f[1],
-            aux.v_n,
-            aux.v_t,
-            d0,
-            g.width,
-            g.wheel_diameter,
-            a.plan.forgetting,
-        );
-        Ok((dx, aux, de))
+        a.rates(self.cl, t, x, self.mode.get())
     }
 
     fn eval(&self, t: f64, x: &[f64]) -> Option<Rates<f64>> {
