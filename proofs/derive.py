@@ -8,6 +8,7 @@ Derives, with SymPy and independently of the Rust code:
      printed J_ct of (2.42) (proofs/ellipse_mapping.md);
   3. the project's normal-distance/arc-length coordinates on the ellipse (proofs/task_coordinates.md);
   4. the linearisation (2.19)-(2.21) of the grinding force (2.17) (proofs/grinding_linearisation.md);
+  5. chapter III's closed loops (3.1)-(3.21), each from its predecessors (proofs/chapter3_audit.md);
 and writes their values at fixed sample points into reference-data/*.json. Run from anywhere:
     python proofs/derive.py
 The output is deterministic for the pinned versions in proofs/requirements.txt.
@@ -316,9 +317,85 @@ def grinding():
     )
 
 
+# ---------------------------------------------------------------------------------------------
+# 5. Chapter III: each closed loop (3.1)-(3.21) from its predecessors (proofs/chapter3_audit.md)
+# ---------------------------------------------------------------------------------------------
+def chapter3():
+    """Asserts, for general 2x2 matrices and vectors, which printed equations of chapter III
+    follow from the ones before them; no reference data (the Rust tests hold the code's loops to
+    the derived forms, tests/chapter3.rs)."""
+    def m2(name, sym=False):
+        a, b, c, d = sp.symbols(f"{name}11 {name}12 {name}21 {name}22")
+        return sp.Matrix([[a, b], [b if sym else c, d]])
+
+    def v2(name):
+        return sp.Matrix(sp.symbols(f"{name}1 {name}2"))
+
+    def zero(e):
+        return sp.simplify(sp.expand(e)) == sp.zeros(*e.shape)
+
+    M, C, J, Jd = m2("M", sym=True), m2("C"), m2("J"), m2("Jd")
+    qd, Fs, G, F, tau, v = v2("qd"), v2("Fs"), v2("G"), v2("F"), v2("tau"), v2("v")
+    X, Xd, Xdd, Xdes, Xddes, Xdddes = v2("X"), v2("Xd"), v2("Xdd"), v2("Xr"), v2("Xrd"), v2("Xrdd")
+    Fd = v2("Fdes")
+    Ji = J.inv()
+    # (3.1) from (2.30): M q̈ + C q̇ + F_s + G = τ − Jᵀ F with q̈ = J⁻¹(Ẍ − J̇ q̇).
+    qdd = Ji * (Xdd - Jd * qd)
+    eq31 = M * qdd + C * qd + Fs + G - (tau - J.T * F)
+    # (3.4) in (3.1) gives Ẍ = v (3.5): the residual of (3.1) with τ of (3.4) is M J⁻¹ (Ẍ − v).
+    tau34 = M * Ji * v - M * Ji * Jd * qd + C * qd + Fs + G + J.T * F
+    assert zero(eq31.subs(dict(zip(tau, tau34))) - M * Ji * (Xdd - v)), "(3.5)"
+    # (3.9): (3.1) premultiplied by J⁻ᵀ, with M_t = J⁻ᵀ M J⁻¹, C_t Ẋ = J⁻ᵀ(C − M J⁻¹ J̇) q̇,
+    # F_st = J⁻ᵀ F_s, G_t = J⁻ᵀ G, F_act = J⁻ᵀ τ.
+    Mt = Ji.T * M * Ji
+    Nt = Ji.T * (C * qd - M * Ji * Jd * qd + Fs + G)  # C_t Ẋ + F_st + G_t = N_1
+    assert zero(Ji.T * eq31 - (Mt * Xdd + Nt - (Ji.T * tau - F))), "(3.9)"
+    # (3.8) from (3.7), and (3.10): F_act of (3.9) with Ẍ of (3.8).
+    Md, B, K = sp.diag(*sp.symbols("md1 md2", positive=True)), m2("B"), m2("K")
+    Xdd38 = -Md.inv() * (F + B * (Xd - Xddes) + K * (X - Xdes))
+    assert zero(Md * Xdd38 + B * (Xd - Xddes) + K * (X - Xdes) + F), "(3.8)"
+    dX, dXd = Xdes - X, Xddes - Xd
+    G1, G2, G3 = sp.eye(2) - Mt * Md.inv(), Mt * Md.inv() * B, Mt * Md.inv() * K
+    Fact = Mt * Xdd38 + Nt + F
+    assert zero(Fact - (G1 * F + G2 * dXd + G3 * dX + Nt)), "(3.10)"
+    # (3.11)-(3.12): with F = K_e (X − X_d) = −K_e ΔX the law is (G3 − G1 K_e) ΔX + G2 ΔẊ + N1;
+    # the printed (G1 K_e + G3) differs by 2 G1 K_e ΔX (erratum E22).
+    Ke = m2("Ke")
+    F311 = Ke * (X - Xdes)
+    Fact312 = Fact.subs(dict(zip(F, F311)))
+    assert zero(Fact312 - ((G3 - G1 * Ke) * dX + G2 * dXd + Nt)), "(3.12) derived"
+    printed312 = (G1 * Ke + G3) * dX + G2 * dXd + Nt
+    assert zero(printed312 - Fact312 - 2 * G1 * Ke * dX), "(3.12) printed"
+    # (3.13): the derived (3.12) in (3.9) closes the loop M_d Ẍ + B(Ẋ − Ẋ_d) + (K + K_e)(X − X_d)
+    # = 0; the printed one does not (unless G1 K_e = 0, M_t = M_d).
+    closed = lambda fact: Mt.inv() * (fact - Nt - F311)
+    target = -Md.inv() * (B * (Xd - Xddes) + (K + Ke) * (X - Xdes))
+    assert zero(closed(Fact312) - target), "(3.13)"
+    assert not zero(closed(printed312) - target), "(3.13) from the printed (3.12)"
+    # (3.17) with S = diag(0, 1), S' = I − S is (3.16) row by row, and (3.18)/(3.19) solve it.
+    Bd, Kd = sp.diag(*sp.symbols("bd1 bd2")), sp.diag(*sp.symbols("kd1 kd2"))
+    S = sp.diag(0, 1)
+    Sp = sp.eye(2) - S
+    e317 = Md * (Xdd - S * Xdddes) + Bd * (Xd - S * Xddes) + Kd * S * (X - Xdes) + (F - Sp * Fd)
+    n, t = 0, 1
+    e316n = Md[n, n] * Xdd[n] + Bd[n, n] * Xd[n] + (F[n] - Fd[n])
+    e316t = Md[t, t] * (Xdd[t] - Xdddes[t]) + Bd[t, t] * (Xd[t] - Xddes[t]) + Kd[t, t] * (X[t] - Xdes[t]) + F[t]
+    assert sp.expand(e317[n] - e316n) == 0 and sp.expand(e317[t] - e316t) == 0, "(3.16)"
+    v319 = S * Xdddes - Md.inv() * (Bd * (Xd - S * Xddes) + Kd * S * (X - Xdes) + (F - Sp * Fd))
+    assert zero(e317.subs(dict(zip(Xdd, v319)))), "(3.18)/(3.19)"
+    # (3.21) with (3.5), no integrators: ë_p + k_d ė_p + k_p e_p = −k_f e_f per direction.
+    kp, kd, kf = sp.symbols("kp kd kf")
+    e, ed, ef, ndd_d = sp.symbols("e ed ef nddd")
+    v321 = ndd_d + kp * e + kd * ed + kf * ef
+    edd = ndd_d - v321  # ë_p = n̈_d − n̈, n̈ = v
+    assert sp.expand(edd + kd * ed + kp * e + kf * ef) == 0, "(3.21)"
+    print("chapter III: (3.1), (3.5), (3.8)-(3.10), (3.13), (3.16)-(3.21) follow; (3.12) as printed does not (E22)")
+
+
 if __name__ == "__main__":
     scara()
     ellipse_thesis()
     ellipse_normal()
     grinding()
+    chapter3()
     sys.exit(0)
