@@ -222,7 +222,11 @@ fn contact_angle_expansion_and_plunge_jump() {
         "F_n(0⁺) = {just_in} N, expected {jump} N"
     );
     assert_eq!(force(&p, 0.0, v_n, 0.0)[0], 0.0);
-    assert!(jump / KGF > 1.0, "the jump is {} kgf at 1 mm/s", jump / KGF);
+    assert!(
+        (jump / KGF - 14.478).abs() < 1e-3,
+        "the jump is {} kgf at 1 mm/s",
+        jump / KGF
+    );
 }
 
 /// Bad parameters and nominals are rejected with the field named.

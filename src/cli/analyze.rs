@@ -364,6 +364,14 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
 pub fn claim_facts(
     claims: &crate::analysis::ClaimSet,
 ) -> Result<std::collections::BTreeMap<String, f64>, CliError> {
+    claim_facts_with_law(claims, crate::model::grinding::ForceLaw::Thesis)
+}
+
+/// [`claim_facts`] with every scenario's force law replaced by `law`.
+pub fn claim_facts_with_law(
+    claims: &crate::analysis::ClaimSet,
+    law: crate::model::grinding::ForceLaw,
+) -> Result<std::collections::BTreeMap<String, f64>, CliError> {
     let mut facts = std::collections::BTreeMap::new();
     let mut done = std::collections::BTreeSet::new();
     for c in &claims.claim {
@@ -374,7 +382,7 @@ pub fn claim_facts(
         if !done.insert(name.clone()) {
             continue;
         }
-        let sc = scenario::load(&name)?;
+        let sc = scenario::load(&name)?.with_law(law);
         if claims.claim.iter().any(|c| {
             matches!(&c.check, crate::analysis::Check::Fact { key, .. }
                 if key.starts_with(&format!("{name}/sampled/")))

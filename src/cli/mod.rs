@@ -6,6 +6,7 @@ mod model;
 mod recording;
 pub mod reproduce;
 mod run;
+pub mod sensitivity;
 mod sweep;
 
 use std::process::ExitCode;
@@ -42,6 +43,9 @@ enum Command {
     /// all cores, in shards (`--shard K/N`, or a Slurm job array), resumable; `deburr sweep
     /// merge DIR…` combines the shards.
     Sweep(sweep::SweepArgs),
+    /// The ten simulations and the claims under each force-law variant beside the thesis' law
+    /// (docs/model-sensitivity.md).
+    Sensitivity(sensitivity::SensitivityArgs),
 }
 
 /// An error the CLI reports on stderr before exiting with [`EXIT_BAD_INPUT`].
@@ -85,6 +89,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Analyze(args) => analyze::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Sensitivity(args) => sensitivity::run(&args),
     };
     match result {
         Ok(text) => {

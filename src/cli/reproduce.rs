@@ -9,6 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::run::run_scenario;
 use super::CliError;
 use crate::analysis::{ClaimSet, Summary, Verdict};
+use crate::model::grinding::ForceLaw;
 use crate::scenario;
 
 /// Arguments of `deburr reproduce`.
@@ -28,6 +29,26 @@ pub struct ReproduceArgs {
     /// times), and report per claim the fraction of edges that confirm it.
     #[arg(long)]
     seeds: Option<u64>,
+    /// The force law's contact arc for every scenario: thesis (default) or exact_arc
+    /// (docs/model-variants.md).
+    #[arg(long, value_enum, default_value = "thesis")]
+    law: LawArg,
+}
+
+/// The `--law` choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LawArg {
+    Thesis,
+    ExactArc,
+}
+
+impl LawArg {
+    pub fn law(self) -> ForceLaw {
+        match self {
+            LawArg::Thesis => ForceLaw::Thesis,
+            LawArg::ExactArc => ForceLaw::ExactArc,
+        }
+    }
 }
 
 /// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
@@ -40,11 +61,17 @@ pub struct Reproduction {
 /// Runs the ten simulations and every scenario a claim names (on all cores, each run
 /// deterministic), and decides the claims.
 pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
+    reproduce_with_law(show_progress, ForceLaw::Thesis)
+}
+
+/// [`reproduce_all`] with every scenario's force law replaced by `law` (docs/model-variants.md),
+/// the claims' stability facts included.
+pub fn reproduce_with_law(show_progress: bool, law: ForceLaw) -> Result<Reproduction, CliError> {
     let claims = ClaimSet::thesis();
     let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
     let scenarios = names
         .iter()
-        .map(|n| scenario::load(n))
+        .map(|n| scenario::load(n).map(|sc| sc.with_law(law)))
         .collect::<Result<Vec<_>, _>>()?;
     let bar = if show_progress {
         ProgressBar::new(scenarios.len() as u64)
@@ -86,7 +113,7 @@ pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
     });
     bar.finish_and_clear();
     let runs = results.into_inner().unwrap();
-    let facts = super::analyze::claim_facts(&claims)?;
+    let facts = super::analyze::claim_facts_with_law(&claims, law)?;
     let outcomes = crate::analysis::evaluate_claims_with_facts(&claims, &runs, &facts);
     Ok(Reproduction {
         scenarios,
@@ -137,13 +164,20 @@ fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError>
 /// `deburr reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
     if let Some(n) = args.seeds {
+        if args.law != LawArg::Thesis {
+            return Err(CliError::Argument {
+                field: "--law".into(),
+                value: args.law.law().name().into(),
+                rule: "is not combined with --seeds".into(),
+            });
+        }
         return over_seeds(n, args.out.as_deref());
     }
     let Reproduction {
         scenarios,
         runs,
         outcomes,
-    } = reproduce_all(true)?;
+    } = reproduce_with_law(true, args.law.law())?;
     let mut out = String::from(
         "scenario          F_n mean   F_n max   max|e_n| (after 1 s)   steps   wall\n",
     );

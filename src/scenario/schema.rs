@@ -230,6 +230,9 @@ pub struct GrindingSpec {
     pub removal_parameter_kgf: Option<f64>,
     /// Λm in m³/(s·N).
     pub removal_parameter: Option<f64>,
+    /// The force law's contact arc: "thesis" (default) or "exact_arc" (docs/model-variants.md).
+    #[serde(default)]
+    pub law: crate::model::grinding::ForceLaw,
     /// The wheel wearing along the run (Λm falling in time); none by default.
     pub wear: Option<WearSpec>,
     /// Sections of other material along the edge.
@@ -268,6 +271,7 @@ impl Default for GrindingSpec {
             mu: mu(),
             removal_parameter_kgf: None,
             removal_parameter: None,
+            law: Default::default(),
             wear: None,
             sections: Vec::new(),
         }

@@ -2,8 +2,8 @@
 
 use nalgebra::Vector2;
 
-use super::{GrindingParams, PLUNGE_COEFFICIENT};
-use crate::model::scalar::{c, Scalar};
+use super::{ForceLaw, GrindingParams, PLUNGE_COEFFICIENT};
+use crate::model::scalar::{c, re, Scalar};
 
 /// Which smooth piece of (2.17) applies: the unit steps u(d), u(v_t), u(v_n).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -48,8 +48,9 @@ impl Branch {
 
 /// The grinding force [F_n, F_t] in N on a given branch of (2.17), a smooth function of
 /// (d, v_n, v_t): F_n = [τ σ_t v_t + π σ_n v_n] d, F_t = μ F_n, with τ, π ∈ {0, 1} the branch's
-/// steps and σ_n d = (0.285 D + d) b/Λm (no division by d, so the plunge term is finite as
-/// d → 0⁺: it jumps from 0.285 D v_n b/Λm to 0 at d = 0; docs/errata.md E9).
+/// steps and σ_n d = l(d) b/Λm with the contact arc l of [`plunge_arc`]: the thesis'
+/// (0.285 D + d), finite as d → 0⁺, so the plunge term jumps from 0.285 D v_n b/Λm to 0 at
+/// d = 0 (docs/errata.md E9); the exact arc's vanishes there.
 pub fn force_on_branch<T: Scalar>(
     p: &GrindingParams,
     branch: Branch,
@@ -66,10 +67,25 @@ pub fn force_on_branch<T: Scalar>(
         f_n += v_t * d;
     }
     if branch.plunging {
-        f_n += (c::<T>(PLUNGE_COEFFICIENT * p.wheel_diameter) + d) * v_n;
+        f_n += plunge_arc(p, d) * v_n;
     }
     f_n *= inv_lambda;
     Vector2::new(f_n, f_n * c(p.mu))
+}
+
+/// The contact arc l (m) over which the plunge feeds material, (2.9) Γ_mn = l v_n b, at depth
+/// d (m): the thesis' l = 0.285 D + d of (2.12)–(2.15) (from the expansion (2.11)), or the exact
+/// l = (D/2) θ with θ = arccos(1 − 2d/D) of (2.10) (docs/model-variants.md). The exact arc's
+/// argument is held in [−1, 1] (d ≤ D).
+pub fn plunge_arc<T: Scalar>(p: &GrindingParams, d: T) -> T {
+    match p.law {
+        ForceLaw::Thesis => c::<T>(PLUNGE_COEFFICIENT * p.wheel_diameter) + d,
+        ForceLaw::ExactArc => {
+            let x = T::one() - d * c::<T>(2.0 / p.wheel_diameter);
+            let x = if re(x) < -1.0 { c(-1.0) } else { x };
+            c::<T>(0.5 * p.wheel_diameter) * x.acos()
+        }
+    }
 }
 
 /// Normal and tangential grinding force [F_n, F_t] in N, eq. (2.17):

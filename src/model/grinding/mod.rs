@@ -14,5 +14,5 @@ pub use force::{force, force_on_branch, Branch};
 pub use geometry::{contact_angle_exact, contact_angle_thesis, plunge_coefficient_exact};
 pub use impedance::impedance;
 pub use linear::{LinearForce, Nominal};
-pub use params::{GrindingParams, KGF, PLUNGE_COEFFICIENT};
+pub use params::{ForceLaw, GrindingParams, KGF, PLUNGE_COEFFICIENT};
 pub use process::{MaterialSection, ProcessVariation, Wear, DEFAULT_TRANSITION};

@@ -8,6 +8,28 @@ pub const KGF: f64 = 9.80665;
 /// The plunge coefficient 0.285 of (2.14)–(2.17), the thesis' rounding of (π/2 − 1)/2.
 pub const PLUNGE_COEFFICIENT: f64 = 0.285;
 
+/// Which contact arc the plunge term of the force law uses (docs/model-variants.md).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceLaw {
+    /// (2.17) as printed: the arc of the expansion (2.11), l = 0.285 D + d, which does not
+    /// vanish as d → 0 (docs/errata.md E9).
+    #[default]
+    Thesis,
+    /// The exact arc of (2.10): l = (D/2) arccos(1 − 2d/D), which tends to √(D d) as d → 0.
+    ExactArc,
+}
+
+impl ForceLaw {
+    /// The name used in scenario files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ForceLaw::Thesis => "thesis",
+            ForceLaw::ExactArc => "exact_arc",
+        }
+    }
+}
+
 /// Parameters of the grinding-force law (2.17), SI.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -20,6 +42,9 @@ pub struct GrindingParams {
     pub mu: f64,
     /// Metal removal parameter Λm, m³/(s·N), eq. (2.3).
     pub removal_parameter: f64,
+    /// The plunge term's contact arc: the thesis' (default) or the exact one.
+    #[serde(default)]
+    pub law: ForceLaw,
 }
 
 impl GrindingParams {
@@ -31,6 +56,7 @@ impl GrindingParams {
             wheel_diameter: 0.0508,
             mu: 0.7,
             removal_parameter: 1.0e-8 / KGF,
+            law: ForceLaw::Thesis,
         }
     }
 
@@ -46,6 +72,7 @@ impl GrindingParams {
             wheel_diameter,
             mu,
             removal_parameter,
+            law: ForceLaw::Thesis,
         };
         p.validate()?;
         Ok(p)

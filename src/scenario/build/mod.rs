@@ -70,6 +70,14 @@ impl Scenario {
     pub fn name(&self) -> &str {
         &self.file.name
     }
+
+    /// The same scenario with the force law's contact arc `law` (docs/model-variants.md), as if
+    /// its file said `[grinding] law = …`.
+    pub fn with_law(mut self, law: crate::model::grinding::ForceLaw) -> Self {
+        self.closed_loop.grinding.law = law;
+        self.file.grinding.law = law;
+        self
+    }
 }
 
 struct Builder<'a> {
@@ -382,8 +390,10 @@ impl Builder<'_> {
             (None, Some(n)) => n,
             (None, None) => GrindingParams::thesis().removal_parameter,
         };
-        GrindingParams::new(g.width, g.wheel_diameter, g.mu, lambda)
-            .map_err(self.section("grinding"))
+        let mut p = GrindingParams::new(g.width, g.wheel_diameter, g.mu, lambda)
+            .map_err(self.section("grinding"))?;
+        p.law = g.law;
+        Ok(p)
     }
 
     /// The process' variation: `[grinding.wear]` and `[[grinding.sections]]`.

@@ -1,0 +1,161 @@
+//! `deburr sensitivity`: the ten scenarios and the thesis' claims under each force-law variant
+//! beside the thesis' law (docs/model-sensitivity.md, docs/model-variants.md).
+
+use super::analyze::analyze_scenario;
+use super::reproduce::{reproduce_with_law, Reproduction};
+use super::CliError;
+use crate::analysis::Summary;
+use crate::model::grinding::{ForceLaw, KGF};
+use crate::scenario::{self, THESIS_SCENARIOS};
+
+/// Arguments of `deburr sensitivity`.
+#[derive(Debug, clap::Args)]
+pub struct SensitivityArgs {
+    /// Write the Markdown table to this file (nothing is written if any run fails).
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+}
+
+/// The variants compared, the thesis' law first.
+pub const LAWS: [ForceLaw; 2] = [ForceLaw::Thesis, ForceLaw::ExactArc];
+
+/// One scenario under one law: its summary and its stability verdict per contact mode.
+struct Row {
+    summary: Summary,
+    duration: f64,
+    stability: String,
+}
+
+/// The sensitivity table as Markdown: per scenario and law the headline figures and the
+/// continuous loop's stability per contact mode at t = 5 s, then the claims whose verdict
+/// changes with the law.
+pub fn sensitivity_table() -> Result<String, CliError> {
+    let mut rows: Vec<Vec<Row>> = Vec::new();
+    let mut reproductions: Vec<Reproduction> = Vec::new();
+    for law in LAWS {
+        let rep = reproduce_with_law(false, law)?;
+        let mut per = Vec::new();
+        for name in THESIS_SCENARIOS {
+            let sc = scenario::load(name)?.with_law(law);
+            let (trace, stats, limit) =
+                rep.runs[name].as_ref().map_err(|e| CliError::Argument {
+                    field: "scenario".into(),
+                    value: format!("{name} under law {}", law.name()),
+                    rule: format!("must run: {e}"),
+                })?;
+            let a = analyze_scenario(&sc, name, 5.0, 0, &|| {})?.analysis;
+            let stability = verdicts(a.modes.iter().map(|m| (m.name.as_str(), m.stable)));
+            per.push(Row {
+                summary: Summary::of(name, trace, sc.transient, *limit, *stats),
+                duration: sc.options.t_end,
+                stability,
+            });
+        }
+        rows.push(per);
+        reproductions.push(rep);
+    }
+    let mut s = String::from(
+        "# Model sensitivity: the thesis' force law against its variants\n\n\
+         Made by `deburr sensitivity --out docs/model-sensitivity.md` and checked by \
+         tests/model_sensitivity.rs; the variants and what the numbers mean are in \
+         docs/model-variants.md. Each scenario is run for its 10 s under each law; statistics \
+         after its transient; stability of the continuous loop linearised at t = 5 s.\n\n\
+         | scenario | law | mean / RMS e_n (µm) | RMS e_t (µm) | mean / peak F_n (kgf) | time above limit (s) | out of contact | stable at t = 5 s (P plunging, R retracting, O out of contact) |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for (k, name) in THESIS_SCENARIOS.iter().enumerate() {
+        for (law, per) in LAWS.iter().zip(&rows) {
+            let r = &per[k];
+            let m = &r.summary;
+            s += &format!(
+                "| {name} | {} | {:.1} / {:.1} | {:.1} | {:.2} / {:.2} | {} | {:.1} % | {} |\n",
+                law.name(),
+                m.e_n.mean * 1e6,
+                m.e_n.rms * 1e6,
+                m.e_t.rms * 1e6,
+                m.f_n.mean / KGF,
+                m.f_n.max / KGF,
+                m.time_above_limit
+                    .map_or("—".to_string(), |t| format!("{t:.3}")),
+                100.0 * m.time_out_of_contact / r.duration,
+                r.stability
+            );
+        }
+    }
+    s += "\n## Claims whose verdict changes with the law\n\n";
+    let base = &reproductions[0].outcomes;
+    let mut any = false;
+    for (law, rep) in LAWS.iter().zip(&reproductions).skip(1) {
+        for (o0, o) in base.iter().zip(&rep.outcomes) {
+            if o0.verdict != o.verdict {
+                any = true;
+                s += &format!(
+                    "- `{}` ({}): {} under the thesis' law, {} under {}.\n  - thesis' law: {}\n  - {}: {}\n",
+                    o.id,
+                    o.scenario,
+                    o0.verdict.label(),
+                    o.verdict.label(),
+                    law.name(),
+                    o0.measured,
+                    law.name(),
+                    o.measured
+                );
+            }
+        }
+    }
+    if !any {
+        s += "- none\n";
+    }
+    Ok(s)
+}
+
+/// Stability per mode as "P ✓ R ✓ O ✗", grouped by gain mode ("position: P ✓ …; force: …")
+/// where the controller has several.
+fn verdicts<'a>(modes: impl Iterator<Item = (&'a str, bool)>) -> String {
+    let mut groups: Vec<(String, String)> = Vec::new();
+    for (name, stable) in modes {
+        let (gain, contact) = name.rsplit_once('/').unwrap_or(("", name));
+        let letter = match contact {
+            "plunging" => "P",
+            "retracting" => "R",
+            "out_of_contact" => "O",
+            other => other,
+        };
+        let mark = format!("{letter} {}", if stable { "✓" } else { "✗" });
+        match groups.last_mut() {
+            Some((g, marks)) if g == gain => {
+                marks.push(' ');
+                marks.push_str(&mark);
+            }
+            _ => groups.push((gain.to_string(), mark)),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(g, m)| if g.is_empty() { m } else { format!("{g}: {m}") })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// `deburr sensitivity`: the verdict first (how many claims change), then the page, or with
+/// `--out` the file written.
+pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
+    let table = sensitivity_table()?;
+    let changed = table
+        .split("## Claims whose verdict changes with the law")
+        .nth(1)
+        .map_or(0, |c| c.lines().filter(|l| l.starts_with("- `")).count());
+    let verdict = format!(
+        "{changed} of the thesis' claims change verdict under a force-law variant ({})\n",
+        LAWS[1..]
+            .iter()
+            .map(|l| l.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if let Some(path) = &args.out {
+        super::write(path, table.as_bytes())?;
+        return Ok(format!("{verdict}wrote {}\n", path.display()));
+    }
+    Ok(format!("{verdict}\n{table}"))
+}
