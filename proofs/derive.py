@@ -9,6 +9,7 @@ Derives, with SymPy and independently of the Rust code:
   3. the project's normal-distance/arc-length coordinates on the ellipse (proofs/task_coordinates.md);
   4. the linearisation (2.19)-(2.21) of the grinding force (2.17) (proofs/grinding_linearisation.md);
   5. chapter III's closed loops (3.1)-(3.21), each from its predecessors (proofs/chapter3_audit.md);
+  6. the removal rate of a round wheel on a general edge (proofs/force_law_on_a_rough_edge.md);
 and writes their values at fixed sample points into reference-data/*.json. Run from anywhere:
     python proofs/derive.py
 The output is deterministic for the pinned versions in proofs/requirements.txt.
@@ -341,6 +342,7 @@ def chapter3():
     Ji = J.inv()
     # (3.1) from (2.30): M q̈ + C q̇ + F_s + G = τ − Jᵀ F with q̈ = J⁻¹(Ẍ − J̇ q̇).
     qdd = Ji * (Xdd - Jd * qd)
+    assert zero(J * qdd + Jd * qd - Xdd), "(2.26)-(2.27)"
     eq31 = M * qdd + C * qd + Fs + G - (tau - J.T * F)
     # (3.4) in (3.1) gives Ẍ = v (3.5): the residual of (3.1) with τ of (3.4) is M J⁻¹ (Ẍ − v).
     tau34 = M * Ji * v - M * Ji * Jd * qd + C * qd + Fs + G + J.T * F
@@ -392,10 +394,45 @@ def chapter3():
     print("chapter III: (3.1), (3.5), (3.8)-(3.10), (3.13), (3.16)-(3.21) follow; (3.12) as printed does not (E22)")
 
 
+# ---------------------------------------------------------------------------------------------
+# 6. The removal rate of a round wheel on a general edge (proofs/force_law_on_a_rough_edge.md)
+# ---------------------------------------------------------------------------------------------
+def rough_edge():
+    """Asserts the removal-rate identities of proofs/force_law_on_a_rough_edge.md for a wheel of
+    radius R: (a) traversing at v_t, the material newly inside the wheel per unit advance is the
+    stock's depth at the leading intersection, d_f = R - sqrt(R^2 - L^2) (L its distance ahead of
+    the tip), the flat edge's d when the stock is flat; (b) plunging at v_n over a flat stock of
+    depth d, the rate is v_n times the chord 2 R sin(theta), theta = arccos(1 - d/R) of (2.10),
+    half of it on the leading side; (c) that half, R sin(theta), and the exact arc R theta both
+    tend to sqrt(2 R d) = sqrt(D d) as d -> 0, while (2.11)'s arc tends to R (pi/2 - 1) (E9)."""
+    R, L, delta, d, phi = sp.symbols("R L delta d phi", positive=True)
+    sp_ = sp.symbols("sp", real=True)
+    wheel = lambda x, shift: sp.sqrt(R**2 - (x - shift) ** 2)  # height of the boundary above its lowest
+    # (a) the crescent between the wheel at 0 and at delta, over [0, L], per unit delta at delta -> 0
+    # (differentiated under the integral: the crescent's thickness per unit delta, then integrated)
+    rate = sp.integrate(sp.diff(wheel(sp_, delta), delta).subs(delta, 0), (sp_, 0, L))
+    assert sp.simplify(rate - (R - sp.sqrt(R**2 - L**2))) == 0, "(a) crescent"
+    # with the flat stock at depth d the intersection is at L = sqrt(2 R d - d^2): d_f = d
+    e = sp.symbols("e", positive=True)  # R = d + e: the depth is less than the radius
+    flat = (R - sp.sqrt(R**2 - L**2)).subs(L, sp.sqrt(2 * R * d - d**2)).subs(R, d + e)
+    assert sp.simplify(flat - d) == 0, "(a) flat"
+    # (b) the plunge: the wheel's boundary inside a flat stock, outward normal (sin phi, cos phi),
+    # velocity (0, v_n): rate per v_n = integral of cos(phi) R dphi over |phi| <= theta
+    theta = sp.acos(1 - d / R)
+    chord = sp.integrate(sp.cos(phi) * R, (phi, -theta, theta))
+    assert sp.simplify(chord - 2 * sp.sqrt(2 * R * d - d**2)) == 0, "(b) chord"
+    # the leading half, R sin(theta), against the exact arc R theta of (2.10) and (2.11)'s
+    lead, arc, printed = R * sp.sin(theta), R * theta, R * (sp.pi / 2 - 1) + d
+    assert sp.limit(lead / sp.sqrt(2 * R * d), d, 0) == 1 and sp.limit(arc / sp.sqrt(2 * R * d), d, 0) == 1
+    assert sp.simplify(sp.limit(printed, d, 0) - R * (sp.pi / 2 - 1)) == 0, "(c) E9: the printed arc does not vanish"
+    print("rough edge: crescent rate = leading depth; plunge = chord; R sin(theta) ~ R theta ~ sqrt(D d)")
+
+
 if __name__ == "__main__":
     scara()
     ellipse_thesis()
     ellipse_normal()
     grinding()
     chapter3()
+    rough_edge()
     sys.exit(0)
