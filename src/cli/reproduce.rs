@@ -39,6 +39,7 @@ pub struct ReproduceArgs {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum LawArg {
     Thesis,
+    #[value(name = "exact_arc")]
     ExactArc,
 }
 
