@@ -19,11 +19,23 @@ pub struct SensitivityArgs {
 /// The variants compared, the thesis' law first.
 pub const LAWS: [ForceLaw; 2] = [ForceLaw::Thesis, ForceLaw::ExactArc];
 
-/// One scenario under one law: its summary and its stability verdict per contact mode.
+/// One scenario under one law: its summary, its stability verdict per contact mode, and the
+/// largest sample periods at which its first gain mode stays stable while plunging.
 struct Row {
     summary: Summary,
     duration: f64,
     stability: String,
+    sampled: String,
+}
+
+/// A limit of the sampled assessment in ms.
+fn ms(l: &crate::analysis::sampled::Limit) -> String {
+    use crate::analysis::sampled::Limit;
+    match *l {
+        Limit::Found(v) => format!("{:.3}", v * 1e3),
+        Limit::BeyondRange(v) => format!("> {:.0}", v * 1e3),
+        Limit::Never(_) => "none".into(),
+    }
 }
 
 /// The sensitivity table as Markdown: per scenario and law the headline figures and the
@@ -45,10 +57,27 @@ pub fn sensitivity_table() -> Result<String, CliError> {
                 })?;
             let a = analyze_scenario(&sc, name, 5.0, 0, &|| {})?.analysis;
             let stability = verdicts(a.modes.iter().map(|m| (m.name.as_str(), m.stable)));
+            let sampled = super::analyze::analyze_sampled(
+                &sc,
+                &super::analyze::claims_implementation(),
+                5.0,
+            )?
+            .analysis
+            .modes
+            .iter()
+            .find(|m| m.name.ends_with("plunging"))
+            .map_or("—".to_string(), |m| {
+                format!(
+                    "{} / {}",
+                    ms(&m.largest_period_s),
+                    ms(&m.largest_period_delayed_s)
+                )
+            });
             per.push(Row {
                 summary: Summary::of(name, trace, sc.transient, *limit, *stats),
                 duration: sc.options.t_end,
                 stability,
+                sampled,
             });
         }
         rows.push(per);
@@ -59,16 +88,18 @@ pub fn sensitivity_table() -> Result<String, CliError> {
          Made by `deburr sensitivity --out docs/model-sensitivity.md` and checked by \
          tests/model_sensitivity.rs; the variants and what the numbers mean are in \
          docs/model-variants.md. Each scenario is run for its 10 s under each law; statistics \
-         after its transient; stability of the continuous loop linearised at t = 5 s.\n\n\
-         | scenario | law | mean / RMS e_n (µm) | RMS e_t (µm) | mean / peak F_n (kgf) | time above limit (s) | out of contact | stable at t = 5 s (P plunging, R retracting, O out of contact) |\n\
-         |---|---|---|---|---|---|---|---|\n",
+         after its transient; stability of the continuous loop linearised at t = 5 s, and of the \
+         sampled loop (zero-order hold, ideal sensor; docs/deployment.md) in its first gain mode \
+         while plunging.\n\n\
+         | scenario | law | mean / RMS e_n (µm) | RMS e_t (µm) | mean / peak F_n (kgf) | time above limit (s) | out of contact | stable at t = 5 s (P plunging, R retracting, O out of contact) | largest stable T while plunging, no delay / one-sample delay (ms) |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, name) in THESIS_SCENARIOS.iter().enumerate() {
         for (law, per) in LAWS.iter().zip(&rows) {
             let r = &per[k];
             let m = &r.summary;
             s += &format!(
-                "| {name} | {} | {:.1} / {:.1} | {:.1} | {:.2} / {:.2} | {} | {:.1} % | {} |\n",
+                "| {name} | {} | {:.1} / {:.1} | {:.1} | {:.2} / {:.2} | {} | {:.1} % | {} | {} |\n",
                 law.name(),
                 m.e_n.mean * 1e6,
                 m.e_n.rms * 1e6,
@@ -78,7 +109,8 @@ pub fn sensitivity_table() -> Result<String, CliError> {
                 m.time_above_limit
                     .map_or("—".to_string(), |t| format!("{t:.3}")),
                 100.0 * m.time_out_of_contact / r.duration,
-                r.stability
+                r.stability,
+                r.sampled
             );
         }
     }
