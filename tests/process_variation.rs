@@ -123,7 +123,16 @@ fn section_ramps_are_continuous_and_differentiate() {
     // (2.17) divided by m(s): at the plateau, twice the force of the edge's own material.
     let p = deburr::model::grinding::GrindingParams::thesis();
     let f0 = force_on_branch(&p, Branch::RETRACTING, 5e-4_f64, 0.0, 0.01);
-    let f = pv.force(&p, 0.0, 0.165_f64, Branch::RETRACTING, 5e-4, 0.0, 0.01);
+    let f = pv.force(
+        &p,
+        0.0,
+        0.165_f64,
+        Branch::RETRACTING,
+        5e-4,
+        5e-4,
+        0.0,
+        0.01,
+    );
     assert!(
         (f[0] - 2.0 * f0[0]).abs() < 1e-12 * f0[0],
         "{} vs 2 × {}",

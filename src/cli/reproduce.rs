@@ -29,7 +29,7 @@ pub struct ReproduceArgs {
     /// times), and report per claim the fraction of edges that confirm it.
     #[arg(long)]
     seeds: Option<u64>,
-    /// The force law's contact arc for every scenario: thesis (default) or exact_arc
+    /// The force law for every scenario: thesis (default), exact_arc or round_wheel
     /// (docs/model-variants.md).
     #[arg(long, value_enum, default_value = "thesis")]
     law: LawArg,
@@ -41,6 +41,8 @@ pub enum LawArg {
     Thesis,
     #[value(name = "exact_arc")]
     ExactArc,
+    #[value(name = "round_wheel")]
+    RoundWheel,
 }
 
 impl LawArg {
@@ -48,6 +50,7 @@ impl LawArg {
         match self {
             LawArg::Thesis => ForceLaw::Thesis,
             LawArg::ExactArc => ForceLaw::ExactArc,
+            LawArg::RoundWheel => ForceLaw::RoundWheel,
         }
     }
 }

@@ -17,7 +17,7 @@ pub struct SensitivityArgs {
 }
 
 /// The variants compared, the thesis' law first.
-pub const LAWS: [ForceLaw; 2] = [ForceLaw::Thesis, ForceLaw::ExactArc];
+pub const LAWS: [ForceLaw; 3] = [ForceLaw::Thesis, ForceLaw::ExactArc, ForceLaw::RoundWheel];
 
 /// One scenario under one law: its summary, its stability verdict per contact mode, and the
 /// largest sample periods at which its first gain mode stays stable while plunging.

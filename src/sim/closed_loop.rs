@@ -8,7 +8,9 @@ use nalgebra::{Matrix2, Vector2};
 use crate::control::{computed_torque, Controller, Measurement, Reference, INTEGRATORS};
 use crate::model::contour::{task_state, Contour, TaskMap};
 use crate::model::edge::Edge;
-use crate::model::grinding::{force_on_branch, Branch, GrindingParams, ProcessVariation};
+use crate::model::grinding::{
+    force_with_leading_depth, leading_depth, Branch, ForceLaw, GrindingParams, ProcessVariation,
+};
 use crate::model::robot::{stick_slip, Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
@@ -132,11 +134,9 @@ impl ClosedLoop {
             (ph.x[0], ph.x[1], ph.xd[0], ph.xd[1])
         };
         let (n_hat, t_hat) = self.physics_map.frame(&ctl.y);
-        let depth = self.edge.depth_of_cut(self.n_contour, n, s);
-        let branch = self
-            .forced_branch
-            .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
-        let f = self.grinding_force(t, s, branch, depth, v_n, v_t);
+        let (depth, lead) = self.depths(n, s);
+        let branch = self.branch_at(depth, lead, v_n, v_t);
+        let f = self.grinding_force(t, s, branch, depth, lead, v_n, v_t);
         let (nc, tc) = if same {
             (n_hat, t_hat)
         } else {
@@ -356,23 +356,53 @@ impl ClosedLoop {
         self.contact(t, q, qd, &Vector2::zeros()).measured
     }
 
+    /// The depth of cut at the tip (n, s), d = n − n_e(s), and the depth the traverse removes:
+    /// d itself, or under the `round_wheel` law the stock the wheel meets ahead of its tip
+    /// ([`leading_depth`], docs/model-variants.md), m.
+    pub fn depths<T: Scalar>(&self, n: T, s: T) -> (T, T) {
+        let d = self.edge.depth_of_cut(self.n_contour, n, s);
+        let lead = match self.grinding.law {
+            ForceLaw::RoundWheel => leading_depth(
+                &self.edge,
+                self.n_contour,
+                0.5 * self.grinding.wheel_diameter,
+                n,
+                s,
+            ),
+            _ => d,
+        };
+        (d, lead)
+    }
+
+    /// The branch of (2.17) at tip depth d, leading depth d_ℓ and speeds (m, m/s), or the one
+    /// the analysis forces: in contact where the tip or the leading arc is in the stock.
+    pub(crate) fn branch_at<T: Scalar>(&self, d: T, lead: T, v_n: T, v_t: T) -> Branch {
+        self.forced_branch.unwrap_or_else(|| {
+            let mut b = Branch::of(d, v_n, v_t);
+            b.contact = b.contact || lead > T::zero();
+            b
+        })
+    }
+
     /// The grinding force (2.17) [F_n, F_t] (N) on `branch` at time t (s) and edge position s
-    /// (m): the thesis' law, or, where the process varies, the worn wheel on the material there
-    /// ([`ProcessVariation::force`]).
+    /// (m), the traverse removing `lead` ([`ClosedLoop::depths`]): the thesis' law, or, where
+    /// the process varies, the worn wheel on the material there ([`ProcessVariation::force`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn grinding_force<T: Scalar>(
         &self,
         t: f64,
         s: T,
         branch: Branch,
         depth: T,
+        lead: T,
         v_n: T,
         v_t: T,
     ) -> Vector2<T> {
         if self.process.is_constant() {
-            force_on_branch(&self.grinding, branch, depth, v_n, v_t)
+            force_with_leading_depth(&self.grinding, branch, depth, lead, v_n, v_t)
         } else {
             self.process
-                .force(&self.grinding, t, s, branch, depth, v_n, v_t)
+                .force(&self.grinding, t, s, branch, depth, lead, v_n, v_t)
         }
     }
 

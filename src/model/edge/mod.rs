@@ -65,6 +65,31 @@ impl Edge {
         })
     }
 
+    /// An upper bound of burr(s) over the whole edge, m: the sum of the components' highest.
+    pub fn max_height(&self) -> f64 {
+        self.components
+            .iter()
+            .map(|comp| match comp {
+                EdgeComponent::Random(e) => e.max_height,
+                EdgeComponent::Scallops(e) => e.cusp_height,
+                EdgeComponent::Large(e) => e.height,
+                EdgeComponent::Measured(e) => e.max_height(),
+            })
+            .sum()
+    }
+
+    /// A lower bound of burr(s) over the whole edge, m: 0 for the generated kinds (their burrs
+    /// stand on the layer), a measured profile's lowest value where it dips below.
+    pub fn min_height(&self) -> f64 {
+        self.components
+            .iter()
+            .map(|comp| match comp {
+                EdgeComponent::Measured(e) => e.min_height().min(0.0),
+                _ => 0.0,
+            })
+            .sum()
+    }
+
     /// burr(s): the sum of the components' heights at s, m.
     pub fn burr<T: Scalar>(&self, s: T) -> T {
         self.components
@@ -86,6 +111,20 @@ impl Edge {
 impl Edge {
     /// Positions s (m) where burr(s) jumps (the ends of rectangular burrs): the simulator locates
     /// them as events instead of stepping across.
+    /// The first position in [lo, hi] (m) where burr(s) jumps, if any (no allocation).
+    pub fn jump_in(&self, lo: f64, hi: f64) -> Option<f64> {
+        self.components.iter().find_map(|comp| match comp {
+            EdgeComponent::Large(b) if b.height > 0.0 => [
+                (b.plateau_start == b.start).then_some(b.start),
+                (b.plateau_end == b.end).then_some(b.end),
+            ]
+            .into_iter()
+            .flatten()
+            .find(|&x| x >= lo && x <= hi),
+            _ => None,
+        })
+    }
+
     pub fn discontinuities(&self) -> Vec<f64> {
         let mut out = Vec::new();
         for comp in &self.components {

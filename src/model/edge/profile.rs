@@ -97,6 +97,16 @@ impl MeasuredProfile {
         self.s.iter().copied().zip(self.h.iter().copied())
     }
 
+    /// The highest measured height, m (0 if all are below 0).
+    pub fn max_height(&self) -> f64 {
+        self.h.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// The lowest measured height, m.
+    pub fn min_height(&self) -> f64 {
+        self.h.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
     /// Burr height at s by linear interpolation, m; 0 outside the measured range.
     pub fn height<T: Scalar>(&self, s: T) -> T {
         let x = re(s);

@@ -58,15 +58,30 @@ pub fn force_on_branch<T: Scalar>(
     v_n: T,
     v_t: T,
 ) -> Vector2<T> {
+    force_with_leading_depth(p, branch, d, d, v_n, v_t)
+}
+
+/// [`force_on_branch`] with the traverse removing the depth `d_lead` (m) instead of the tip's d:
+/// F_n = [τ σ_t v_t d_ℓ + π σ_n v_n d]; under the `round_wheel` law the plunge term acts only
+/// while the tip is in the stock (d > 0), and d_ℓ is [`super::leading_depth`]; the others have
+/// d_ℓ = d.
+pub fn force_with_leading_depth<T: Scalar>(
+    p: &GrindingParams,
+    branch: Branch,
+    d: T,
+    d_lead: T,
+    v_n: T,
+    v_t: T,
+) -> Vector2<T> {
     if !branch.contact {
         return Vector2::zeros();
     }
     let inv_lambda: T = c(p.width / p.removal_parameter);
     let mut f_n = T::zero();
     if branch.traversing {
-        f_n += v_t * d;
+        f_n += v_t * d_lead;
     }
-    if branch.plunging {
+    if branch.plunging && (p.law != ForceLaw::RoundWheel || re(d) > 0.0) {
         f_n += plunge_arc(p, d) * v_n;
     }
     f_n *= inv_lambda;
@@ -80,7 +95,7 @@ pub fn force_on_branch<T: Scalar>(
 pub fn plunge_arc<T: Scalar>(p: &GrindingParams, d: T) -> T {
     match p.law {
         ForceLaw::Thesis => c::<T>(PLUNGE_COEFFICIENT * p.wheel_diameter) + d,
-        ForceLaw::ExactArc => {
+        ForceLaw::ExactArc | ForceLaw::RoundWheel => {
             let x = T::one() - d * c::<T>(2.0 / p.wheel_diameter);
             let x = if re(x) < -1.0 { c(-1.0) } else { x };
             c::<T>(0.5 * p.wheel_diameter) * x.acos()

@@ -6,13 +6,15 @@
 mod force;
 mod geometry;
 mod impedance;
+mod leading;
 mod linear;
 mod params;
 mod process;
 
-pub use force::{force, force_on_branch, Branch};
+pub use force::{force, force_on_branch, force_with_leading_depth, plunge_arc, Branch};
 pub use geometry::{contact_angle_exact, contact_angle_thesis, plunge_coefficient_exact};
 pub use impedance::impedance;
+pub use leading::leading_depth;
 pub use linear::{LinearForce, Nominal};
 pub use params::{ForceLaw, GrindingParams, KGF, PLUNGE_COEFFICIENT};
 pub use process::{MaterialSection, ProcessVariation, Wear, DEFAULT_TRANSITION};

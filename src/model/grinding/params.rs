@@ -18,6 +18,9 @@ pub enum ForceLaw {
     Thesis,
     /// The exact arc of (2.10): l = (D/2) arccos(1 − 2d/D), which tends to √(D d) as d → 0.
     ExactArc,
+    /// A round wheel: the exact arc, and the traverse removing the stock the wheel meets ahead
+    /// of its tip, b v_t d_ℓ ((1) of proofs/force_law_on_a_rough_edge.md), not b v_t d.
+    RoundWheel,
 }
 
 impl ForceLaw {
@@ -26,6 +29,7 @@ impl ForceLaw {
         match self {
             ForceLaw::Thesis => "thesis",
             ForceLaw::ExactArc => "exact_arc",
+            ForceLaw::RoundWheel => "round_wheel",
         }
     }
 }

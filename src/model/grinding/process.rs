@@ -4,7 +4,7 @@
 
 use nalgebra::Vector2;
 
-use super::{force_on_branch, Branch, GrindingParams};
+use super::{force_with_leading_depth, Branch, GrindingParams};
 use crate::error::{require_non_negative, require_positive, ModelError};
 use crate::model::scalar::{c, re, Scalar};
 
@@ -178,7 +178,8 @@ impl ProcessVariation {
         (T::one(), c(mu))
     }
 
-    /// The force (2.17) at time t (s) and edge position s (m) on `branch`: the worn wheel's
+    /// The force (2.17) at time t (s) and edge position s (m) on `branch`, the traverse removing
+    /// `d_lead` ([`force_with_leading_depth`]): the worn wheel's
     /// F_n = σ(…)/[w(t) m(s)] and F_t = μ(s) F_n, N.
     pub fn force<T: Scalar>(
         &self,
@@ -187,10 +188,11 @@ impl ProcessVariation {
         s: T,
         branch: Branch,
         d: T,
+        d_lead: T,
         v_n: T,
         v_t: T,
     ) -> Vector2<T> {
-        let f = force_on_branch(&self.at(p, t), branch, d, v_n, v_t);
+        let f = force_with_leading_depth(&self.at(p, t), branch, d, d_lead, v_n, v_t);
         if self.sections.is_empty() {
             return f;
         }

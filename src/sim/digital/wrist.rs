@@ -4,7 +4,6 @@
 use nalgebra::Vector2;
 
 use crate::model::contour::{task_state, TaskMap};
-use crate::model::grinding::Branch;
 use crate::model::robot::Manipulator;
 use crate::model::scalar::{c, Scalar};
 use crate::model::wrist::Wrist;
@@ -50,11 +49,9 @@ impl ClosedLoop {
         let phd = self.physics_map.jacobian(&y) * yd;
         let (n, s, v_n, v_t) = (ph[0], ph[1], phd[0], phd[1]);
         let (n_hat, t_hat) = self.physics_map.frame(&y);
-        let depth = self.edge.depth_of_cut(self.n_contour, n, s);
-        let branch = self
-            .forced_branch
-            .unwrap_or_else(|| Branch::of(depth, v_n, v_t));
-        let f = self.grinding_force(t, s, branch, depth, v_n, v_t);
+        let (depth, lead) = self.depths(n, s);
+        let branch = self.branch_at(depth, lead, v_n, v_t);
+        let f = self.grinding_force(t, s, branch, depth, lead, v_n, v_t);
         let f_vec = n_hat * f[0] + t_hat * f[1];
         let hold = wrist.force(delta, delta_dot);
         let m = self.arm.mass_matrix(q);
