@@ -180,19 +180,26 @@ mod round_wheel {
             prop_assert!((l - b).abs() < 2e-7, "d_ℓ {l} vs brute force {b} (d₀ {d0}, s {s})");
         }
 
-        /// ∂d_ℓ/∂n and ∂d_ℓ/∂s by dual numbers equal central differences (step 1e-8 m) to
-        /// 1e-5 of the larger, or 1e-7 absolute where both vanish. (With the crossings only
-        /// bisected, not Newton-refined, a 1e-9 m step met their 1e-13 m noise: 3e-4.)
+        /// ∂d_ℓ/∂n and ∂d_ℓ/∂s by dual numbers equal central differences (step 5e-9 m) to
+        /// 1e-5 of the larger plus three times the difference's own error (estimated from the
+        /// step 1e-8 m), or 1e-7 absolute where both vanish. (With the crossings only bisected,
+        /// not Newton-refined, a 1e-9 m step met their 1e-13 m noise: 3e-4.)
         #[test]
         fn leading_depth_derivatives_match_finite_differences(d0 in 1e-5..8e-4f64, s in 0.11..0.19f64) {
             let edge = rough();
             let f = |n: f64, s: f64| leading_depth(&edge, N_CONTOUR, R, n, s);
             let n0 = tip(d0);
-            let h = 1e-8;
-            for (k, want) in [
-                (0, (f(n0 + h, s) - f(n0 - h, s)) / (2.0 * h)),
-                (1, (f(n0, s + h) - f(n0, s - h)) / (2.0 * h)),
-            ] {
+            let central = |k: usize, h: f64| if k == 0 {
+                (f(n0 + h, s) - f(n0 - h, s)) / (2.0 * h)
+            } else {
+                (f(n0, s + h) - f(n0, s - h)) / (2.0 * h)
+            };
+            for k in 0..2 {
+                // The difference's own error, estimated by halving its step: near a tangency
+                // of the wheel and a burr the crossing moves like a square root and the
+                // O(h²) term is not small.
+                let (coarse, want) = (central(k, 1e-8), central(k, 5e-9));
+                let own = (coarse - want).abs();
                 let (n, ss) = if k == 0 {
                     (Dual64::new(n0, 1.0), Dual64::from(s))
                 } else {
@@ -200,8 +207,8 @@ mod round_wheel {
                 };
                 let got = leading_depth(&edge, N_CONTOUR, R, n, ss).eps;
                 prop_assert!(
-                    (got - want).abs() <= 1e-5 * got.abs().max(want.abs()) + 1e-7,
-                    "∂/∂{}: {got} vs {want}", ["n", "s"][k]
+                    (got - want).abs() <= 3.0 * own + 1e-5 * got.abs().max(want.abs()) + 1e-7,
+                    "∂/∂{}: {got} vs {want} (the difference's own error {own})", ["n", "s"][k]
                 );
             }
         }

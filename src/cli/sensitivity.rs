@@ -176,7 +176,12 @@ pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
     let changed = table
         .split("## Claims whose verdict changes with the law")
         .nth(1)
-        .map_or(0, |c| c.lines().filter(|l| l.starts_with("- `")).count());
+        .map_or(0, |c| {
+            c.lines()
+                .filter_map(|l| l.strip_prefix("- `")?.split('`').next())
+                .collect::<std::collections::BTreeSet<_>>()
+                .len()
+        });
     let verdict = format!(
         "{changed} of the thesis' claims change verdict under a force-law variant ({})\n",
         LAWS[1..]

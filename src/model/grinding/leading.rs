@@ -6,9 +6,10 @@ use crate::model::scalar::{c, re, Scalar};
 use num_dual::Dual64;
 
 /// Points per scan of the part of the leading arc where stock may or may not lie (see
-/// [`leading_depth`]). A stretch of stock narrower than the spacing (under 60 µm for the
-/// thesis' edges, whose burrs are 500 µm wide or more) can fall between two points; it is found
-/// once it widens, and the depth then steps by δ′ × the stretch's width.
+/// [`leading_depth`]). A stretch narrower than the spacing, around a peak of the burrs that
+/// pokes through the wheel's boundary between two points (or a gap as narrow), is found from
+/// the sign change of g′ (or a jump of the profile) in its cell. Three crossings within one cell
+/// are not resolved.
 const SCAN: usize = 64;
 
 /// Bisection steps refining a crossing found by the scan (to 2⁻²⁴ of the spacing, under 4 pm).
@@ -60,6 +61,11 @@ pub fn leading_depth<T: Scalar>(edge: &Edge, n_contour: f64, radius: f64, n: T, 
     if reach <= lo {
         return total;
     }
+    // g′(x) = burr′(s + x) − x/√(R² − x²), the burr's slope by a dual number.
+    let slope = |x: f64| {
+        let burr: Dual64 = edge.burr(Dual64::new(sf + x, 1.0));
+        burr.eps - x / (radius * radius - x * x).sqrt()
+    };
     // The crossing in [a, b] (g(a), g(b) of opposite signs) as a T.
     let crossing = |mut a: f64, mut b: f64| -> T {
         let rising = g(a) <= 0.0;
@@ -75,16 +81,40 @@ pub fn leading_depth<T: Scalar>(edge: &Edge, n_contour: f64, radius: f64, n: T, 
             return c::<T>(sb) - s;
         }
         let x = 0.5 * (a + b);
-        // g′(x) = burr′(s + x) − x/√(R² − x²), the burr's slope by a dual number.
-        let gx = {
-            let burr: Dual64 = edge.burr(Dual64::new(sf + x, 1.0));
-            burr.eps - x / (radius * radius - x * x).sqrt()
-        };
+        let gx = slope(x);
         if gx == 0.0 || !gx.is_finite() {
             return c(x);
         }
         let g_t = d0 + edge.burr(s + c::<T>(x)) - drop_t(c(x));
         c::<T>(x) - g_t / c::<T>(gx)
+    };
+    // A cell [a, b] whose ends are on the same side may hold a narrow stretch of the other
+    // side around an extremum of g: where g′ changes sign (rising to falling for a peak out of
+    // the stock, falling to rising for a dip inside it), or just past a jump of the burr.
+    let extremum = |a: f64, b: f64, inside: bool| -> Option<f64> {
+        if let Some(sb) = edge.jump_in(sf + a, sf + b) {
+            for x in [sb - sf - 1e-12 * radius, sb - sf + 1e-12 * radius] {
+                if x > a && x < b && (g(x) > 0.0) != inside {
+                    return Some(x);
+                }
+            }
+            return None;
+        }
+        let up = |x: f64| (slope(x) > 0.0) != inside;
+        if !(up(a) && !up(b)) {
+            return None;
+        }
+        let (mut lo_, mut hi_) = (a, b);
+        for _ in 0..BISECT {
+            let m = 0.5 * (lo_ + hi_);
+            if up(m) {
+                lo_ = m;
+            } else {
+                hi_ = m;
+            }
+        }
+        let x = 0.5 * (lo_ + hi_);
+        ((g(x) > 0.0) != inside).then_some(x)
     };
     let mut prev = (lo, g(lo));
     for i in 1..=SCAN {
@@ -95,6 +125,13 @@ pub fn leading_depth<T: Scalar>(edge: &Edge, n_contour: f64, radius: f64, n: T, 
             match open.take() {
                 Some(from) => total += at - from,
                 None => open = Some(at),
+            }
+        } else {
+            // A narrow stretch in stock (+) or a narrow gap in it (−) within the cell.
+            let inside = gi > 0.0;
+            if let Some(m) = extremum(prev.0, x, inside) {
+                let width = drop_t(crossing(m, x)) - drop_t(crossing(prev.0, m));
+                total += if inside { -width } else { width };
             }
         }
         prev = (x, gi);
