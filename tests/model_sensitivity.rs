@@ -1,9 +1,18 @@
 //! docs/model-sensitivity.md is what `deburr sensitivity` computes now: the ten scenarios and
-//! the claims under each force-law variant beside the thesis' law (docs/model-variants.md).
+//! the claims under each force-law variant beside the thesis' law (docs/model-variants.md); its
+//! figures are well-formed SVG with a series per law.
 
 #[test]
 fn the_committed_sensitivity_table_is_the_commands() {
-    let table = deburr::cli::sensitivity::sensitivity_table().unwrap();
+    let (table, figures) = deburr::cli::sensitivity::sensitivity().unwrap();
+    assert_eq!(figures.len(), 10);
+    for (name, svg) in &figures {
+        roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            svg.contains("round_wheel") && svg.contains("exact_arc"),
+            "{name}"
+        );
+    }
     let committed = include_str!("../docs/model-sensitivity.md");
     assert!(
         table == committed,

@@ -14,6 +14,9 @@ pub struct SensitivityArgs {
     /// Write the Markdown table to this file (nothing is written if any run fails).
     #[arg(long)]
     out: Option<std::path::PathBuf>,
+    /// Write one figure per scenario into this directory: F_n against time under each law.
+    #[arg(long)]
+    figures: Option<std::path::PathBuf>,
 }
 
 /// The variants compared, the thesis' law first.
@@ -42,6 +45,11 @@ fn ms(l: &crate::analysis::sampled::Limit) -> String {
 /// continuous loop's stability per contact mode at t = 5 s, then the claims whose verdict
 /// changes with the law.
 pub fn sensitivity_table() -> Result<String, CliError> {
+    Ok(sensitivity()?.0)
+}
+
+/// The table, and for each scenario its F_n-by-law figure (file name `NAME_laws.svg`, SVG text).
+pub fn sensitivity() -> Result<(String, Vec<(String, String)>), CliError> {
     let mut rows: Vec<Vec<Row>> = Vec::new();
     let mut reproductions: Vec<Reproduction> = Vec::new();
     for law in LAWS {
@@ -138,7 +146,23 @@ pub fn sensitivity_table() -> Result<String, CliError> {
     if !any {
         s += "- none\n";
     }
-    Ok(s)
+    let mut figures = Vec::new();
+    for name in THESIS_SCENARIOS {
+        let runs: Vec<(&str, &crate::sim::Trace)> = LAWS
+            .iter()
+            .zip(&reproductions)
+            .filter_map(|(law, rep)| rep.runs[name].as_ref().ok().map(|r| (law.name(), &r.0)))
+            .collect();
+        let limit = reproductions[0].runs[name].as_ref().ok().and_then(|r| r.2);
+        let svg =
+            crate::record::plot_laws(&format!("{name}: F_n under each force law"), &runs, limit)
+                .map_err(|e| CliError::Write {
+                    path: format!("{name}_laws.svg"),
+                    message: e,
+                })?;
+        figures.push((format!("{name}_laws.svg"), svg));
+    }
+    Ok((s, figures))
 }
 
 /// Stability per mode as "P ✓ R ✓ O ✗", grouped by gain mode ("position: P ✓ …; force: …")
@@ -172,7 +196,7 @@ fn verdicts<'a>(modes: impl Iterator<Item = (&'a str, bool)>) -> String {
 /// `deburr sensitivity`: the verdict first (how many claims change), then the page, or with
 /// `--out` the file written.
 pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
-    let table = sensitivity_table()?;
+    let (table, figures) = sensitivity()?;
     let changed = table
         .split("## Claims whose verdict changes with the law")
         .nth(1)
@@ -190,9 +214,17 @@ pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    let mut wrote = String::new();
+    if let Some(dir) = &args.figures {
+        super::create_dir(dir)?;
+        for (name, svg) in &figures {
+            super::write(&dir.join(name), svg.as_bytes())?;
+        }
+        wrote += &format!("wrote {} figures in {}\n", figures.len(), dir.display());
+    }
     if let Some(path) = &args.out {
         super::write(path, table.as_bytes())?;
-        return Ok(format!("{verdict}wrote {}\n", path.display()));
+        return Ok(format!("{verdict}{wrote}wrote {}\n", path.display()));
     }
-    Ok(format!("{verdict}\n{table}"))
+    Ok(format!("{verdict}{wrote}\n{table}"))
 }

@@ -11,7 +11,7 @@ mod stability;
 
 pub use files::{with_temp_file, write_atomic};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
-pub use plots::{plot_errors, plot_estimates, plot_forces};
+pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};
 pub use report::reproduce_report;
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
 pub use sampled::{

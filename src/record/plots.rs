@@ -138,3 +138,29 @@ pub fn plot_forces(title: &str, trace: &Trace, limit: Option<f64>) -> Result<Str
     }
     chart(title, "force (kgf)", &series, t_end(trace))
 }
+
+/// F_n (kgf) against time of one scenario under several force laws (docs/model-variants.md),
+/// one series per law, with the force limit if there is one.
+pub fn plot_laws(
+    title: &str,
+    runs: &[(&str, &Trace)],
+    limit: Option<f64>,
+) -> Result<String, String> {
+    let colors = [BLUE, RED, GREEN, MAGENTA];
+    let end = runs.iter().map(|(_, t)| t_end(t)).fold(1e-9, f64::max);
+    let mut series: Vec<Series<'_>> = runs
+        .iter()
+        .zip(colors.iter().cycle())
+        .map(|((name, trace), color)| {
+            (
+                *name,
+                *color,
+                trace.samples.iter().map(|p| (p.t, p.f_n / KGF)).collect(),
+            )
+        })
+        .collect();
+    if let Some(l) = limit {
+        series.push(("F_limit", BLACK, vec![(0.0, l / KGF), (end, l / KGF)]));
+    }
+    chart(title, "F_n (kgf)", &series, end)
+}
