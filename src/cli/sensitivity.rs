@@ -6,7 +6,7 @@ use super::reproduce::{reproduce_with_law, Reproduction};
 use super::CliError;
 use crate::analysis::Summary;
 use crate::model::grinding::{ForceLaw, KGF};
-use crate::scenario::{self, THESIS_SCENARIOS};
+use crate::scenario::THESIS_SCENARIOS;
 
 /// Arguments of `deburr sensitivity`.
 #[derive(Debug, clap::Args)]
@@ -56,31 +56,36 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), CliError> {
         let rep = reproduce_with_law(false, law)?;
         let mut per = Vec::new();
         for name in THESIS_SCENARIOS {
-            let sc = scenario::load(name)?.with_law(law);
+            let sc = rep
+                .scenarios
+                .iter()
+                .find(|sc| sc.name() == name)
+                .ok_or_else(|| CliError::Argument {
+                    field: "scenario".into(),
+                    value: name.to_string(),
+                    rule: "must be among the scenarios `deburr reproduce` runs".into(),
+                })?;
             let (trace, stats, limit) =
                 rep.runs[name].as_ref().map_err(|e| CliError::Argument {
                     field: "scenario".into(),
                     value: format!("{name} under law {}", law.name()),
                     rule: format!("must run: {e}"),
                 })?;
-            let a = analyze_scenario(&sc, name, 5.0, 0, &|| {})?.analysis;
+            let a = analyze_scenario(sc, name, 5.0, 0, &|| {})?.analysis;
             let stability = verdicts(a.modes.iter().map(|m| (m.name.as_str(), m.stable)));
-            let sampled = super::analyze::analyze_sampled(
-                &sc,
-                &super::analyze::claims_implementation(),
-                5.0,
-            )?
-            .analysis
-            .modes
-            .iter()
-            .find(|m| m.name.ends_with("plunging"))
-            .map_or("—".to_string(), |m| {
-                format!(
-                    "{} / {}",
-                    ms(&m.largest_period_s),
-                    ms(&m.largest_period_delayed_s)
-                )
-            });
+            let sampled =
+                super::analyze::analyze_sampled(sc, &super::analyze::claims_implementation(), 5.0)?
+                    .analysis
+                    .modes
+                    .iter()
+                    .find(|m| m.name.ends_with("plunging"))
+                    .map_or("—".to_string(), |m| {
+                        format!(
+                            "{} / {}",
+                            ms(&m.largest_period_s),
+                            ms(&m.largest_period_delayed_s)
+                        )
+                    });
             per.push(Row {
                 summary: Summary::of(name, trace, sc.transient, *limit, *stats),
                 duration: sc.options.t_end,

@@ -134,11 +134,11 @@ pub fn nominal_removal_rate<T: Scalar>(
     c::<T>(width) * (pos(v_t) * d0 + (c::<T>(PLUNGE_COEFFICIENT * wheel_diameter) + d0) * pos(v_n))
 }
 
-/// Λ̂m (m³/(s·N)) and μ̂ from the integrals, eq. (4) of proofs/adaptive_estimation.md; `None`
-/// until ∫ w F_n reaches [`MIN_IMPULSE`].
-pub fn estimates_of<T: Scalar>(integrals: &[T; ESTIMATOR_STATES]) -> Option<(T, T)> {
-    (re(integrals[1]) >= MIN_IMPULSE)
-        .then(|| (integrals[0] / integrals[1], integrals[2] / integrals[1]))
+/// Λ̂m (m³/(s·N)) and μ̂ from the integrals, eq. (4) of proofs/adaptive_estimation.md:
+/// [∫ w Z₀/∫ w F_n, ∫ w F_t/∫ w F_n]. The caller decides when they exist (∫ w F_n ≥
+/// [`MIN_IMPULSE`]).
+pub fn window_estimates<T: Scalar>(integrals: &[T; ESTIMATOR_STATES]) -> [T; 2] {
+    [integrals[0] / integrals[1], integrals[2] / integrals[1]]
 }
 
 /// The force plan adapted online (docs/adaptive.md): the estimator's integrals are states of
@@ -159,15 +159,20 @@ pub struct Adaptation {
 /// The normal force that removes depth d (m) at traverse speed v (m/s) with width b (m) and
 /// removal parameter Λm (m³/(s·N)) in steady traverse, chapter IV's plan from (2.6) and (2.15):
 /// F_n = b v d/Λm, N.
-pub fn planned_normal_force(width: f64, speed: f64, depth: f64, removal_parameter: f64) -> f64 {
-    width * speed * depth / removal_parameter
+pub fn planned_normal_force<T: Scalar>(
+    width: f64,
+    speed: f64,
+    depth: f64,
+    removal_parameter: T,
+) -> T {
+    c::<T>(width * speed * depth) / removal_parameter
 }
 
 impl Adaptation {
     /// F_d (N) planned for the width b (m), the removal parameter Λm (m³/(s·N)) and the
     /// friction μ: F_n = min(b v d/Λm, limit), F_t = μ F_n.
     pub fn plan<T: Scalar>(&self, width: f64, removal_parameter: T, mu: T) -> Vector2<T> {
-        let planned = c::<T>(width * self.speed * self.depth_of_cut) / removal_parameter;
+        let planned = planned_normal_force(width, self.speed, self.depth_of_cut, removal_parameter);
         let f_n = match self.force_limit {
             Some(l) if re(planned) > l => c(l),
             _ => planned,

@@ -13,7 +13,7 @@ mod schedule;
 mod simultaneous;
 
 pub use estimator::{
-    estimates_of, estimator_rates, nominal_removal_rate, planned_normal_force, Adaptation,
+    estimator_rates, nominal_removal_rate, planned_normal_force, window_estimates, Adaptation,
     RemovalEstimator, ESTIMATOR_STATES, MIN_IMPULSE,
 };
 pub use hybrid_impedance::HybridImpedance;

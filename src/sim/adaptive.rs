@@ -4,7 +4,7 @@
 use std::cell::Cell;
 
 use super::closed_loop::{Aux, ClosedLoop, RhsError, STATES};
-use crate::control::{estimator_rates, Adaptation, ESTIMATOR_STATES};
+use crate::control::{estimator_rates, window_estimates, Adaptation, ESTIMATOR_STATES};
 use crate::model::edge::Edge;
 use crate::model::Scalar;
 
@@ -42,10 +42,10 @@ impl Adaptive {
         let s: [T; STATES] = std::array::from_fn(|i| x[i]);
         let e: [T; ESTIMATOR_STATES] = std::array::from_fn(|i| x[STATES + i]);
         let g = &cl.grinding;
-        let f_d = self
-            .ready
-            .get()
-            .then(|| self.plan.plan(g.width, e[0] / e[1], e[2] / e[1]));
+        let f_d = self.ready.get().then(|| {
+            let [l, mu] = window_estimates(&e);
+            self.plan.plan(g.width, l, mu)
+        });
         let (dx, aux) = cl.rhs_with_desired_force(t, &s, mode, f_d)?;
         let d0 = self.stock.depth_of_cut(cl.n_contour, aux.n, aux.s);
         let de = estimator_rates(

@@ -14,7 +14,7 @@ use super::adaptive::{Adaptive, Rates, ESTIMATOR_ATOL_SCALE};
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
-use crate::control::{Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
+use crate::control::{window_estimates, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 use crate::model::edge::Edge;
 
 /// Integration method.
@@ -396,7 +396,7 @@ impl Ctx<'_> {
         let (_, aux, _) = self.eval(t, x)?;
         let estimates = match &self.adaptive {
             Some(a) if a.ready.get() => {
-                Some([x[STATES] / x[STATES + 1], x[STATES + 2] / x[STATES + 1]])
+                Some(window_estimates(&std::array::from_fn(|i| x[STATES + i])))
             }
             _ => None,
         };
