@@ -26,6 +26,7 @@ pub mod cli;
 pub mod control;
 pub mod error;
 pub mod model;
+pub mod number;
 pub mod record;
 pub mod scenario;
 pub mod sim;

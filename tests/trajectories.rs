@@ -99,7 +99,9 @@ fn lspb_validity_conditions() {
     for v in [0.009, 0.01, 0.0201, -0.015] {
         let e = Lspb::new(0.1, 0.2, v, 10.0).unwrap_err().to_string();
         assert!(
-            e.contains("invalid v") && e.contains(&v.to_string()) && e.contains("< |v| ≤"),
+            e.contains("invalid speed")
+                && e.contains(&v.to_string())
+                && e.contains("0.01 < |speed| ≤ 0.02 m/s"),
             "{e}"
         );
     }
@@ -108,11 +110,11 @@ fn lspb_validity_conditions() {
     assert!(Lspb::new(0.1, 0.1, 0.015, 10.0)
         .unwrap_err()
         .to_string()
-        .contains("xf"));
+        .contains("invalid end = 0.1: must differ from start"));
     assert!(Lspb::new(0.1, 0.2, 0.015, 0.0)
         .unwrap_err()
         .to_string()
-        .contains("tf"));
+        .contains("invalid final_time = 0: must be > 0"));
 }
 
 /// An ellipse path that leaves |x − g| < a is rejected.

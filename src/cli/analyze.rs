@@ -243,6 +243,17 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .iter()
         .map(|n| scenario::load(n))
         .collect::<Result<_, _>>()?;
+    if let Some(sc) = scenarios.iter().find(|sc| args.time > sc.file.duration) {
+        return Err(CliError::Argument {
+            field: "--time".into(),
+            value: args.time.to_string(),
+            rule: format!(
+                "must not exceed {}'s duration, {} s (the operating point is a time on its run)",
+                sc.name(),
+                sc.file.duration
+            ),
+        });
+    }
     // Everything is computed before anything is written.
     let per = 3 * args.grid * args.grid;
     let bar = super::progress_bar((per * scenarios.len()) as u64, "robustness grid points");

@@ -71,7 +71,7 @@ pub enum CliError {
     #[error(transparent)]
     Sweep(#[from] crate::sweep::PointError),
     /// A bad command-line value.
-    #[error("invalid {field} = {value}: {rule}")]
+    #[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
     Argument {
         field: String,
         value: String,

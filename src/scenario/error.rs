@@ -9,7 +9,7 @@ pub enum ScenarioError {
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },
     /// A value that breaks a rule.
-    #[error("{origin}: invalid {field} = {value}: {rule}")]
+    #[error("{origin}: invalid {field} = {}: {rule}", crate::number::tidy(value))]
     Invalid {
         origin: String,
         field: String,

@@ -4,6 +4,7 @@
 mod build;
 mod error;
 pub mod schema;
+mod tagged;
 
 pub use build::Scenario;
 pub use error::ScenarioError;

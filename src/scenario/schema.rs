@@ -3,6 +3,8 @@
 
 use serde::Deserialize;
 
+use super::tagged;
+
 /// A whole scenario file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -15,13 +17,16 @@ pub struct ScenarioFile {
     pub duration: f64,
     #[serde(default)]
     pub robot: RobotSpec,
+    #[serde(deserialize_with = "tagged::one")]
     pub contour: ContourSpec,
     pub edge: EdgeSpec,
     #[serde(default)]
     pub grinding: GrindingSpec,
+    #[serde(deserialize_with = "tagged::one")]
     pub trajectory: TrajectorySpec,
     #[serde(default)]
     pub initial: InitialSpec,
+    #[serde(deserialize_with = "tagged::one")]
     pub controller: ControllerSpec,
     #[serde(default)]
     pub solver: SolverSpec,
@@ -142,7 +147,7 @@ fn yes() -> bool {
 
 /// The desired contour and the controller's task coordinates.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum ContourSpec {
     /// y = y0, material at larger y.
     Straight { y0: f64 },
@@ -173,13 +178,13 @@ pub enum EllipseCoordinates {
 pub struct EdgeSpec {
     /// Desired cut h_c, m.
     pub cut_layer: f64,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tagged::many")]
     pub burrs: Vec<BurrSpec>,
 }
 
 /// One burr component.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum BurrSpec {
     /// Random half-sine burrs; `start` defaults to the trajectory's start.
     Random {
@@ -234,6 +239,7 @@ pub struct GrindingSpec {
     #[serde(default)]
     pub law: crate::model::grinding::ForceLaw,
     /// The wheel wearing along the run (Λm falling in time); none by default.
+    #[serde(default, deserialize_with = "tagged::optional")]
     pub wear: Option<WearSpec>,
     /// Sections of other material along the edge.
     #[serde(default)]
@@ -242,7 +248,7 @@ pub struct GrindingSpec {
 
 /// Wheel wear in time: the fraction of the fresh wheel's Λm left (docs/scenarios.md).
 #[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum WearSpec {
     /// max(1 − rate·t, floor): `rate` in 1/s.
     Linear { rate: f64, floor: f64 },
@@ -290,7 +296,7 @@ fn mu() -> f64 {
 
 /// The desired motion.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum TrajectorySpec {
     /// Constant speed along +x on the straight edge from (start, y0).
     Constant {
@@ -376,7 +382,7 @@ pub struct AdaptationSpec {
 
 /// The outer loop.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum ControllerSpec {
     /// (3.7) or, with a desired force, (3.14): given, or planned from the wheel the controller
     /// assumes (`desired_force_plan`).

@@ -147,7 +147,7 @@ impl Sweep {
             origin: origin.to_string(),
             source: ScenarioError::Parse {
                 origin: base_origin.to_string(),
-                message: e.to_string(),
+                message: crate::error::located::describe(base_text, &e),
             },
         })?;
         let claims = selected_claims(&file, origin)?;

@@ -173,7 +173,7 @@ impl SweepFile {
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SweepError> {
         let mut file: SweepFile = toml::from_str(text).map_err(|e| SweepError::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: crate::error::located::describe(text, &e),
         })?;
         if file.metrics.is_empty() {
             file.metrics = default_metrics(file.evaluate);

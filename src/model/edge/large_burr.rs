@@ -1,6 +1,6 @@
 //! The large burrs of simulations 7 and 8 (docs/edges.md).
 
-use crate::error::{require_non_negative, ModelError};
+use crate::error::{require_finite, require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};
 
 /// A large burr: a trapezoid from `start` to `end` with linear ramps up to `plateau_start` and
@@ -55,6 +55,14 @@ impl LargeBurr {
 
     /// A rectangle on start ≤ s ≤ end.
     pub fn rectangle(start: f64, end: f64, height: f64) -> Result<Self, ModelError> {
+        require_finite("start", start)?;
+        if !(end.is_finite() && end >= start) {
+            return Err(ModelError::invalid(
+                "end",
+                end,
+                format!("must be finite and ≥ start = {start}"),
+            ));
+        }
         Self::trapezoid(start, start, end, end, height)
     }
 

@@ -17,6 +17,11 @@ pub use profile::MeasuredProfile;
 pub use random_burrs::RandomBurrs;
 pub use scallops::Scallops;
 
+/// The narrowest burr or scallop a generator may make, m: 1 µm, a five-thousandth of the
+/// wheel's contact length (5.3 mm at the thesis' depth). Narrower bumps are below what the
+/// force law resolves, and sampled along the run they alias into a plausible-looking force.
+pub const FINEST_FEATURE: f64 = 1e-6;
+
 use crate::error::{require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};
 

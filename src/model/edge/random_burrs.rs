@@ -20,10 +20,21 @@ pub struct RandomBurrs {
 }
 
 impl RandomBurrs {
-    /// Burrs with h_max ≥ 0, f_b > 0 and a Park–Miller seed.
+    /// Burrs with h_max ≥ 0, 0 < f_b ≤ 1/[`super::FINEST_FEATURE`] and a Park–Miller seed.
     pub fn new(max_height: f64, frequency: f64, start: f64, seed: u64) -> Result<Self, ModelError> {
         require_non_negative("max_height", max_height)?;
         require_positive("frequency", frequency)?;
+        if frequency > 1.0 / super::FINEST_FEATURE {
+            return Err(ModelError::invalid(
+                "frequency",
+                frequency,
+                format!(
+                    "must be ≤ {} burrs/m (burrs no narrower than {} m, docs/edges.md)",
+                    1.0 / super::FINEST_FEATURE,
+                    super::FINEST_FEATURE
+                ),
+            ));
+        }
         require_finite("start", start)?;
         Ok(RandomBurrs {
             max_height,

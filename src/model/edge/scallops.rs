@@ -17,9 +17,19 @@ pub struct Scallops {
 }
 
 impl Scallops {
-    /// Scallops with p > 0 and 0 < h_s ≤ p/2 (an arc no larger than a half circle).
+    /// Scallops with p ≥ [`super::FINEST_FEATURE`] and 0 < h_s ≤ p/2 (an arc no larger than a half circle).
     pub fn new(period: f64, cusp_height: f64, start: f64) -> Result<Self, ModelError> {
         require_positive("period", period)?;
+        if period < super::FINEST_FEATURE {
+            return Err(ModelError::invalid(
+                "period",
+                period,
+                format!(
+                    "must be ≥ {} m (scallops no narrower than that, docs/edges.md)",
+                    super::FINEST_FEATURE
+                ),
+            ));
+        }
         if !(cusp_height.is_finite() && cusp_height > 0.0 && cusp_height <= period / 2.0) {
             return Err(ModelError::invalid(
                 "cusp_height",

@@ -80,7 +80,7 @@ impl ScaraParams {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, ModelError> {
         let p: ScaraParams = toml::from_str(text).map_err(|e| ModelError::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: crate::error::located::describe(text, &e),
         })?;
         p.validate()?;
         Ok(p)

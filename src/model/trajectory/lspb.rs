@@ -4,6 +4,7 @@ use nalgebra::Vector2;
 
 use super::{Setpoint, Trajectory};
 use crate::error::{require_finite, ModelError};
+use crate::number::Sig;
 
 /// The tangential LSPB profile of (4.1) from x_t0 at t = 0 to x_f at t_f with cruise speed V_t:
 /// t_b = (x_t0 − x_f + V_t t_f)/V_t, a_t = V_t/t_b;
@@ -28,24 +29,27 @@ impl Lspb {
     /// |x_f − x_t0|/t_f < |V_t| ≤ 2 |x_f − x_t0|/t_f, so that 0 < t_b ≤ t_f/2 (the blends do not
     /// overlap and the cruise reaches x_f in time).
     pub fn new(x0: f64, xf: f64, v: f64, tf: f64) -> Result<Self, ModelError> {
-        for (field, val) in [("x0", x0), ("xf", xf), ("v", v), ("tf", tf)] {
+        // Errors name the scenario file's keys: start, end, speed, final_time.
+        for (field, val) in [("start", x0), ("end", xf), ("speed", v), ("final_time", tf)] {
             require_finite(field, val)?;
         }
         if tf <= 0.0 {
-            return Err(ModelError::invalid("tf", tf, "must be > 0"));
+            return Err(ModelError::invalid("final_time", tf, "must be > 0"));
         }
         let dist = xf - x0;
         if dist == 0.0 {
-            return Err(ModelError::invalid("xf", xf, "must differ from x0"));
+            return Err(ModelError::invalid("end", xf, "must differ from start"));
         }
         let (lo, hi) = (dist.abs() / tf, 2.0 * dist.abs() / tf);
         if v.signum() != dist.signum() || !(v.abs() > lo && v.abs() <= hi) {
             return Err(ModelError::invalid(
-                "v",
+                "speed",
                 v,
                 format!(
-                    "LSPB from {x0} m to {xf} m in {tf} s needs {lo} < |v| ≤ {hi} m/s \
-                     with the sign of xf − x0 (0 < t_b ≤ t_f/2)"
+                    "from {x0} m to {xf} m in {tf} s needs {} < |speed| ≤ {} m/s, with the \
+                     sign of end − start (so that the blends, eq. (4.1), fit: 0 < t_b ≤ t_f/2)",
+                    Sig(lo, 6),
+                    Sig(hi, 6)
                 ),
             ));
         }

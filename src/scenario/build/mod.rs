@@ -59,7 +59,7 @@ impl Scenario {
     pub fn from_toml(text: &str, origin: &str, dir: &Path) -> Result<Self, ScenarioError> {
         let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: crate::error::located::describe(text, &e),
         })?;
         let mut sc = Builder { origin, dir }.build(file)?;
         sc.source_text = text.to_string();
@@ -79,6 +79,9 @@ impl Scenario {
         self
     }
 }
+
+/// The most `[[edge.burrs]]` entries a scenario may have.
+pub const MAX_BURRS: usize = 100;
 
 struct Builder<'a> {
     origin: &'a str,
@@ -333,6 +336,16 @@ impl Builder<'_> {
     }
 
     fn edge(&self, e: &EdgeSpec, s0: f64) -> Result<Edge, ScenarioError> {
+        if e.burrs.len() > MAX_BURRS {
+            return Err(self.invalid(
+                "edge.burrs",
+                format!("{} entries", e.burrs.len()),
+                &format!(
+                    "at most {MAX_BURRS} (each is evaluated at every step; a measured edge \
+                     belongs in one `kind = \"profile\"` file, docs/edges.md)"
+                ),
+            ));
+        }
         let mut comps = Vec::new();
         for (i, b) in e.burrs.iter().enumerate() {
             let sec = format!("edge.burrs[{i}]");

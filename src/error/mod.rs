@@ -2,6 +2,8 @@
 
 use std::fmt::Display;
 
+pub mod located;
+
 /// An error building a model from parameters or data.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum ModelError {
@@ -9,7 +11,7 @@ pub enum ModelError {
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },
     /// A value that breaks a rule.
-    #[error("invalid {field} = {value}: {rule}")]
+    #[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
     Invalid {
         field: String,
         value: String,
