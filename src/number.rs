@@ -64,7 +64,9 @@ mod tests {
 
     #[test]
     fn num_reads_back_and_uses_an_exponent_only_far_from_one() {
-        for x in [1e-300, 1e-12, 0.000999, 0.001, 0.5e-3, 0.01, 2.5, 400.0, 999_999.0, 1e6, 1e308] {
+        for x in [
+            1e-300, 1e-12, 0.000999, 0.001, 0.5e-3, 0.01, 2.5, 400.0, 999_999.0, 1e6, 1e308,
+        ] {
             let s = Num(x).to_string();
             assert_eq!(s.parse::<f64>().unwrap(), x, "{s}");
             assert!(s.len() <= 24, "{s}");

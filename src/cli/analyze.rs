@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use super::implementation_flags::ImplementationFlags;
-use super::{create_dir, write, CliError};
+use super::{create_dir, CliError};
 use crate::analysis::sampled::{
     assess_sampled, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
 };
@@ -234,6 +234,17 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         });
     }
     let all = args.scenario == "all";
+    // Every output is checked before the work, and written all or none after it.
+    for (flag, dir) in [("--out", &args.out), ("--certificates", &args.certificates)] {
+        if let Some(dir) = dir {
+            super::Outputs::check_dir(flag, dir)?;
+        }
+    }
+    match (&args.json, all) {
+        (Some(dir), true) => super::Outputs::check_dir("--json", dir)?,
+        (Some(path), false) => super::Outputs::check("--json", path)?,
+        (None, _) => {}
+    }
     let names: Vec<&str> = if all {
         scenario::THESIS_SCENARIOS.to_vec()
     } else {
@@ -361,9 +372,11 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     if let (true, Some(dir)) = (all, &args.json) {
         create_dir(dir)?;
     }
+    let mut outputs = super::Outputs::default();
     for (p, b) in &files {
-        write(p, b)?;
+        outputs.add(p, b)?;
     }
+    outputs.commit()?;
     if !files.is_empty() {
         out += &format!("wrote {} files\n", files.len());
     }

@@ -70,6 +70,10 @@ pub enum CliError {
     /// A bad sweep file or point.
     #[error(transparent)]
     Sweep(#[from] crate::sweep::PointError),
+    /// A check the command made that did not pass (`run --convergence`): its report is printed,
+    /// then the reason, and the exit status is 1.
+    #[error("{message}")]
+    CheckFailed { report: String, message: String },
     /// A bad command-line value.
     #[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
     Argument {
@@ -97,9 +101,14 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
+            if let CliError::CheckFailed { report, .. } = &e {
+                print!("{report}");
+            }
             eprintln!("error: {e}");
             match e {
-                CliError::Simulation { .. } | CliError::Write { .. } => ExitCode::FAILURE,
+                CliError::Simulation { .. }
+                | CliError::Write { .. }
+                | CliError::CheckFailed { .. } => ExitCode::FAILURE,
                 _ => ExitCode::from(EXIT_BAD_INPUT),
             }
         }
@@ -112,6 +121,97 @@ pub(crate) fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError
         path: path.display().to_string(),
         message: e.to_string(),
     })
+}
+
+/// A command's output files, written all or none (record::Batch), each path checked before any
+/// work is done.
+#[derive(Debug, Default)]
+pub(crate) struct Outputs {
+    batch: crate::record::Batch,
+}
+
+fn write_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
+    CliError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+impl Outputs {
+    /// That `path`, given as `flag`, can take an output file (record::check_target): called
+    /// before the work, so a bad path is bad input (exit 2), found in no time.
+    /// Its directory may be missing if it can be created: [`Outputs::add`] creates it.
+    pub fn check(flag: &str, path: &std::path::Path) -> Result<(), CliError> {
+        let parent = path.parent().unwrap_or(std::path::Path::new(""));
+        if !parent.as_os_str().is_empty() && !parent.exists() {
+            return Self::check_dir(flag, parent);
+        }
+        crate::record::check_target(path)
+            .map(|_| ())
+            .map_err(|e| CliError::Argument {
+                field: flag.to_string(),
+                value: path.display().to_string(),
+                rule: format!("cannot be written: {e}"),
+            })
+    }
+
+    /// That `dir`, given as `flag`, is, or can be created as, a directory to write in.
+    pub fn check_dir(flag: &str, dir: &std::path::Path) -> Result<(), CliError> {
+        let mut existing = dir;
+        while !existing.as_os_str().is_empty() && !existing.exists() {
+            existing = existing.parent().unwrap_or(std::path::Path::new(""));
+        }
+        let existing = if existing.as_os_str().is_empty() {
+            std::path::Path::new(".")
+        } else {
+            existing
+        };
+        let bad = |rule: String| CliError::Argument {
+            field: flag.to_string(),
+            value: dir.display().to_string(),
+            rule,
+        };
+        if !existing.is_dir() {
+            return Err(bad(format!("{} is not a directory", existing.display())));
+        }
+        crate::record::check_target(&existing.join("probe"))
+            .map(|_| ())
+            .map_err(|e| bad(format!("cannot be written: {e}")))
+    }
+
+    /// Stages `bytes` for `path`.
+    pub fn add(&mut self, path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+        Self::create_parent(path)?;
+        self.batch
+            .add(path, bytes)
+            .map_err(|e| write_error(path, e))
+    }
+
+    /// Stages what `write` puts into the temporary file it is given for `path`.
+    pub fn add_with(
+        &mut self,
+        path: &std::path::Path,
+        write: impl FnOnce(&std::path::Path) -> Result<(), String>,
+    ) -> Result<(), CliError> {
+        Self::create_parent(path)?;
+        self.batch
+            .add_with(path, |tmp| write(tmp).map_err(std::io::Error::other))
+            .map_err(|e| write_error(path, e))
+    }
+
+    fn create_parent(path: &std::path::Path) -> Result<(), CliError> {
+        match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() && !d.exists() => create_dir(d),
+            _ => Ok(()),
+        }
+    }
+
+    /// Renames every staged file into place.
+    pub fn commit(self) -> Result<(), CliError> {
+        self.batch
+            .commit()
+            .map_err(|e| write_error(std::path::Path::new("the outputs"), e))
+    }
 }
 
 /// Creates `dir` and its parents, the error naming it.

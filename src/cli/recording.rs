@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::CliError;
 use crate::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
-use crate::record::{plot_errors, plot_forces, record_run, write_atomic, RerunSink};
+use crate::record::{plot_errors, plot_forces, record_run, RerunSink};
 use crate::scenario::Scenario;
 use crate::sim::{SolverStats, Trace};
 
@@ -54,9 +54,10 @@ pub fn own_outcomes(sc: &Scenario, trace: &Trace, stats: SolverStats) -> Vec<Out
         .collect()
 }
 
-/// Records a run to a `.rrd` file (through a temporary file, renamed when complete) or to a
-/// running viewer.
+/// Records a run to a `.rrd` file (staged in `outputs`, renamed into place with the command's
+/// other files) or to a running viewer.
 pub fn write_recording(
+    outputs: &mut super::Outputs,
     target: Option<&Path>,
     sc: &Scenario,
     trace: &Trace,
@@ -75,28 +76,23 @@ pub fn write_recording(
             path: "the Rerun viewer".into(),
             message: e.to_string(),
         }),
-        Some(path) => {
-            let r: Result<(), std::io::Error> = crate::record::with_temp_file(path, |tmp| {
-                record_run(
-                    RerunSink::File(tmp),
-                    sc.name(),
-                    &sc.closed_loop,
-                    trace,
-                    sc.force_limit,
-                    text,
-                )
-                .map_err(|e| std::io::Error::other(e.to_string()))
-            });
-            r.map_err(|e| CliError::Write {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })
-        }
+        Some(path) => outputs.add_with(path, |tmp| {
+            record_run(
+                RerunSink::File(tmp),
+                sc.name(),
+                &sc.closed_loop,
+                trace,
+                sc.force_limit,
+                text,
+            )
+            .map_err(|e| e.to_string())
+        }),
     }
 }
 
-/// Writes the two SVG figures of a run into `dir`, returning their file names.
+/// Stages the two SVG figures of a run in `dir`, returning their file names.
 pub fn write_figures(
+    outputs: &mut super::Outputs,
     dir: &Path,
     sc: &Scenario,
     trace: &Trace,
@@ -111,9 +107,7 @@ pub fn write_figures(
         .map_err(|e| w(&dir.join(&e_name), e))?;
     let forces = plot_forces(&format!("{}: (b) forces", sc.name()), trace, sc.force_limit)
         .map_err(|e| w(&dir.join(&f_name), e))?;
-    write_atomic(&dir.join(&e_name), errors.as_bytes())
-        .map_err(|e| w(&dir.join(&e_name), e.to_string()))?;
-    write_atomic(&dir.join(&f_name), forces.as_bytes())
-        .map_err(|e| w(&dir.join(&f_name), e.to_string()))?;
+    outputs.add(&dir.join(&e_name), errors.as_bytes())?;
+    outputs.add(&dir.join(&f_name), forces.as_bytes())?;
     Ok((e_name, f_name))
 }

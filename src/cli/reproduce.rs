@@ -167,6 +167,15 @@ fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError>
 
 /// `deburr reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
+    // Every output is checked before the work, and written all or none after it.
+    for (flag, dir) in [("--rerun", &args.rerun), ("--out", &args.out)] {
+        if let Some(dir) = dir {
+            super::Outputs::check_dir(flag, dir)?;
+        }
+    }
+    if let Some(path) = &args.json {
+        super::Outputs::check("--json", path)?;
+    }
     if let Some(n) = args.seeds {
         if args.law != LawArg::Thesis {
             return Err(CliError::Argument {
@@ -177,6 +186,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         }
         return over_seeds(n, args.out.as_deref());
     }
+    let mut outputs = super::Outputs::default();
     let Reproduction {
         scenarios,
         runs,
@@ -233,10 +243,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         outcomes.len()
     );
     for dir in [&args.rerun, &args.out].into_iter().flatten() {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Write {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
+        super::create_dir(dir)?;
     }
     let mut figures = Vec::new();
     for sc in &scenarios {
@@ -249,10 +256,10 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         if let Some(dir) = &args.rerun {
             let text = super::recording::scenario_text(sc, summary, &outcomes);
             let path = dir.join(format!("{}.rrd", sc.name()));
-            super::recording::write_recording(Some(&path), sc, trace, &text)?;
+            super::recording::write_recording(&mut outputs, Some(&path), sc, trace, &text)?;
         }
         if let Some(dir) = &args.out {
-            let (e, f) = super::recording::write_figures(dir, sc, trace)?;
+            let (e, f) = super::recording::write_figures(&mut outputs, dir, sc, trace)?;
             figures.push((sc.name().to_string(), e, f));
         }
     }
@@ -266,10 +273,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
     if let Some(dir) = &args.out {
         let report = crate::record::reproduce_report(&summaries, &figures, &outcomes);
         let path = dir.join("report.md");
-        crate::record::write_atomic(&path, report.as_bytes()).map_err(|e| CliError::Write {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        outputs.add(&path, report.as_bytes())?;
         out += &format!(
             "wrote {} figures and {}\n",
             2 * figures.len(),
@@ -279,11 +283,9 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
     if let Some(path) = &args.json {
         let v = serde_json::json!({ "summaries": summaries, "claims": outcomes });
         let text = serde_json::to_string_pretty(&v).expect("serialisable") + "\n";
-        crate::record::write_atomic(path, text.as_bytes()).map_err(|e| CliError::Write {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        outputs.add(path, text.as_bytes())?;
         out += &format!("wrote {}\n", path.display());
     }
+    outputs.commit()?;
     Ok(out)
 }

@@ -7,7 +7,6 @@ use serde::Serialize;
 
 use super::CliError;
 use crate::analysis::{compare_traces, ColumnDifference, Summary};
-use crate::record::write_atomic;
 use crate::scenario::{self, Scenario, BUILTIN};
 use crate::sim::{simulate, Method, SolverStats, Trace};
 
@@ -114,18 +113,44 @@ pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), 
 /// `deburr run`.
 pub fn run(args: &RunArgs) -> Result<String, CliError> {
     let mut sc = scenario::load(&args.scenario)?;
-    if let Some(r) = args.rtol {
-        if !(r > 1e-14 && r < 0.1) {
-            return Err(CliError::Argument {
-                field: "--rtol".into(),
-                value: r.to_string(),
-                rule: "must lie in (1e-14, 0.1)".into(),
-            });
+    // Every output is checked before the run, and written all or none after it.
+    for (flag, path) in [
+        ("--csv", &args.csv),
+        ("--json", &args.json),
+        ("--rerun", &args.rerun),
+    ] {
+        if let Some(path) = path {
+            super::Outputs::check(flag, path)?;
         }
-        sc.options.rtol = r;
     }
+    if let Some(dir) = &args.figures {
+        super::Outputs::check_dir("--figures", dir)?;
+    }
+    let mut outputs = super::Outputs::default();
     if let Some(m) = &args.method {
         sc.options.method = parse_method(m)?;
+    }
+    let method = sc.options.method;
+    let bad_rtol = |r: f64, rule: String| CliError::Argument {
+        field: "--rtol".into(),
+        value: r.to_string(),
+        rule,
+    };
+    // The scenario's own rtol is checked again too: `--method` may change the range.
+    let r = args.rtol.unwrap_or(sc.options.rtol);
+    sc.options.rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;
+    if args.convergence {
+        let fine = sc.options.rtol / 100.0;
+        method.check_rtol(fine).map_err(|_| {
+            bad_rtol(
+                sc.options.rtol,
+                format!(
+                    "--convergence re-runs at rtol/100, so rtol must be ≥ {:e} for method {}",
+                    100.0 * method.min_rtol(),
+                    method.name()
+                ),
+            )
+        })?;
     }
     let (trace, stats) = run_scenario(&sc, false)?;
     let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
@@ -136,9 +161,10 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         let (reference, _) = run_scenario(&fine, false)?;
         let columns = compare_traces(&trace, &reference);
         let tolerance = CONVERGENCE_FACTOR * sc.options.rtol;
-        let passed = columns.iter().all(|c| c.relative <= tolerance);
+        let passed = columns.iter().all(|c| c.passes(tolerance));
         out += &format!(
-            "convergence: against rtol = {:.1e}; a column passes when max|diff|/max|value| ≤ {tolerance:.1e}\n",
+            "convergence: against rtol = {:.1e}; a column passes when max|diff| ≤ {tolerance:.1e} × \
+             max|value|, or is below its absolute floor (1 nm, 1 µN, 1 µN·m: round-off)\n",
             fine.options.rtol
         );
         for c in &columns {
@@ -148,7 +174,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
                 c.max_abs,
                 c.scale,
                 c.relative,
-                if c.relative <= tolerance {
+                if c.passes(tolerance) {
                     "ok"
                 } else {
                     "ABOVE TOLERANCE"
@@ -171,15 +197,12 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         None
     };
     if let Some(path) = &args.csv {
-        write_atomic(path, trace.to_csv().as_bytes()).map_err(|e| CliError::Write {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        outputs.add(path, trace.to_csv().as_bytes())?;
         out += &format!("wrote {} ({} rows)\n", path.display(), trace.samples.len());
     }
     if let Some(dir) = &args.figures {
         super::create_dir(dir)?;
-        let (e, f) = super::recording::write_figures(dir, &sc, &trace)?;
+        let (e, f) = super::recording::write_figures(&mut outputs, dir, &sc, &trace)?;
         let mut names = vec![e, f];
         if let Some(est) = crate::analysis::estimation::loop_estimates(&sc.closed_loop, &trace) {
             let name = format!("{}_estimates.svg", sc.name());
@@ -192,7 +215,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
                 path: path.display().to_string(),
                 message: e,
             })?;
-            super::write(&path, svg.as_bytes())?;
+            outputs.add(&path, svg.as_bytes())?;
             names.push(name);
         }
         out += &format!("wrote {} in {}\n", names.join(", "), dir.display());
@@ -204,6 +227,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
             &super::recording::own_outcomes(&sc, &trace, stats),
         );
         super::recording::write_recording(
+            &mut outputs,
             if args.connect {
                 None
             } else {
@@ -231,13 +255,24 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
             convergence: convergence.as_ref(),
         };
         let text = serde_json::to_string_pretty(&report).expect("serialisable") + "\n";
-        write_atomic(path, text.as_bytes()).map_err(|e| CliError::Write {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        outputs.add(path, text.as_bytes())?;
         out += &format!("wrote {}\n", path.display());
     }
-    Ok(out)
+    outputs.commit()?;
+    match &convergence {
+        Some(c) if !c.passed => Err(CliError::CheckFailed {
+            report: out,
+            message: format!(
+                "{}: not converged: {} of {} outputs differ from the rtol = {:e} run by more than \
+                 the stated tolerance",
+                sc.name(),
+                c.columns.iter().filter(|d| !d.passes(c.tolerance)).count(),
+                c.columns.len(),
+                c.reference_rtol
+            ),
+        }),
+        _ => Ok(out),
+    }
 }
 
 /// `deburr list`.

@@ -201,7 +201,14 @@ fn verdicts<'a>(modes: impl Iterator<Item = (&'a str, bool)>) -> String {
 /// `deburr sensitivity`: the verdict first (how many claims change), then the page, or with
 /// `--out` the file written.
 pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
+    if let Some(dir) = &args.figures {
+        super::Outputs::check_dir("--figures", dir)?;
+    }
+    if let Some(path) = &args.out {
+        super::Outputs::check("--out", path)?;
+    }
     let (table, figures) = sensitivity()?;
+    let mut outputs = super::Outputs::default();
     let changed = table
         .split("## Claims whose verdict changes with the law")
         .nth(1)
@@ -223,13 +230,15 @@ pub fn run(args: &SensitivityArgs) -> Result<String, CliError> {
     if let Some(dir) = &args.figures {
         super::create_dir(dir)?;
         for (name, svg) in &figures {
-            super::write(&dir.join(name), svg.as_bytes())?;
+            outputs.add(&dir.join(name), svg.as_bytes())?;
         }
         wrote += &format!("wrote {} figures in {}\n", figures.len(), dir.display());
     }
     if let Some(path) = &args.out {
-        super::write(path, table.as_bytes())?;
+        outputs.add(path, table.as_bytes())?;
+        outputs.commit()?;
         return Ok(format!("{verdict}{wrote}wrote {}\n", path.display()));
     }
+    outputs.commit()?;
     Ok(format!("{verdict}{wrote}\n{table}"))
 }

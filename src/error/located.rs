@@ -37,7 +37,10 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
         return message.to_string();
     };
     let at_line = text[..span.start.min(text.len())].matches('\n').count();
-    let column = span.start - text[..span.start.min(text.len())].rfind('\n').map_or(0, |p| p + 1);
+    let column = span.start
+        - text[..span.start.min(text.len())]
+            .rfind('\n')
+            .map_or(0, |p| p + 1);
     let header = lines.get(at_line).and_then(|l| header_of(l));
     let syntax = text.parse::<toml::Table>().is_err();
     let Some((array, table)) = header.filter(|_| !syntax) else {
@@ -52,11 +55,7 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
                 let path = enclosing_table(&lines, at_line)
                     .map(|t| format!("{t}.{key}"))
                     .unwrap_or_else(|| key.to_string());
-                format!(
-                    "line {}: {path} = {}: {message}",
-                    at_line + 1,
-                    cut(value)
-                )
+                format!("line {}: {path} = {}: {message}", at_line + 1, cut(value))
             }
             None => format!(
                 "line {}, column {}: {message}\n  {} | {}",
@@ -85,11 +84,7 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
             cut(value)
         ),
         None if keys.is_empty() => format!("line {}: [{path}]: {message}", start + 1),
-        None => format!(
-            "line {}: [{path}] {}: {message}",
-            start + 1,
-            keys.join(".")
-        ),
+        None => format!("line {}: [{path}] {}: {message}", start + 1, keys.join(".")),
     }
 }
 

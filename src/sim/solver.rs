@@ -44,6 +44,30 @@ impl Method {
             Method::Bdf => "bdf",
         }
     }
+
+    /// The tightest relative tolerance the method reaches on these scenarios: 1e-12 for the
+    /// explicit pairs (at 1e-13 the step falls below what f64 resolves at t ≈ 10 s), 1e-10
+    /// for the implicit ones (at 1e-11 TR-BDF2's Newton iteration, and at 1e-12 BDF's, stop
+    /// converging on simulation 1's contact). Measured; docs/scenarios.md, "solver".
+    pub fn min_rtol(&self) -> f64 {
+        match self {
+            Method::Dopri5 | Method::Tsit45 => 1e-12,
+            Method::Esdirk34 | Method::TrBdf2 | Method::Bdf => 1e-10,
+        }
+    }
+
+    /// `Ok(rtol)` if the method can be asked for it: min_rtol ≤ rtol < 0.1, else the rule broken.
+    pub fn check_rtol(&self, rtol: f64) -> Result<f64, String> {
+        if rtol >= self.min_rtol() && rtol < 0.1 {
+            Ok(rtol)
+        } else {
+            Err(format!(
+                "must lie in [{:e}, 0.1) for method {} (docs/scenarios.md)",
+                self.min_rtol(),
+                self.name()
+            ))
+        }
+    }
 }
 
 /// How to integrate.

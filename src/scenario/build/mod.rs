@@ -436,9 +436,9 @@ impl Builder<'_> {
     }
 
     fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {
-        if !(s.rtol > 1e-14 && s.rtol < 0.1) {
-            return Err(self.invalid("solver.rtol", s.rtol, "must lie in (1e-14, 0.1)"));
-        }
+        s.method
+            .check_rtol(s.rtol)
+            .map_err(|rule| self.invalid("solver.rtol", s.rtol, &rule))?;
         let dt = self.positive("solver.output_interval", s.output_interval)?;
         if dt > duration {
             return Err(self.invalid("solver.output_interval", dt, "must not exceed duration"));
