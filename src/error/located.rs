@@ -41,7 +41,12 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
         - text[..span.start.min(text.len())]
             .rfind('\n')
             .map_or(0, |p| p + 1);
-    let header = lines.get(at_line).and_then(|l| header_of(l));
+    // A key missing from the top level is pointed at the whole document.
+    let whole = span.start == 0 && span.end >= text.trim_end().len();
+    let header = lines
+        .get(at_line)
+        .and_then(|l| header_of(l))
+        .filter(|_| !whole);
     let syntax = text.parse::<toml::Table>().is_err();
     let Some((array, table)) = header.filter(|_| !syntax) else {
         let line = lines.get(at_line).copied().unwrap_or("");

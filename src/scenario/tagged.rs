@@ -39,8 +39,11 @@ fn from_table<T: DeserializeOwned, E: Error>(mut table: toml::Table) -> Result<T
         Some(toml::Value::String(kind)) => kind,
         Some(other) => {
             return Err(E::custom(format!(
-                "`kind` must be a string, not a {}\nin `kind`",
-                other.type_str()
+                "`kind` must be a string, not {}\nin `kind`",
+                match other.type_str() {
+                    t @ ("integer" | "array") => format!("an {t}"),
+                    t => format!("a {t}"),
+                }
             )))
         }
         None => return Err(E::missing_field("kind")),
