@@ -130,10 +130,7 @@ fn scenario_text(name: &str) -> String {
 }
 
 fn case_dir(tag: &str, i: usize) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "deburr-malformed-{tag}-{}-{i}",
-        std::process::id()
-    ));
+    let d = std::env::temp_dir().join(format!("deburr-malformed-{tag}-{}-{i}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -207,7 +204,11 @@ fn a_ten_megabyte_line_is_not_echoed() {
     let args = vec!["run".to_string(), "long.toml".to_string()];
     judge(&args, &dir, &["missing field `contour`".into()]).unwrap();
     // A syntax error on that line quotes a stretch of it, not the line.
-    std::fs::write(dir.join("long.toml"), long.replace("\"\nduration", "\" x\nduration")).unwrap();
+    std::fs::write(
+        dir.join("long.toml"),
+        long.replace("\"\nduration", "\" x\nduration"),
+    )
+    .unwrap();
     judge(&args, &dir, &["line 2, column".into(), "…".into()]).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -229,7 +230,10 @@ fn a_hundred_thousand_burrs_are_refused_at_once() {
     let o = judge(
         &args,
         &dir,
-        &["invalid edge.burrs = 100001 entries".into(), "at most 100".into()],
+        &[
+            "invalid edge.burrs = 100001 entries".into(),
+            "at most 100".into(),
+        ],
     )
     .unwrap();
     assert!(o.elapsed < Duration::from_secs(10), "{:?}", o.elapsed);
