@@ -49,6 +49,26 @@ impl fmt::Display for Sig {
     }
 }
 
+/// `x` with `decimals` decimals where that shows it (|x| ≥ 10^−decimals, or 0), else in
+/// scientific notation with 2 decimals: 1e-10 m in µm is `1.00e-4`, never `0.000` or `-0.000`.
+/// Width and alignment flags apply to the whole (`{:>10}`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fixed(pub f64, pub usize);
+
+impl fmt::Display for Fixed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (x, d) = (self.0, self.1);
+        let s = if x == 0.0 {
+            format!("{:.*}", d, 0.0)
+        } else if !x.is_finite() || x.abs() >= 10f64.powi(-(d as i32)) {
+            format!("{x:.d$}")
+        } else {
+            format!("{x:.2e}")
+        };
+        f.pad(&s)
+    }
+}
+
 /// `text` re-printed as [`Num`] if it is a finite or infinite number, else unchanged: a value
 /// that reached an error message through `f64`'s `Display` (which never uses an exponent).
 pub fn tidy(text: &str) -> String {
@@ -85,6 +105,22 @@ mod tests {
         assert_eq!(Sig(-0.0, 3).to_string(), "0");
         assert_eq!(Sig(123456.7, 3).to_string(), "123000");
         assert_eq!(Sig(2.0 / 3.0, 4).to_string(), "0.6667");
+    }
+
+    #[test]
+    fn fixed_never_prints_a_small_number_as_zero() {
+        assert_eq!(format!("{:>9}", Fixed(1e-4, 3)), "  1.00e-4");
+        assert_eq!(Fixed(-1e-4, 3).to_string(), "-1.00e-4");
+        assert_eq!(Fixed(-0.0, 3).to_string(), "0.000");
+        assert_eq!(Fixed(12.3456, 3).to_string(), "12.346");
+        assert_eq!(Fixed(0.001, 3).to_string(), "0.001");
+        for x in [1e-10, -3e-7, 2.5e-4] {
+            let s = Fixed(x, 3).to_string();
+            assert!(
+                (s.parse::<f64>().unwrap() - x).abs() <= 0.01 * x.abs(),
+                "{s}"
+            );
+        }
     }
 
     #[test]

@@ -85,13 +85,13 @@ impl Summary {
 
     /// A readable table with units.
     pub fn to_text(&self) -> String {
-        let um = |x: f64| x * 1e6;
+        let um = |x: f64| crate::number::Fixed(x * 1e6, 3);
         let kgf = |x: f64| x / KGF;
         let mut s = format!(
             "scenario {}  (statistics over t = {:.2} … {:.2} s)\n\
              position error     max|e|        mean          RMS\n\
-             \x20 normal  e_n   {:>10.3} µm {:>10.3} µm {:>10.3} µm\n\
-             \x20 tangent e_t   {:>10.3} µm {:>10.3} µm {:>10.3} µm\n\
+             \x20 normal  e_n   {:>10} µm {:>10} µm {:>10} µm\n\
+             \x20 tangent e_t   {:>10} µm {:>10} µm {:>10} µm\n\
              force              time average  max           min\n\
              \x20 normal  F_n   {:>8.3} N ({:.3} kgf) {:>8.3} N {:>8.3} N\n\
              \x20 tangent F_t   {:>8.3} N ({:.3} kgf) {:>8.3} N {:>8.3} N\n",

@@ -121,6 +121,9 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     ] {
         if let Some(path) = path {
             super::Outputs::check(flag, path)?;
+            if flag == "--csv" {
+                super::Outputs::check(flag, &path.with_extension("schema.json"))?;
+            }
         }
     }
     if let Some(dir) = &args.figures {
@@ -198,7 +201,16 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     };
     if let Some(path) = &args.csv {
         outputs.add(path, trace.to_csv().as_bytes())?;
-        out += &format!("wrote {} ({} rows)\n", path.display(), trace.samples.len());
+        outputs.add(
+            &path.with_extension("schema.json"),
+            trace.csv_schema().as_bytes(),
+        )?;
+        out += &format!(
+            "wrote {} ({} rows; units in {})\n",
+            path.display(),
+            trace.samples.len(),
+            path.with_extension("schema.json").display()
+        );
     }
     if let Some(dir) = &args.figures {
         super::create_dir(dir)?;

@@ -123,6 +123,9 @@ pub struct SolverStats {
 /// A run that could not be completed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
+    /// The run could not be set up (before any time passed).
+    #[error("the run cannot be set up: {message}")]
+    Setup { message: String },
     #[error("the ODE solver failed at t = {t} s: {message}")]
     Solver { t: f64, message: String },
     #[error("the task Jacobian is singular at t = {t} s (a path through a singularity)")]
@@ -164,8 +167,7 @@ pub fn simulate(
 ) -> Result<(Trace, SolverStats), SimError> {
     if let Some(imp) = &cl.implementation {
         if cl.adaptation.is_some() {
-            return Err(SimError::Solver {
-                t: 0.0,
+            return Err(SimError::Setup {
                 message: "the adaptive plan runs in the continuous loop only, not with a digital \
                           implementation (docs/adaptive.md)"
                     .into(),
@@ -177,8 +179,7 @@ pub fn simulate(
     let adaptive = match &cl.adaptation {
         Some(a) => Some(Adaptive {
             plan: *a,
-            stock: Edge::new(a.stock, vec![]).map_err(|e| SimError::Solver {
-                t: 0.0,
+            stock: Edge::new(a.stock, vec![]).map_err(|e| SimError::Setup {
                 message: e.to_string(),
             })?,
             ready: Cell::new(false),
@@ -227,14 +228,12 @@ pub fn simulate(
             }
         })
         .build();
-    let mut problem = build.map_err(|e| SimError::Solver {
-        t: 0.0,
+    let mut problem = build.map_err(|e| SimError::Setup {
         message: e.to_string(),
     })?;
     problem.ode_options.max_number_timesteps = opts.max_steps;
     problem.ode_options.max_error_test_failures = 100;
-    let err = |e: diffsol::DiffsolError| SimError::Solver {
-        t: 0.0,
+    let err = |e: diffsol::DiffsolError| SimError::Setup {
         message: e.to_string(),
     };
     let (trace, mut stats) = match opts.method {

@@ -66,6 +66,57 @@ impl Trace {
     pub const CSV_HEADER: &'static str =
         "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2,f_sensor_n,f_sensor_t";
 
+    /// Each CSV column's (name, unit, meaning), in [`Trace::CSV_HEADER`]'s order
+    /// (docs/recordings.md).
+    pub const CSV_COLUMNS: [(&'static str, &'static str, &'static str); 21] = [
+        ("t", "s", "time"),
+        ("x", "m", "tool point, base frame"),
+        ("y", "m", "tool point, base frame"),
+        ("e_n", "m", "tracking error X_d − X, normal task coordinate"),
+        (
+            "e_t",
+            "m",
+            "tracking error X_d − X, tangential task coordinate",
+        ),
+        ("f_n", "N", "grinding force (2.17), normal"),
+        ("f_t", "N", "grinding force (2.17), tangential"),
+        ("tau1", "N·m", "joint 1 torque as applied"),
+        ("tau2", "N·m", "joint 2 torque as applied"),
+        (
+            "mode",
+            "",
+            "the controller's gain mode, by name (see `modes`)",
+        ),
+        ("depth", "m", "depth of cut d"),
+        ("v_n", "m/s", "tool speed into the material"),
+        ("v_t", "m/s", "tool speed along the edge"),
+        ("contact", "0/1", "d > 0"),
+        ("saturated", "0/1", "a joint torque at its limit"),
+        ("q1", "rad", "joint 1 angle"),
+        ("q2", "rad", "joint 2 angle"),
+        ("qd1", "rad/s", "joint 1 velocity"),
+        ("qd2", "rad/s", "joint 2 velocity"),
+        ("f_sensor_n", "N", "force reading before noise, normal"),
+        ("f_sensor_t", "N", "force reading before noise, tangential"),
+    ];
+
+    /// The sidecar that gives the CSV's units (`FILE.schema.json` beside `FILE.csv`): schema
+    /// version, each column's name, unit and meaning, and the gain modes by index (the index
+    /// the Rerun recording's `state/mode` plots).
+    pub fn csv_schema(&self) -> String {
+        let columns: Vec<_> = Self::CSV_COLUMNS
+            .iter()
+            .map(|(name, unit, what)| serde_json::json!({"name": name, "unit": unit, "what": what}))
+            .collect();
+        let v = serde_json::json!({
+            "schema_version": 1,
+            "format": "deburr run --csv: one row per output sample, full precision",
+            "columns": columns,
+            "modes": self.mode_names,
+        });
+        serde_json::to_string_pretty(&v).expect("plain values serialise") + "\n"
+    }
+
     /// The trace as CSV text, one row per sample, full precision (`{:e}` round-trips f64).
     pub fn to_csv(&self) -> String {
         let mut s = String::with_capacity(self.samples.len() * 200 + 100);
@@ -100,5 +151,19 @@ impl Trace {
             );
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Trace;
+
+    #[test]
+    fn the_csv_schema_names_the_header_s_columns_in_order() {
+        let names: Vec<&str> = Trace::CSV_COLUMNS.iter().map(|c| c.0).collect();
+        assert_eq!(names.join(","), Trace::CSV_HEADER);
+        assert!(Trace::CSV_COLUMNS
+            .iter()
+            .all(|c| c.0 == "mode" || !c.1.is_empty()));
     }
 }
