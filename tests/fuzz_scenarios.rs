@@ -57,6 +57,7 @@ fn execute_unclocked(text: &str) -> Result<(), TestCaseError> {
             // A mutant made stiff (a gain of 1e6 under an explicit method) is refused by the
             // step limit as it would be on a long run, not left to take minutes.
             sc.options.max_steps = MAX_STEPS;
+            sc.options.max_events = MAX_STEPS / 10;
             if deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).is_ok() {
                 RAN.fetch_add(1, Ordering::Relaxed);
             }
@@ -79,6 +80,21 @@ proptest! {
     ) {
         let text = apply_edits(BUILTIN[which].1, &edits);
         execute(&text)?;
+    }
+}
+
+/// Replays one input (a file named by `DEBURR_FUZZ_REPLAY`) through the fuzz target, e.g. a
+/// failing case printed by `mutated_scenarios_never_panic`.
+#[test]
+fn replay() {
+    if let Ok(path) = std::env::var("DEBURR_FUZZ_REPLAY") {
+        let text = std::fs::read_to_string(&path).expect("a readable file");
+        let start = std::time::Instant::now();
+        let r = execute_unclocked(&text);
+        println!(
+            "replay {path}: {r:?} in {:.3} s",
+            start.elapsed().as_secs_f64()
+        );
     }
 }
 

@@ -19,6 +19,9 @@ pub struct Ellipse {
     pub h: f64,
 }
 
+/// The tightest radius of curvature an ellipse contour may have, m (the thesis' ellipse: 0.1 m).
+pub const MIN_BEND_RADIUS: f64 = 1e-3;
+
 impl Ellipse {
     /// Simulation 10's ellipse: a = 0.4, b = 0.2, g = 0, h = 0.25 m (docs/conventions.md).
     pub const THESIS: Ellipse = Ellipse {
@@ -28,13 +31,29 @@ impl Ellipse {
         h: 0.25,
     };
 
-    /// An ellipse with a, b > 0 and finite centre.
+    /// An ellipse with a, b > 0, g, h finite and no bend tighter than [`MIN_BEND_RADIUS`].
     pub fn new(a: f64, b: f64, g: f64, h: f64) -> Result<Self, ModelError> {
         for (field, v) in [("a", a), ("b", b)] {
             require_positive(field, v)?;
         }
         for (field, v) in [("g", g), ("h", h)] {
             require_finite(field, v)?;
+        }
+        // The sharpest bend, at the ends of the longer axis: radius of curvature min(a²/b, b²/a).
+        let sharpest = (a * a / b).min(b * b / a);
+        if !(sharpest >= MIN_BEND_RADIUS) {
+            let (field, v) = if a >= b { ("b", b) } else { ("a", a) };
+            return Err(ModelError::invalid(
+                field,
+                v,
+                format!(
+                    "the ellipse's sharpest bend, min(a²/b, b²/a) = {} m, must be at least {} m \
+                     (a tighter bend is below what the force law resolves: the wheel's contact \
+                     is 5 mm long)",
+                    crate::number::Sig(sharpest, 3),
+                    MIN_BEND_RADIUS
+                ),
+            ));
         }
         Ok(Ellipse { a, b, g, h })
     }
