@@ -6,9 +6,14 @@ use crate::analysis::stability::{Analysis, Passivity, RobustnessMap};
 /// The readable summary.
 pub fn stability_summary(a: &Analysis) -> String {
     let op = &a.operating_point;
-    let mut s = format!(
-        "scenario {}\noperating point: {}\n  d0 = {:.4} mm, v_n = {:.3e} m/s, v_t = {:.5} m/s, F_n = {:.3} N, F_t = {:.3} N\n",
-        a.scenario, op.definition, op.depth * 1e3, op.v_n, op.v_t, op.f_n, op.f_t
+    let v = &a.verdict;
+    let mut s = format!("scenario {} — verdict: {}\n", a.scenario, v.summary);
+    for m in &v.modes {
+        s += &format!("  {:<28} {}: {}\n", m.mode, m.class.label(), m.reason);
+    }
+    s += &format!(
+        "operating point: {}\n  d0 = {:.4} mm, v_n = {:.3e} m/s, v_t = {:.5} m/s, F_n = {:.3} N, F_t = {:.3} N\n",
+        op.definition, op.depth * 1e3, op.v_n, op.v_t, op.f_n, op.f_t
     );
     for m in &a.modes {
         s += &format!(
@@ -25,10 +30,12 @@ pub fn stability_summary(a: &Analysis) -> String {
         );
         for p in &m.poles {
             s += &format!(
-                "  λ = {:>12.4e} {:+.4e} i  ζ = {:>7.4}  ω_n = {:.4e} rad/s  τ = {}\n",
+                "  λ = {:>12.4e} {:+.4e} i  ζ = {:>7}  ω_n = {:.4e} rad/s  τ = {}\n",
                 p.re,
                 p.im,
-                p.damping,
+                p.damping
+                    .map(|z| format!("{z:.4}"))
+                    .unwrap_or("— (λ = 0: marginal)".into()),
                 p.natural_frequency,
                 p.time_constant
                     .map(|t| format!("{t:.4e} s"))

@@ -55,6 +55,8 @@ pub struct CriticalGain {
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {
     pub scenario: String,
+    /// The answer first: per mode and overall, against the task's duration.
+    pub verdict: super::Verdict,
     pub operating_point: OperatingPoint,
     pub modes: Vec<ModeReport>,
     pub common_lyapunov_p: Option<Vec<Vec<f64>>>,
@@ -397,8 +399,16 @@ pub fn assess(
     .iter()
     .map(|(n, b)| environment_passivity(&flat, &op, *b, n))
     .collect();
+    let verdict = super::overall(
+        modes
+            .iter()
+            .map(|m| super::classify(&m.name, &m.poles, opts.t_end))
+            .collect(),
+        opts.t_end,
+    );
     Ok((
         Analysis {
+            verdict,
             scenario: name.to_string(),
             operating_point: op,
             modes,

@@ -3,13 +3,14 @@
 use faer::Mat;
 use nalgebra::DMatrix;
 
-/// One eigenvalue λ = re + i·im (1/s) with its damping ratio ζ = −re/|λ|, natural frequency
-/// ω_n = |λ| (rad/s) and time constant τ = −1/re (s, for re < 0).
+/// One eigenvalue λ = re + i·im (1/s) with its damping ratio ζ = −re/|λ| (none for λ = 0, a
+/// marginal mode), natural frequency ω_n = |λ| (rad/s) and time constant τ = −1/re (s, for
+/// re < 0).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Pole {
     pub re: f64,
     pub im: f64,
-    pub damping: f64,
+    pub damping: Option<f64>,
     pub natural_frequency: f64,
     pub time_constant: Option<f64>,
 }
@@ -30,16 +31,13 @@ pub fn eigen_analysis(a: &DMatrix<f64>) -> Vec<Pole> {
             Pole {
                 re,
                 im,
-                damping: if w > 0.0 { -re / w } else { 1.0 },
+                damping: (w > 0.0).then(|| -re / w),
                 natural_frequency: w,
                 time_constant: (re < 0.0).then(|| -1.0 / re),
             }
         })
         .collect();
-    poles.sort_by(|p, q| {
-        p.re.partial_cmp(&q.re)
-            .unwrap()
-            .then(p.im.partial_cmp(&q.im).unwrap())
-    });
+    // total_cmp: a NaN (from a matrix with one) sorts last instead of panicking.
+    poles.sort_by(|p, q| p.re.total_cmp(&q.re).then(p.im.total_cmp(&q.im)));
     poles
 }

@@ -13,6 +13,7 @@ mod frozen;
 mod linearise;
 mod passivity;
 mod robustness;
+mod verdict;
 
 /// Exact rational arithmetic shared with the sampled-data certificates.
 pub(crate) mod exact {
@@ -50,3 +51,4 @@ pub use robustness::{
     grid_attempts, grid_operating_point, map_abscissa, stability_point, OperatingPointSpec,
     RobustnessMap, LAMBDA_RANGE, MARGINAL, STABILITY_METRICS,
 };
+pub use verdict::{classify, overall, Class, ModeVerdict, Verdict};

@@ -1,6 +1,6 @@
 //! Constants of the grinding process.
 
-use crate::error::{require_non_negative, require_positive, ModelError};
+use crate::error::{require_positive, ModelError};
 
 /// One kilogram-force in newtons (docs/conventions.md: the thesis quotes forces in "kg").
 pub const KGF: f64 = 9.80665;
@@ -91,7 +91,7 @@ impl GrindingParams {
         ] {
             require_positive(field, v)?;
         }
-        require_non_negative("mu", self.mu)?;
+        require_friction("mu", self.mu)?;
         Ok(())
     }
 
@@ -103,5 +103,22 @@ impl GrindingParams {
     /// σ_n = (0.285 D/d + 1) b/Λm of (2.17) at depth d > 0, N·s/m².
     pub fn sigma_n(&self, d: f64) -> f64 {
         (PLUNGE_COEFFICIENT * self.wheel_diameter / d + 1.0) * self.sigma_t()
+    }
+}
+
+/// The largest friction coefficient μ = F_t/F_n of grinding a scenario may give (the thesis' is
+/// 0.7; a wheel pulling ten times harder along the edge than into it is no grinding process).
+pub const MAX_FRICTION: f64 = 10.0;
+
+/// `mu` if 0 ≤ μ ≤ [`MAX_FRICTION`], else an error naming `field`.
+pub fn require_friction(field: &str, mu: f64) -> Result<f64, ModelError> {
+    if mu.is_finite() && (0.0..=MAX_FRICTION).contains(&mu) {
+        Ok(mu)
+    } else {
+        Err(ModelError::invalid(
+            field,
+            mu,
+            format!("must lie in [0, {MAX_FRICTION}] (F_t/F_n of grinding)"),
+        ))
     }
 }

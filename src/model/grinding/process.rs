@@ -91,7 +91,7 @@ impl MaterialSection {
         }
         require_positive("removal_factor", self.removal_factor)?;
         if let Some(mu) = self.mu {
-            require_non_negative("mu", mu)?;
+            super::params::require_friction("mu", mu)?;
         }
         Ok(())
     }
