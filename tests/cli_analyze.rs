@@ -32,6 +32,7 @@ fn analyze_writes_json_report_and_certificates() {
     let o = deburr(&[
         "analyze",
         "sim5",
+        "--maps",
         "--grid",
         "2",
         "--json",

@@ -61,7 +61,7 @@ fn invalid_scenarios_are_rejected() {
         ),
         (
             SIM5.replace("rtol = 1e-6", "rtol = 2.0"),
-            &["solver.rtol", "2", "(1e-14, 0.1)"],
+            &["solver.rtol", "2", "[1e-12, 0.1) for method dopri5"],
         ),
         // Output buffers bounded before a run asks for them (they aborted with SIGABRT).
         (
@@ -143,7 +143,7 @@ fn invalid_lspb_and_mass() {
     let sim3 = include_str!("../scenarios/sim3.toml");
     let e = parse(&sim3.replace("speed = 0.015", "speed = 0.009")).unwrap_err();
     assert!(
-        e.contains("trajectory.v") && e.contains("0.009") && e.contains("< |v| ≤"),
+        e.contains("trajectory.speed = 0.009") && e.contains("0.01 < |speed| ≤ 0.02 m/s"),
         "{e}"
     );
     let e = parse(&sim3.replace("mass = [2.5, 2.5]", "mass = [-2.5, 2.5]")).unwrap_err();

@@ -1,5 +1,5 @@
 //! The committed stability reports (docs/stability/simN_stability.json, written by
-//! `deburr analyze all --out docs/stability --certificates proofs/certificates`) are what the
+//! `deburr analyze all --maps --out docs/stability --certificates proofs/certificates`) are what the
 //! code computes now: for each thesis scenario a fresh assessment (without the robustness maps,
 //! which take minutes) agrees with the committed JSON, and every certificate it finds is
 //! committed in proofs/certificates/.

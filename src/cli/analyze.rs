@@ -37,8 +37,12 @@ pub struct AnalyzeArgs {
     /// Time of the operating point on the (flat-edge) run, s.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     time: f64,
-    /// Grid points per axis of the robustness maps (each point re-solves the operating point);
-    /// 0 skips the maps.
+    /// Compute the robustness maps over Λm, μ, depth and speed (3 × grid² operating points,
+    /// minutes; a progress bar shows them). Without it, no maps.
+    #[arg(long)]
+    maps: bool,
+    /// Grid points per axis of the robustness maps (with --maps; each point re-solves the
+    /// operating point); 0 skips the maps.
     #[arg(long, default_value_t = 8)]
     grid: usize,
     #[command(flatten)]
@@ -266,7 +270,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         });
     }
     // Everything is computed before anything is written.
-    let per = 3 * args.grid * args.grid;
+    let grid = if args.maps { args.grid } else { 0 };
+    let per = 3 * grid * grid;
     let bar = super::progress_bar((per * scenarios.len()) as u64, "robustness grid points");
     // Every flag is validated before anything is computed.
     let implementations: Vec<_> = scenarios
@@ -280,7 +285,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     let mut sampled = Vec::new();
     for ((sc, imp), base) in scenarios.iter().zip(&implementations).zip(&names) {
         let tick = || bar.inc(1);
-        results.push(analyze_scenario(sc, base, args.time, args.grid, &tick)?);
+        results.push(analyze_scenario(sc, base, args.time, grid, &tick)?);
         sampled.push(match imp {
             Some(imp) => Some(analyze_sampled(sc, imp, args.time)?),
             None => None,
