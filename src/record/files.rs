@@ -109,15 +109,21 @@ fn temp_for(target: &Path) -> std::io::Result<(PathBuf, std::fs::File)> {
     Ok((own, f))
 }
 
+/// (temporary file, target) for an output at `path`: the target checked, the temporary file
+/// created empty.
+fn staged(path: &Path) -> std::io::Result<(PathBuf, PathBuf)> {
+    let target = check_target(path)?;
+    let (tmp, _file) = temp_for(&target)?;
+    Ok((tmp, target))
+}
+
 /// Lets `write` fill a temporary file beside `path`, then renames it into place; on any error
 /// the temporary file is removed and `path` is left untouched.
 pub fn with_temp_file<E: From<std::io::Error>>(
     path: &Path,
     write: impl FnOnce(&Path) -> Result<(), E>,
 ) -> Result<(), E> {
-    let target = check_target(path)?;
-    let (tmp, file) = temp_for(&target)?;
-    drop(file);
+    let (tmp, target) = staged(path)?;
     let result = write(&tmp).and_then(|_| std::fs::rename(&tmp, &target).map_err(E::from));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -164,9 +170,7 @@ impl Batch {
         path: &Path,
         write: impl FnOnce(&Path) -> Result<(), E>,
     ) -> Result<(), E> {
-        let target = check_target(path)?;
-        let (tmp, file) = temp_for(&target)?;
-        drop(file);
+        let (tmp, target) = staged(path)?;
         // Staged before it is written, so that a failure removes it on drop.
         self.staged.push((tmp.clone(), target));
         write(&tmp)
