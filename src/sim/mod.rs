@@ -5,6 +5,7 @@ mod adaptive;
 mod closed_loop;
 pub mod digital;
 pub(crate) mod dopri5;
+mod method;
 mod solver;
 mod trace;
 
