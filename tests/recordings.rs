@@ -169,6 +169,11 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
         // torque limits logged beside the torques
         let lim = &d.scalars["torques/tau1_limit"][0].1;
         assert_eq!(lim, &vec![245.0, -245.0]);
+        // constants are logged at the run's two ends only, not once per sample
+        let rows = &d.scalars["torques/tau1_limit"];
+        assert_eq!(rows.len(), 2, "{name}: tau1_limit rows");
+        assert_eq!(rows[0].0, 0.0);
+        assert!((rows[1].0 - 10.0).abs() < 1e-9, "{name}: {}", rows[1].0);
 
         // the figures: well-formed SVG carrying the expected series
         for (file, wants) in [

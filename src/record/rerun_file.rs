@@ -182,15 +182,20 @@ fn write(
             rec.log(F_N_SENSOR, &Scalars::new([p.f_sensor[0]]))
                 .map_err(err)?;
         }
-        if let Some(l) = force_limit {
+        // The limits are constants: logged at the run's first and last sample only, which draws
+        // the same line across the plot as a row per sample would (two rows, not 10 001).
+        let ends = i == 0 || i + 1 == trace.samples.len();
+        if let (Some(l), true) = (force_limit, ends) {
             rec.log(F_LIMIT, &Scalars::new([l])).map_err(err)?;
         }
         rec.log(TAU1, &Scalars::new([p.tau1])).map_err(err)?;
         rec.log(TAU2, &Scalars::new([p.tau2])).map_err(err)?;
-        rec.log(TAU1_LIMIT, &Scalars::new([lim[0], -lim[0]]))
-            .map_err(err)?;
-        rec.log(TAU2_LIMIT, &Scalars::new([lim[1], -lim[1]]))
-            .map_err(err)?;
+        if ends {
+            rec.log(TAU1_LIMIT, &Scalars::new([lim[0], -lim[0]]))
+                .map_err(err)?;
+            rec.log(TAU2_LIMIT, &Scalars::new([lim[1], -lim[1]]))
+                .map_err(err)?;
+        }
         rec.log(MODE, &Scalars::new([p.mode as f64])).map_err(err)?;
         if let Some(e) = estimates.as_ref().map(|v| &v[i]) {
             if let (Some(l), Some(mu)) = (e.removal_parameter, e.mu) {
