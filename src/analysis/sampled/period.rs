@@ -163,7 +163,7 @@ pub fn period_map<T: Scalar>(
         &mut |_, _| false,
         magnitude,
     )
-    .map_err(|e| SampledError::Integration(format!("{e:?}")))?;
+    .map_err(|e| SampledError::Integration(e.to_string()))?;
     let st = task_state(
         &cl.arm,
         &cl.control_map,

@@ -34,14 +34,17 @@ pub enum Outcome {
 }
 
 /// Why one interval could not be integrated.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum StepFailure {
     /// The step size fell below 1e-14 of the interval or of t (a discontinuity it cannot cross,
     /// or a solution that blows up), at this time.
+    #[error("the step size underflowed at t = {t} s")]
     Underflow { t: f64 },
     /// More than `max_steps` steps.
+    #[error("more steps than allowed within one interval, at t = {t} s")]
     TooManySteps { t: f64 },
     /// The right-hand side returned a non-finite value, at this time.
+    #[error("the right-hand side is not finite at t = {t} s")]
     NotFinite { t: f64 },
 }
 

@@ -166,7 +166,7 @@ pub(super) fn solve(m: &PortModel, nu_fixed: Option<f64>) -> Result<(DMatrix<f64
         .expect("valid settings");
     crate::analysis::stability::blas::single_threaded();
     let mut solver =
-        DefaultSolver::new(&p0, &q, &g, &b, &cones, settings).map_err(|e| format!("{e:?}"))?;
+        DefaultSolver::new(&p0, &q, &g, &b, &cones, settings).map_err(|e| e.to_string())?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
