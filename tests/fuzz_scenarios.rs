@@ -66,36 +66,48 @@ fn execute_unclocked(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig {
+/// The target over `DEBURR_FUZZ_CASES` mutants; prints the tally (with `--nocapture`).
+#[test]
+fn mutated_scenarios_never_panic() {
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::new(ProptestConfig {
         cases: cases(),
         failure_persistence: None,
         ..ProptestConfig::default()
-    })]
-
-    #[test]
-    fn mutated_scenarios_never_panic(
-        which in 0..BUILTIN.len(),
-        edits in text_edits(4),
-    ) {
-        let text = apply_edits(BUILTIN[which].1, &edits);
-        execute(&text)?;
+    });
+    let result = runner.run(&(0..BUILTIN.len(), text_edits(4)), |(which, edits)| {
+        execute(&apply_edits(BUILTIN[which].1, &edits))
+    });
+    let (n, built, ran) = (
+        EXECUTIONS.load(Ordering::Relaxed),
+        BUILT.load(Ordering::Relaxed),
+        RAN.load(Ordering::Relaxed),
+    );
+    println!("fuzz: {n} executions, {built} built, {ran} ran");
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    assert!(
+        n >= u64::from(cases()),
+        "{n} executions for {} cases",
+        cases()
+    );
 }
 
 /// Replays one input (a file named by `DEBURR_FUZZ_REPLAY`) through the fuzz target, e.g. a
 /// failing case printed by `mutated_scenarios_never_panic`.
 #[test]
+#[ignore = "a tool: DEBURR_FUZZ_REPLAY=FILE cargo test --release --test fuzz_scenarios -- --ignored replay"]
 fn replay() {
-    if let Ok(path) = std::env::var("DEBURR_FUZZ_REPLAY") {
-        let text = std::fs::read_to_string(&path).expect("a readable file");
-        let start = std::time::Instant::now();
-        let r = execute_unclocked(&text);
-        println!(
-            "replay {path}: {r:?} in {:.3} s",
-            start.elapsed().as_secs_f64()
-        );
-    }
+    let path = std::env::var("DEBURR_FUZZ_REPLAY").expect("DEBURR_FUZZ_REPLAY names a file");
+    let text = std::fs::read_to_string(&path).expect("a readable file");
+    let start = std::time::Instant::now();
+    let r = execute(&text);
+    println!(
+        "replay {path}: {r:?} in {:.3} s",
+        start.elapsed().as_secs_f64()
+    );
+    assert!(r.is_ok(), "{r:?}");
 }
 
 /// The edits do reach the library's every stage: some mutants build and run, most do not.
@@ -118,18 +130,5 @@ fn the_mutations_reach_parse_build_and_run() {
     assert!(
         refused > 100 && built > 20,
         "refused {refused}, built {built}"
-    );
-}
-
-#[test]
-fn zz_report() {
-    // Printed with --nocapture: the tally of the fuzz target in this process (tests run in
-    // parallel, so it may be read before the target is done; the measured tally is in
-    // benches/README.md).
-    println!(
-        "fuzz: {} executions, {} built, {} ran",
-        EXECUTIONS.load(Ordering::Relaxed),
-        BUILT.load(Ordering::Relaxed),
-        RAN.load(Ordering::Relaxed)
     );
 }

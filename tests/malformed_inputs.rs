@@ -202,14 +202,22 @@ fn a_ten_megabyte_line_is_not_echoed() {
     );
     std::fs::write(dir.join("long.toml"), &long).unwrap();
     let args = vec!["run".to_string(), "long.toml".to_string()];
-    judge(&args, &dir, &["missing field `contour`".into()]).unwrap();
+    // judge() returns every fault it found: the message, the exit status, the length, files.
+    let missing = judge(&args, &dir, &["missing field `contour`".into()]);
+    assert!(missing.is_ok(), "{}", missing.err().unwrap_or_default());
     // A syntax error on that line quotes a stretch of it, not the line.
     std::fs::write(
         dir.join("long.toml"),
         long.replace("\"\nduration", "\" x\nduration"),
     )
     .unwrap();
-    judge(&args, &dir, &["line 2, column".into(), "…".into()]).unwrap();
+    let quoted = judge(&args, &dir, &["line 2, column".into(), "…".into()])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        quoted.stderr.len() < 400,
+        "a {} byte message for a 10 MB line",
+        quoted.stderr.len()
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
