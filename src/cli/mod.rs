@@ -115,12 +115,10 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Writes `bytes` to `path` atomically (record::write_atomic), the error naming the path.
+/// Writes `bytes` to `path` atomically (record::write_atomic), the error naming the path: one
+/// file on its own (a sweep's files, written as they come so the sweep can resume).
 pub(crate) fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    crate::record::write_atomic(path, bytes).map_err(|e| CliError::Write {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
+    crate::record::write_atomic(path, bytes).map_err(|e| write_error(path, e))
 }
 
 /// A command's output files, written all or none (record::Batch), each path checked before any

@@ -153,10 +153,11 @@ fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError>
                 crate::sweep::tables::claims_over_seeds_csv(&table),
             ),
         ];
-        super::create_dir(dir)?;
+        let mut outputs = super::Outputs::default();
         for (name, body) in &files {
-            super::write(&dir.join(name), body.as_bytes())?;
+            outputs.add(&dir.join(name), body.as_bytes())?;
         }
+        outputs.commit()?;
         text += &format!(
             "\nwrote claims_over_seeds.md and .csv into {}\n",
             dir.display()

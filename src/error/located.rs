@@ -2,8 +2,9 @@
 //! (`edge.burrs[1].seed`), the value written there and what is wrong with it; long lines cut
 //! so that a 10 MB line is not echoed back.
 //!
-//! toml points an error inside a table that the scenario's `kind`-tagged tables read at the table's header, and
-//! names the key in the message (`in `seed``); this finds the key's own line under that header.
+//! An error inside a table read as a whole (the scenario's `kind`-tagged tables) is pointed by
+//! toml at the table's header, with the key named in the message (`in `seed``); this finds the
+//! key's own line under that header.
 
 /// Longest stretch of a line of the file quoted in a message, characters.
 const QUOTE: usize = 80;
@@ -75,8 +76,12 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
     let mut start = at_line;
     let mut path = table.clone();
     if array {
-        let nth = index.unwrap_or_else(|| count_headers(&lines[..at_line], &table, true));
-        if let Some(l) = nth_header(&lines, &table, true, nth) {
+        // The entries' headers; without an index, the entry is the one toml pointed at.
+        let headers: Vec<usize> = (0..lines.len())
+            .filter(|&l| header_of(lines[l]) == Some((true, table.clone())))
+            .collect();
+        let nth = index.unwrap_or_else(|| headers.iter().filter(|&&l| l < at_line).count());
+        if let Some(&l) = headers.get(nth) {
             start = l;
         }
         path = format!("{table}[{nth}]");
@@ -146,22 +151,6 @@ fn enclosing_table(lines: &[&str], line: usize) -> Option<String> {
         .map(|(_, t)| t)
 }
 
-fn count_headers(lines: &[&str], table: &str, array: bool) -> usize {
-    lines
-        .iter()
-        .filter(|l| header_of(l) == Some((array, table.to_string())))
-        .count()
-}
-
-fn nth_header(lines: &[&str], table: &str, array: bool, nth: usize) -> Option<usize> {
-    lines
-        .iter()
-        .enumerate()
-        .filter(|(_, l)| header_of(l) == Some((array, table.to_string())))
-        .nth(nth)
-        .map(|(i, _)| i)
-}
-
 /// The line and value of `keys` under the header at `start` (`table`): the last key in the
 /// table itself, or in a sub-table `[table.k1…]` that follows.
 fn find_key<'a>(
@@ -175,27 +164,22 @@ fn find_key<'a>(
         .chain(parents.iter().cloned())
         .collect::<Vec<_>>()
         .join(".");
-    // Search the header's own body, then the body of `[sub]` if the key is in a sub-table.
-    let mut candidates = vec![start];
-    if !parents.is_empty() {
-        candidates = (start..lines.len())
-            .filter(|&l| header_of(lines[l]).is_some_and(|(_, t)| t == sub))
-            .take(1)
-            .collect();
-    }
-    for from in candidates {
-        for (l, line) in lines.iter().enumerate().skip(from + 1) {
-            if header_of(line).is_some() {
-                break;
-            }
-            if let Some((k, v)) = key_value(line) {
-                if k == last {
-                    return Some((l, v));
-                }
-            }
-        }
-    }
-    None
+    // The body to search: the header's own, or that of `[sub]` if the key is in a sub-table.
+    let from = if parents.is_empty() {
+        start
+    } else {
+        (start..lines.len()).find(|&l| header_of(lines[l]).is_some_and(|(_, t)| t == sub))?
+    };
+    lines
+        .iter()
+        .enumerate()
+        .skip(from + 1)
+        .take_while(|(_, line)| header_of(line).is_none())
+        .find_map(|(l, line)| {
+            key_value(line)
+                .filter(|(k, _)| *k == last)
+                .map(|(_, v)| (l, v))
+        })
 }
 
 /// At most [`QUOTE`] characters of `s`, with `…` where it was cut.

@@ -4,7 +4,7 @@
 //! - [`check_target`]: before any work, that a path can take a file: its directory exists and
 //!   is writable, and it is not a device, a FIFO or a directory (a regular file, or a symbolic
 //!   link to one, which is written through).
-//! - [`write_atomic`], [`with_temp_file`]: one file through `.NAME.partial` beside it.
+//! - [`write_atomic`]: one file through `.NAME.partial` beside it.
 //! - [`Batch`]: several files, all or none: each is written to its temporary file, and only
 //!   when all are written are they renamed into place.
 //!
@@ -119,7 +119,7 @@ fn staged(path: &Path) -> std::io::Result<(PathBuf, PathBuf)> {
 
 /// Lets `write` fill a temporary file beside `path`, then renames it into place; on any error
 /// the temporary file is removed and `path` is left untouched.
-pub fn with_temp_file<E: From<std::io::Error>>(
+fn with_temp_file<E: From<std::io::Error>>(
     path: &Path,
     write: impl FnOnce(&Path) -> Result<(), E>,
 ) -> Result<(), E> {
@@ -133,11 +133,14 @@ pub fn with_temp_file<E: From<std::io::Error>>(
 
 /// Writes `bytes` to `path` through a temporary file in the same directory.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    with_temp_file(path, |tmp| {
-        let mut f = std::fs::OpenOptions::new().write(true).open(tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })
+    with_temp_file(path, |tmp| fill(tmp, bytes))
+}
+
+/// Fills the (already created) temporary file `tmp` with `bytes`, flushed to disk.
+fn fill(tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut f = std::fs::OpenOptions::new().write(true).open(tmp)?;
+    f.write_all(bytes)?;
+    f.sync_all()
 }
 
 /// Several output files written all or none: [`Batch::add`] writes each to its temporary file,
@@ -150,18 +153,9 @@ pub struct Batch {
 }
 
 impl Batch {
-    /// An empty batch.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
     /// Stages `bytes` for `path`.
     pub fn add(&mut self, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-        self.add_with(path, |tmp| {
-            let mut f = std::fs::OpenOptions::new().write(true).open(tmp)?;
-            f.write_all(bytes)?;
-            f.sync_all()
-        })
+        self.add_with(path, |tmp| fill(tmp, bytes))
     }
 
     /// Stages what `write` puts into the temporary file it is given for `path`.

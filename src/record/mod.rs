@@ -9,7 +9,7 @@ mod rerun_file;
 mod sampled;
 mod stability;
 
-pub use files::{check_target, with_temp_file, write_atomic, Batch};
+pub use files::{check_target, write_atomic, Batch};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};
 pub use report::reproduce_report;

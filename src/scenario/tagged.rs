@@ -50,11 +50,6 @@ fn from_table<T: DeserializeOwned, E: Error>(mut table: toml::Table) -> Result<T
     };
     let mut outer = toml::Table::new();
     outer.insert(kind, toml::Value::Table(table));
-    T::deserialize(toml::Value::Table(outer)).map_err(|e| E::custom(strip_variant(e)))
-}
-
-/// toml's message for the variant's table, one line per part (`message\nin `key``), without
-/// the trailing newline.
-fn strip_variant(e: toml::de::Error) -> String {
-    e.to_string().trim_end().to_string()
+    // toml's message names the key (`message\nin `key``); error::located reads it.
+    T::deserialize(toml::Value::Table(outer)).map_err(|e| E::custom(e.to_string().trim_end()))
 }
