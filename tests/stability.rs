@@ -355,16 +355,52 @@ fn simulation6_critical_force_integral_gain() {
         let slack = a2 * kvn - kde; // a₂a₁ − a₀ = a₂(k_p + k_f k_de) + k_fi (a₂ k_vn − k_de)
         if branch == Branch::PLUNGING {
             assert!(slack > 0.0, "{slack}");
-            assert_eq!(s.critical, None, "{s:?}");
+            assert_eq!(s.upper, None, "{s:?}");
         } else {
             assert_eq!(kvn, 0.0);
             let routh = a2 * (g.kp[0] + g.kf[0] * kde) / -slack;
-            let kfi = s.critical.expect("a finite critical gain") * g.kfi[0];
+            let kfi = s.upper.expect("a finite critical gain") * g.kfi[0];
             assert!((kfi - routh).abs() <= 1e-5 * routh, "{kfi} vs {routh}");
             // just above it the loop is unstable and gets no certificate
-            assert!(lyapunov_certificate(&a_of(s.critical.unwrap() * 1.01)).is_none());
+            assert!(lyapunov_certificate(&a_of(s.upper.unwrap() * 1.01)).is_none());
         }
     }
+}
+
+/// The lower gain margin by the same Routh–Hurwitz condition (proofs/closed_loop_poles.md): while
+/// retracting (k_vn = 0, a₂ = k_d) the normal cubic needs a₂a₁ > a₀, so k_d, scaled alone, is
+/// critical from below at k_d* = k_fi k_d^e / (k_p + k_f k_d^e), to 1e-5; the search from above
+/// meets no boundary (a₂ only grows). Scaled through [`Controller::with_gain_scaled`], the named
+/// gain the analysis scales.
+#[test]
+fn simulation6_lower_critical_normal_damping_gain() {
+    use deburr::analysis::stability::rebalanced;
+    use deburr::control::{Gain, GainKind};
+    let (_, flat, op) = setup("sim6");
+    let Controller::Simultaneous(g) = flat.controller else {
+        panic!()
+    };
+    let branch = Branch::RETRACTING;
+    let kd_n = Gain {
+        kind: GainKind::Kd,
+        axis: 0,
+    };
+    let a_of = |f: f64| {
+        let mut c = flat.clone();
+        c.controller = flat.controller.with_gain_scaled(0, kd_n, f);
+        let o = rebalanced(&flat, &c, &op, branch, 0);
+        linearise(&c, &o, branch, 0).unwrap().a
+    };
+    let s = critical_scale(a_of, 1e6);
+    let env = env_on(&flat, &op, branch);
+    let kde = env.k_e[(0, 0)];
+    assert_eq!(env.b_e[(0, 0)], 0.0);
+    let routh = g.kfi[0] * kde / (g.kp[0] + g.kf[0] * kde);
+    let kd = s.lower.expect("a lower boundary") * g.kd[0];
+    assert!((kd - routh).abs() <= 1e-5 * routh, "{kd} vs {routh}");
+    assert_eq!(s.upper, None, "{s:?}");
+    assert!(s.margin_db().unwrap() > 0.0);
+    assert!((s.margin_db().unwrap() + 20.0 * s.lower.unwrap().log10()).abs() < 1e-12);
 }
 
 /// The common-Lyapunov SDP (clarabel, PSD cone): two stable oscillators with orthogonal

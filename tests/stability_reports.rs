@@ -85,3 +85,71 @@ fn committed_reports_match_a_fresh_analysis() {
         }
     }
 }
+
+/// Every numeric field of `deburr analyze`'s JSON has a unit in its `units` table, and the JSON
+/// names its schema: the continuous analysis of an impedance loop, a gain schedule and an
+/// adaptive plan, and the sampled analysis of an implementation with a sensor filter and noise
+/// (whose noise gains are then present). A field added without a unit fails here.
+#[test]
+fn analysis_json_has_a_unit_for_every_number() {
+    use deburr::analysis::sampled::{assess_sampled, reference_implementation};
+    use deburr::model::sensor::SensorFilter;
+    use deburr::record::{analysis_json, ANALYSIS_SCHEMA};
+    fn numeric_paths(v: &Value, path: String, out: &mut std::collections::BTreeSet<String>) {
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    numeric_paths(x, p, out);
+                }
+            }
+            Value::Array(xs) => xs
+                .iter()
+                .for_each(|x| numeric_paths(x, format!("{path}[]"), out)),
+            Value::Number(_) => {
+                out.insert(path);
+            }
+            _ => {}
+        }
+    }
+    let mut imp = reference_implementation();
+    imp.sensor = Some(SensorFilter::SecondOrder {
+        cutoff_hz: 200.0,
+        damping: 0.7,
+    });
+    imp.noise.force_std = 0.5;
+    let mut seen = 0;
+    for name in ["sim2", "sim7", "sim2-unknown-wheel-adaptive"] {
+        let sc = scenario::load(name).unwrap();
+        let (a, _) = assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
+        let sampled = (name == "sim7").then(|| {
+            assess_sampled(name, &sc.closed_loop, &imp, &sc.options, sc.x0, 5.0)
+                .unwrap()
+                .0
+        });
+        let v: Value =
+            serde_json::from_str(&analysis_json(&a, sampled.as_ref(), None).unwrap()).unwrap();
+        assert_eq!(v["schema"], ANALYSIS_SCHEMA);
+        let units = v["units"].as_object().unwrap();
+        let mut paths = std::collections::BTreeSet::new();
+        numeric_paths(&v, String::new(), &mut paths);
+        for p in &paths {
+            assert!(units.contains_key(p), "{name}: no unit for {p}");
+        }
+        seen += paths.len();
+        if name == "sim7" {
+            assert!(
+                paths.contains("sampled.modes[].noise.e_n_rms_m"),
+                "noise gains present"
+            );
+        }
+        if name.ends_with("adaptive") {
+            assert!(paths.contains("adaptive.decay_rate"));
+        }
+    }
+    assert!(seen > 100, "{seen} numeric fields checked");
+}

@@ -9,12 +9,13 @@ use std::path::PathBuf;
 use super::implementation_flags::ImplementationFlags;
 use super::{create_dir, CliError};
 use crate::analysis::sampled::{
-    assess_sampled, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
+    assess_sampled, reference_implementation, sampling_margin, simulated_noise,
+    DiscreteCertificate, SampledAnalysis, SimulatedNoise,
 };
 use crate::analysis::stability::{assess, Analysis, Certificates};
 use crate::record::{
-    deployment_row, passivity_svg, pole_map_svg, robustness_svg, sampled_report, sampled_summary,
-    stability_report, stability_summary, z_pole_map_svg, DEPLOYMENT_HEADER,
+    analysis_json, deployment_row, passivity_svg, pole_map_svg, robustness_svg, sampled_report,
+    sampled_summary, stability_report, stability_summary, z_pole_map_svg, DEPLOYMENT_HEADER,
 };
 use crate::scenario::{self, Scenario};
 use crate::sweep::maps;
@@ -58,17 +59,6 @@ pub struct SampledResult {
     pub simulation_note: Option<String>,
 }
 
-/// The JSON of one scenario: the continuous analysis, and the sampled one if any.
-#[derive(serde::Serialize)]
-struct Json<'a> {
-    #[serde(flatten)]
-    continuous: &'a Analysis,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    sampled: Option<&'a SampledAnalysis>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    sampled_noise_simulated: Option<&'a SimulatedNoise>,
-}
-
 /// Assesses the sampled-data loop of a scenario with the implementation `imp`; with noise, and
 /// stable while cutting, also measures the noise RMS in simulation (from 2 s on).
 pub fn analyze_sampled(
@@ -106,6 +96,19 @@ pub fn analyze_sampled(
         simulated,
         simulation_note,
     })
+}
+
+/// The verdict's sampling margin of a scenario without an implementation, at
+/// [`reference_implementation`]; None if the sampled loop cannot be linearised.
+fn reference_sampling_margin(
+    sc: &Scenario,
+    t: f64,
+    v: &crate::analysis::stability::Verdict,
+) -> Option<crate::analysis::stability::SamplingMargin> {
+    let imp = reference_implementation();
+    assess_sampled(sc.name(), &sc.closed_loop, &imp, &sc.options, sc.x0, t)
+        .ok()
+        .and_then(|(a, _)| sampling_margin(&a, v))
 }
 
 /// One scenario's continuous-loop analysis: the assessment, its certificates, and the sweep
@@ -196,7 +199,9 @@ fn report_files(r: &ScenarioAnalysis) -> Result<Vec<(String, Vec<u8>)>, CliError
     ));
     files.push((
         format!("{name}_stability.json"),
-        (serde_json::to_string_pretty(a).expect("serialisable") + "\n").into_bytes(),
+        analysis_json(a, None, None)
+            .map_err(|e| svg_error(name)(e.to_string()))?
+            .into_bytes(),
     ));
     Ok(files)
 }
@@ -285,11 +290,17 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     let mut sampled = Vec::new();
     for ((sc, imp), base) in scenarios.iter().zip(&implementations).zip(&names) {
         let tick = || bar.inc(1);
-        results.push(analyze_scenario(sc, base, args.time, grid, &tick)?);
-        sampled.push(match imp {
+        let mut r = analyze_scenario(sc, base, args.time, grid, &tick)?;
+        let sr = match imp {
             Some(imp) => Some(analyze_sampled(sc, imp, args.time)?),
             None => None,
-        });
+        };
+        r.analysis.verdict.margins.sampling = match &sr {
+            Some(sr) => sampling_margin(&sr.analysis, &r.analysis.verdict),
+            None => reference_sampling_margin(sc, args.time, &r.analysis.verdict),
+        };
+        results.push(r);
+        sampled.push(sr);
     }
     bar.finish_and_clear();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
@@ -312,13 +323,13 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
             );
         }
         if let Some(path) = &args.json {
-            let json = Json {
-                continuous: a,
-                sampled: sr.as_ref().map(|r| &r.analysis),
-                sampled_noise_simulated: sr.as_ref().and_then(|r| r.simulated.as_ref()),
-            };
-            let bytes =
-                (serde_json::to_string_pretty(&json).expect("serialisable") + "\n").into_bytes();
+            let bytes = analysis_json(
+                a,
+                sr.as_ref().map(|r| &r.analysis),
+                sr.as_ref().and_then(|r| r.simulated.as_ref()),
+            )
+            .map_err(|e| svg_error("--json")(e.to_string()))?
+            .into_bytes();
             let p = if all {
                 path.join(format!("{}.json", a.scenario))
             } else {

@@ -6,6 +6,7 @@
 //! linearised with dual numbers. Diagonal gain matrices are `Vector2` = (normal, tangential).
 
 mod estimator;
+mod gain;
 mod hybrid_impedance;
 mod impedance;
 mod inner_loop;
@@ -16,6 +17,7 @@ pub use estimator::{
     estimator_rates, nominal_removal_rate, planned_normal_force, window_estimates, Adaptation,
     RemovalEstimator, ESTIMATOR_STATES, MIN_IMPULSE,
 };
+pub use gain::{Gain, GainKind};
 pub use hybrid_impedance::HybridImpedance;
 pub use impedance::Impedance;
 pub use inner_loop::computed_torque;

@@ -1,6 +1,7 @@
 //! Records of runs: CSV and JSON files written whole or not at all, Rerun recordings, SVG figures
 //! and Markdown reports.
 
+mod analysis_json;
 mod files;
 mod geometry;
 mod plots;
@@ -9,6 +10,7 @@ mod rerun_file;
 mod sampled;
 mod stability;
 
+pub use analysis_json::{analysis_json, ANALYSIS_SCHEMA, ANALYSIS_UNITS};
 pub use files::{check_target, write_atomic, Batch};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};

@@ -11,6 +11,10 @@ pub fn stability_summary(a: &Analysis) -> String {
     for m in &v.modes {
         s += &format!("  {:<28} {}: {}\n", m.mode, m.class.label(), m.reason);
     }
+    s += "margins (narrowest over the stable modes):\n";
+    for line in v.margins.lines() {
+        s += &format!("  {line}\n");
+    }
     s += &format!(
         "operating point: {}\n  d0 = {:.4} mm, v_n = {:.3e} m/s, v_t = {:.5} m/s, F_n = {:.3} N, F_t = {:.3} N\n",
         op.definition, op.depth * 1e3, op.v_n, op.v_t, op.f_n, op.f_t
@@ -19,7 +23,12 @@ pub fn stability_summary(a: &Analysis) -> String {
         s += &format!(
             "\nmode {}: {}{} ({} states: {})\n",
             m.name,
-            if m.stable { "stable" } else { "UNSTABLE" },
+            v.modes
+                .iter()
+                .find(|c| c.mode == m.name)
+                .map_or(if m.stable { "stable" } else { "UNSTABLE" }, |c| c
+                    .class
+                    .label()),
             if m.saturated {
                 ", a joint torque saturated at the operating point"
             } else {
@@ -51,14 +60,7 @@ pub fn stability_summary(a: &Analysis) -> String {
             None => s += "  no certificate (unstable)\n",
         }
         for g in &m.critical_gains {
-            s += &format!(
-                "  critical {}: {} (scenario value {:.4e})\n",
-                g.gain,
-                g.critical_value
-                    .map(|v| format!("{v:.4e} ({:.4}× the scenario's)", v / g.value))
-                    .unwrap_or(format!("none up to {:.1e}×", g.scale.searched_to)),
-                g.value
-            );
+            s += &format!("  {}\n", gain_line(g));
         }
     }
     s += &format!("\ncommon Lyapunov function: {}\n", a.common_lyapunov_note);
@@ -99,6 +101,31 @@ pub fn stability_summary(a: &Analysis) -> String {
         }
     }
     s
+}
+
+/// One gain's margins: its value, the band of factors over which the mode stays stable, and the
+/// narrower side in dB.
+pub fn gain_line(g: &crate::analysis::stability::CriticalGain) -> String {
+    use crate::number::Sig;
+    let sc = &g.scale;
+    let lower = match sc.lower {
+        Some(l) => format!("{}× ({} {})", Sig(l, 4), Sig(l * g.value, 4), g.unit),
+        None => format!("below {}×", Sig(sc.searched[0], 2)),
+    };
+    let upper = match sc.upper {
+        Some(u) => format!("{}× ({} {})", Sig(u, 4), Sig(u * g.value, 4), g.unit),
+        None => format!("beyond {}×", Sig(sc.searched[1], 2)),
+    };
+    let margin = match sc.margin_db() {
+        Some(db) => format!("gain margin {} dB", Sig(db, 3)),
+        None => "no boundary found".into(),
+    };
+    format!(
+        "{} = {} {}: stable from {lower} to {upper}; {margin}",
+        g.gain,
+        Sig(g.value, 5),
+        g.unit
+    )
 }
 
 /// A robustness map as SVG: one panel per cutting mode; green stable and in contact, pale green

@@ -15,6 +15,7 @@ mod certificate;
 mod discretise;
 mod layout;
 mod limits;
+mod margin;
 mod noise;
 mod noise_check;
 mod period;
@@ -36,6 +37,7 @@ pub use limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
     stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
 };
+pub use margin::{reference_implementation, sampling_margin};
 pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
 pub use noise_check::{simulated_noise, SimulatedNoise};
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};

@@ -11,7 +11,7 @@ use super::{
     operating_point, passivity, Certificate, EnvironmentPassivity, GainScale, OperatingPoint,
     OperatingPointSpec, Passivity, PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
 };
-use crate::control::{Controller, SimultaneousPF};
+use crate::control::{Controller, Gain};
 use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, SimError, SolverOptions, STATES};
 
@@ -42,12 +42,20 @@ pub struct ModeReport {
     pub saturated: bool,
 }
 
-/// A gain's stability boundary in one mode.
+/// A gain's stability boundaries in one mode (the gain scaled alone, the operating point
+/// rebalanced: [`rebalanced`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct CriticalGain {
+    /// `kp_n`, `damping_t`: the gain matrix and the axis ([`Gain::name`]).
     pub gain: String,
+    /// The gain's unit.
+    pub unit: &'static str,
+    /// The scenario's value, in `unit`.
     pub value: f64,
+    /// The value above which the loop is unstable (None: stable up to `scale.searched[1]` ×).
     pub critical_value: Option<f64>,
+    /// The value below which the loop is unstable (None: stable down to `scale.searched[0]` ×).
+    pub lower_critical_value: Option<f64>,
     pub scale: GainScale,
 }
 
@@ -187,36 +195,10 @@ fn rows(a: &DMatrix<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The gains of a P/F gain set that a critical-gain search scales, by name.
-fn pf_gains(g: &SimultaneousPF) -> Vec<(&'static str, f64)> {
-    vec![
-        ("kp_n", g.kp[0]),
-        ("kd_n", g.kd[0]),
-        ("ki_n", g.ki[0]),
-        ("kf_n", g.kf[0]),
-        ("kfi_n", g.kfi[0]),
-    ]
-}
-
-fn scaled(cl: &ClosedLoop, mode: usize, gain: &str, factor: f64) -> ClosedLoop {
+/// The loop with gain `gain` of mode `mode` scaled by `factor`.
+fn scaled(cl: &ClosedLoop, mode: usize, gain: Gain, factor: f64) -> ClosedLoop {
     let mut c = cl.clone();
-    let set = |g: &mut SimultaneousPF| match gain {
-        "kp_n" => g.kp[0] *= factor,
-        "kd_n" => g.kd[0] *= factor,
-        "ki_n" => g.ki[0] *= factor,
-        "kf_n" => g.kf[0] *= factor,
-        "kfi_n" => g.kfi[0] *= factor,
-        _ => {}
-    };
-    match &mut c.controller {
-        Controller::Simultaneous(g) => set(g),
-        Controller::Scheduled(s) => set(if mode == 1 {
-            &mut s.force
-        } else {
-            &mut s.position
-        }),
-        _ => {}
-    }
+    c.controller = cl.controller.with_gain_scaled(mode, gain, factor);
     c
 }
 
@@ -324,13 +306,8 @@ pub fn assess(
                 .as_ref()
                 .and_then(|c| num_traits::ToPrimitive::to_f64(&c.alpha));
             let mut critical_gains = Vec::new();
-            let gains = match &cl.controller {
-                Controller::Simultaneous(g) => pf_gains(g),
-                Controller::Scheduled(s) => pf_gains(s.mode(gm)),
-                _ => vec![],
-            };
-            for (gain, value) in gains {
-                if value == 0.0 || !stable {
+            for (gain, value) in cl.controller.gains(gm) {
+                if !stable {
                     continue;
                 }
                 let scale = critical_scale(
@@ -344,9 +321,11 @@ pub fn assess(
                     1e6,
                 );
                 critical_gains.push(CriticalGain {
-                    gain: gain.to_string(),
+                    gain: gain.name(),
+                    unit: gain.kind.unit(),
                     value,
-                    critical_value: scale.critical.map(|g| g * value),
+                    critical_value: scale.upper.map(|g| g * value),
+                    lower_critical_value: scale.lower.map(|g| g * value),
                     scale,
                 });
             }
@@ -399,13 +378,19 @@ pub fn assess(
     .iter()
     .map(|(n, b)| environment_passivity(&flat, &op, *b, n))
     .collect();
-    let verdict = super::overall(
+    let mut verdict = super::overall(
         modes
             .iter()
             .map(|m| super::classify(&m.name, &m.poles, opts.t_end))
             .collect(),
         opts.t_end,
     );
+    let gains: Vec<_> = modes
+        .iter()
+        .zip(&verdict.modes)
+        .map(|(m, v)| (m.name.clone(), v.class, m.critical_gains.clone()))
+        .collect();
+    verdict.margins = super::Margins::of(&gains, &ports);
     Ok((
         Analysis {
             verdict,

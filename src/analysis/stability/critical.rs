@@ -4,13 +4,31 @@ use nalgebra::DMatrix;
 
 use super::eigen_analysis;
 
-/// The result of a bisection on a gain's scale factor g (the gain is g × its scenario value).
+/// A gain's margins in one mode: the factors g (the gain is g × its scenario value) at which
+/// the loop crosses the stability boundary, above and below the scenario's g = 1.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct GainScale {
-    /// The boundary: stable below, unstable above (None: stable up to `searched_to`).
-    pub critical: Option<f64>,
-    /// The largest factor tried.
-    pub searched_to: f64,
+    /// The upper boundary: stable on [1, upper), unstable at it (None: stable up to
+    /// `searched[1]`).
+    pub upper: Option<f64>,
+    /// The lower boundary: stable on (lower, 1], unstable at it (None: stable down to
+    /// `searched[0]`, the gain may all but vanish).
+    pub lower: Option<f64>,
+    /// The smallest and the largest factor tried.
+    pub searched: [f64; 2],
+}
+
+impl GainScale {
+    /// The gain margin in dB the narrower side leaves, 20 log₁₀ of min(upper, 1/lower); None if
+    /// neither side has a boundary within the search.
+    pub fn margin_db(&self) -> Option<f64> {
+        let up = self.upper.map(|u| u.log10());
+        let down = self.lower.map(|l| -l.log10());
+        match (up, down) {
+            (Some(a), Some(b)) => Some(20.0 * a.min(b)),
+            (a, b) => a.or(b).map(|x| 20.0 * x),
+        }
+    }
 }
 
 /// The largest real part of A's eigenvalues.
@@ -21,37 +39,47 @@ pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Bisection on g in [1, max] for the first g with spectral abscissa ≥ 0, given A(g); the
-/// scan doubles g from 1 until unstable, then bisects to relative width 1e-6.
+/// The first factor from 1 in direction `step` (×2 up, ×½ down) at which `unstable` holds, to
+/// relative width 1e-6 by bisection, or None within `limit` (a factor beyond which the search
+/// stops); and the last factor tried.
+fn boundary(unstable: &dyn Fn(f64) -> bool, step: f64, limit: f64) -> (Option<f64>, f64) {
+    let beyond = |g: f64| if step > 1.0 { g > limit } else { g < limit };
+    let (mut stable, mut next) = (1.0, step);
+    while !unstable(next) {
+        stable = next;
+        next *= step;
+        if beyond(next) {
+            return (None, stable);
+        }
+    }
+    while (next - stable).abs() > 1e-6 * stable.min(next) {
+        let mid = 0.5 * (stable + next);
+        if unstable(mid) {
+            next = mid;
+        } else {
+            stable = mid;
+        }
+    }
+    (Some(0.5 * (stable + next)), next)
+}
+
+/// The margins of a gain, given A(g) with the gain at g × its value: bisection for the first g
+/// with spectral abscissa ≥ 0, upwards from 1 (doubling to `max`) and downwards (halving to
+/// 1/`max`). A loop unstable at g = 1 has both boundaries at 1.
 pub fn critical_scale(a_of: impl Fn(f64) -> DMatrix<f64>, max: f64) -> GainScale {
     let unstable = |g: f64| spectral_abscissa(&a_of(g)) >= 0.0;
     if unstable(1.0) {
         return GainScale {
-            critical: Some(1.0),
-            searched_to: 1.0,
+            upper: Some(1.0),
+            lower: Some(1.0),
+            searched: [1.0, 1.0],
         };
     }
-    let (mut lo, mut hi) = (1.0, 2.0);
-    while !unstable(hi) {
-        lo = hi;
-        hi *= 2.0;
-        if hi > max {
-            return GainScale {
-                critical: None,
-                searched_to: lo,
-            };
-        }
-    }
-    while (hi - lo) > 1e-6 * lo {
-        let mid = 0.5 * (lo + hi);
-        if unstable(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
+    let (upper, hi) = boundary(&unstable, 2.0, max);
+    let (lower, lo) = boundary(&unstable, 0.5, 1.0 / max);
     GainScale {
-        critical: Some(0.5 * (lo + hi)),
-        searched_to: hi,
+        upper,
+        lower,
+        searched: [lo, hi],
     }
 }

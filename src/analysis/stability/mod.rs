@@ -51,4 +51,6 @@ pub use robustness::{
     grid_attempts, grid_operating_point, map_abscissa, stability_point, OperatingPointSpec,
     RobustnessMap, LAMBDA_RANGE, MARGINAL, STABILITY_METRICS,
 };
-pub use verdict::{classify, overall, Class, ModeVerdict, Verdict};
+pub use verdict::{
+    classify, overall, Class, GainMargin, Margins, ModeVerdict, PortMargin, SamplingMargin, Verdict,
+};

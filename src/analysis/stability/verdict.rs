@@ -58,6 +58,154 @@ pub struct Verdict {
     pub modes: Vec<ModeVerdict>,
     /// One line: the class and the modes that set it.
     pub summary: String,
+    /// The margins a control engineer reads, narrowest first.
+    pub margins: Margins,
+}
+
+/// The narrowest margins over the modes whose loop is stable (stable or slow).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Margins {
+    /// The narrowest gain margin: the gain and mode whose boundary lies closest to the
+    /// scenario's value, in dB (each gain scaled alone); None if no gain has a boundary in the
+    /// search, or no mode is stable.
+    pub gain: Option<GainMargin>,
+    /// Per gain mode: the port's passivity index ν, (m/s)/N (≥ 0: passive).
+    pub passivity: Vec<PortMargin>,
+    /// The largest sample period that keeps every stable mode stable, from the sampled-data
+    /// assessment (added there: [`Margins::sampling`] is None from the continuous assessment).
+    pub sampling: Option<SamplingMargin>,
+}
+
+/// A gain's narrowest margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GainMargin {
+    pub mode: String,
+    pub gain: String,
+    /// 20 log₁₀ of the factor to the nearer boundary, dB.
+    pub margin_db: f64,
+    /// The factor on the gain at that boundary (> 1: raised, < 1: lowered).
+    pub factor: f64,
+}
+
+/// A port's passivity margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PortMargin {
+    pub gain_mode: String,
+    /// ν = ½ min_ω λ_min(Y + Yᴴ), (m/s)/N, from the frequency sweep.
+    pub nu: f64,
+    /// The exactly verified lower bound on ν, (m/s)/N.
+    pub certified_nu: Option<f64>,
+    pub passive: bool,
+}
+
+/// The largest stable sample period.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SamplingMargin {
+    /// With the implementation's delay: every shorter period is stable too, s.
+    pub period_s: f64,
+    /// Whether the scan ended before the boundary (the period is a lower bound).
+    pub beyond_scan: bool,
+    /// The delay, samples.
+    pub delay_samples: usize,
+    /// The mode that sets it.
+    pub mode: String,
+    /// The implementation assessed (its sensor, wrist and noise).
+    pub implementation: String,
+}
+
+impl Margins {
+    /// The narrowest gain margin over `gains` (mode name, its class, and its gains' margins),
+    /// and the ports' passivity margins.
+    pub fn of(
+        gains: &[(String, Class, Vec<super::CriticalGain>)],
+        ports: &[super::Passivity],
+    ) -> Margins {
+        let mut gain: Option<GainMargin> = None;
+        for (mode, class, gs) in gains {
+            if *class > Class::Slow {
+                continue;
+            }
+            for g in gs {
+                let Some(db) = g.scale.margin_db() else {
+                    continue;
+                };
+                let up = g.scale.upper.map_or(f64::INFINITY, f64::log10);
+                let down = g.scale.lower.map_or(f64::INFINITY, |l| -l.log10());
+                let factor = if up <= down {
+                    g.scale.upper
+                } else {
+                    g.scale.lower
+                };
+                if gain.as_ref().is_none_or(|m| db < m.margin_db) {
+                    gain = Some(GainMargin {
+                        mode: mode.clone(),
+                        gain: g.gain.clone(),
+                        margin_db: db,
+                        factor: factor.unwrap_or(f64::NAN),
+                    });
+                }
+            }
+        }
+        Margins {
+            gain,
+            passivity: ports
+                .iter()
+                .map(|p| PortMargin {
+                    gain_mode: p.gain_mode.clone(),
+                    nu: p.sweep.min,
+                    certified_nu: p.certified_nu,
+                    passive: p.passive,
+                })
+                .collect(),
+            sampling: None,
+        }
+    }
+
+    /// The margins as one line each, for a summary.
+    pub fn lines(&self) -> Vec<String> {
+        use crate::number::Sig;
+        let mut out = Vec::new();
+        out.push(match &self.gain {
+            Some(g) => format!(
+                "gain margin {} dB: {} {} to {}× in {}",
+                Sig(g.margin_db, 3),
+                g.gain,
+                if g.factor > 1.0 { "raised" } else { "lowered" },
+                Sig(g.factor, 4),
+                g.mode
+            ),
+            None => "gain margin: no boundary within ×/÷ 10⁶ of any gain in a stable mode".into(),
+        });
+        for p in &self.passivity {
+            out.push(format!(
+                "passivity at the port ({}): ν = {} (m/s)/N, {}{}",
+                p.gain_mode,
+                Sig(p.nu, 4),
+                if p.passive { "passive" } else { "NOT passive" },
+                match p.certified_nu {
+                    Some(c) => format!(", certified ν ≥ {}", Sig(c, 4)),
+                    None => String::new(),
+                }
+            ));
+        }
+        out.push(match &self.sampling {
+            Some(s) if s.period_s == 0.0 => format!(
+                "largest sample period: none — {} is unstable at every period scanned, with {} \
+                 sample(s) of delay ({})",
+                s.mode, s.delay_samples, s.implementation
+            ),
+            Some(s) => format!(
+                "largest sample period {}{} ms with {} sample(s) of delay (set by {}; {})",
+                if s.beyond_scan { "≥ " } else { "" },
+                Sig(s.period_s * 1e3, 4),
+                s.delay_samples,
+                s.mode,
+                s.implementation
+            ),
+            None => "largest sample period: not assessed".into(),
+        });
+        out
+    }
 }
 
 /// The class of a mode with eigenvalues `poles`, against a task of `duration` s.
@@ -133,6 +281,7 @@ pub fn overall(modes: Vec<ModeVerdict>, duration: f64) -> Verdict {
         task_duration_s: duration,
         modes,
         summary,
+        margins: Margins::default(),
     }
 }
 
@@ -169,5 +318,53 @@ mod tests {
         );
         assert_eq!(v.class, Class::Marginal);
         assert_eq!(v.summary, "MARGINAL in b");
+    }
+
+    /// The narrowest margin is the boundary nearest in log scale on either side, taken over the
+    /// stable and slow modes only (a marginal mode has crossed already).
+    #[test]
+    fn margins_pick_the_nearest_boundary_of_the_stable_modes() {
+        use super::super::{CriticalGain, GainScale};
+        let gain = |name: &str, lower: Option<f64>, upper: Option<f64>| CriticalGain {
+            gain: name.into(),
+            unit: "1/s",
+            value: 1.0,
+            critical_value: upper,
+            lower_critical_value: lower,
+            scale: GainScale {
+                upper,
+                lower,
+                searched: [1e-6, 1e6],
+            },
+        };
+        let modes = vec![
+            (
+                "a".to_string(),
+                Class::Stable,
+                vec![
+                    gain("kp_n", None, Some(100.0)),
+                    gain("kd_n", Some(0.05), None),
+                ],
+            ),
+            (
+                "b".to_string(),
+                Class::Slow,
+                vec![gain("ki_t", Some(0.2), Some(1e3))],
+            ),
+            (
+                "c".to_string(),
+                Class::Marginal,
+                vec![gain("kf_n", None, Some(1.01))],
+            ),
+        ];
+        let m = Margins::of(&modes, &[]).gain.unwrap();
+        assert_eq!(
+            (m.mode.as_str(), m.gain.as_str(), m.factor),
+            ("b", "ki_t", 0.2)
+        );
+        assert!((m.margin_db - 20.0 * 5f64.log10()).abs() < 1e-12);
+        let lines = Margins::of(&modes[..1], &[]).lines();
+        assert_eq!(lines[0], "gain margin 26 dB: kd_n lowered to 0.05× in a");
+        assert!(Margins::of(&modes[2..], &[]).gain.is_none());
     }
 }

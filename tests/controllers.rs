@@ -214,3 +214,113 @@ proptest! {
         prop_assert_eq!(zdot, [ep[0], ep[1], ef[0], ef[1]]);
     }
 }
+
+/// The schedule's rule (docs/conventions.md, "Gain switching"): to force mode once
+/// F_n ≥ switch_fraction · F_limit; back to position mode only after min_dwell in force mode and
+/// with the tool back on the contour, e_n ≤ return_error; the force mode's set-point is
+/// setpoint_fraction · F_limit. Each boundary is checked on both sides.
+#[test]
+fn gain_schedule_switching_dwell_and_return_rules() {
+    use deburr::control::{GainSchedule, ScheduleRule};
+    let pf = SimultaneousPF {
+        kp: Vector2::new(400.0, 400.0),
+        kd: Vector2::new(40.0, 40.0),
+        ki: Vector2::zeros(),
+        kf: Vector2::zeros(),
+        kfi: Vector2::zeros(),
+        desired_force: Vector2::zeros(),
+    };
+    let rule = ScheduleRule::spec(100.0);
+    let s = GainSchedule::new(pf, pf, rule).unwrap();
+    let (pos, force) = (GainSchedule::POSITION, GainSchedule::FORCE);
+    assert_eq!(s.force.desired_force[0], 80.0, "set-point 0.8 · F_limit");
+    assert_eq!(rule.threshold(), 90.0);
+    // position → force at the threshold, not below it, whatever the time in mode
+    assert_eq!(s.next_mode(pos, 0.0, 90.0, 0.0), Some(force));
+    assert_eq!(s.next_mode(pos, 5.0, 89.999, -1.0), None);
+    // force → position: needs both the dwell and e_n ≤ return_error (0)
+    assert_eq!(s.next_mode(force, 0.1, 50.0, 0.0), Some(pos));
+    assert_eq!(
+        s.next_mode(force, 0.0999, 50.0, -1e-3),
+        None,
+        "dwell not yet over"
+    );
+    assert_eq!(
+        s.next_mode(force, 1.0, 50.0, 1e-9),
+        None,
+        "not back on the contour"
+    );
+    // a high force does not hold force mode once both return conditions hold
+    assert_eq!(s.next_mode(force, 1.0, 200.0, -1e-3), Some(pos));
+    // the rule is validated at construction: a fraction outside (0, 1] is refused, by name
+    let bad = ScheduleRule {
+        switch_fraction: 1.5,
+        ..rule
+    };
+    let e = GainSchedule::new(pf, pf, bad).unwrap_err().to_string();
+    assert!(e.contains("switch_fraction") && e.contains("1.5"), "{e}");
+}
+
+/// The named gains a critical-gain search scales ([`deburr::control::Gain`]): every nonzero
+/// diagonal entry of the law's gain matrices, by matrix and axis, in each schedule mode its own;
+/// a hybrid impedance's K_d only where S selects position, as (3.19) multiplies it by S; and
+/// scaling one changes that entry alone.
+#[test]
+fn named_gains_are_the_laws_entries_and_scale_alone() {
+    use deburr::control::{Controller, Gain, GainKind, GainSchedule, ScheduleRule};
+    let names = |c: &Controller, mode: usize| -> Vec<String> {
+        c.gains(mode).iter().map(|(g, _)| g.name()).collect()
+    };
+    let h = HybridImpedance {
+        mass: Vector2::new(2.5, 2.5),
+        damping: Vector2::new(200.0, 45.0),
+        stiffness: Vector2::new(4000.0, 200.0),
+        position_controlled: [false, true],
+        desired_force: Vector2::new(50.0, 0.0),
+    };
+    let hc = Controller::HybridImpedance(h);
+    assert_eq!(
+        names(&hc, 0),
+        ["mass_n", "mass_t", "damping_n", "damping_t", "stiffness_t"]
+    );
+    let pf = |kf: f64| SimultaneousPF {
+        kp: Vector2::new(400.0, 10.0),
+        kd: Vector2::new(40.0, 6.0),
+        ki: Vector2::new(0.0, 0.005),
+        kf: Vector2::new(kf, 0.0),
+        kfi: Vector2::zeros(),
+        desired_force: Vector2::zeros(),
+    };
+    let s = Controller::Scheduled(
+        GainSchedule::new(pf(0.0), pf(0.005), ScheduleRule::spec(100.0)).unwrap(),
+    );
+    assert_eq!(names(&s, 0), ["kp_n", "kp_t", "kd_n", "kd_t", "ki_t"]);
+    assert_eq!(
+        names(&s, 1),
+        ["kp_n", "kp_t", "kd_n", "kd_t", "ki_t", "kf_n"]
+    );
+    let kd_t = Gain {
+        kind: GainKind::Kd,
+        axis: 1,
+    };
+    let Controller::Scheduled(scaled) = s.with_gain_scaled(1, kd_t, 3.0) else {
+        panic!()
+    };
+    assert_eq!(scaled.force.kd, Vector2::new(40.0, 18.0));
+    assert_eq!(scaled.position, pf(0.0), "the other mode untouched");
+    let Controller::HybridImpedance(h3) = hc.with_gain_scaled(
+        0,
+        Gain {
+            kind: GainKind::Stiffness,
+            axis: 0,
+        },
+        2.0,
+    ) else {
+        panic!()
+    };
+    assert_eq!(h3.stiffness, Vector2::new(8000.0, 200.0));
+    assert_eq!((h3.mass, h3.damping), (h.mass, h.damping));
+    // a gain the law does not have is no change
+    assert_eq!(hc.with_gain_scaled(0, kd_t, 5.0), hc);
+    assert_eq!(GainKind::Kfi.unit(), "m/(N·s³)");
+}
