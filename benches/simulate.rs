@@ -46,7 +46,7 @@ fn reproduce(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5))
         .warm_up_time(Duration::from_millis(500));
     g.bench_function("all scenarios and claims", |b| {
-        b.iter(|| deburr::cli::reproduce::reproduce_all(false).unwrap())
+        b.iter(|| deburr::study::reproduce_all(&|_| {}).unwrap())
     });
     g.finish();
 }

@@ -30,6 +30,7 @@ pub mod number;
 pub mod record;
 pub mod scenario;
 pub mod sim;
+pub mod study;
 pub mod sweep;
 
 pub use error::ModelError;

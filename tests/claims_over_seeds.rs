@@ -4,9 +4,9 @@
 //! edge.
 
 use deburr::analysis::{metric, ClaimSet, Verdict};
-use deburr::cli::analyze::claim_facts;
 use deburr::scenario::{self, Scenario, THESIS_SCENARIOS};
 use deburr::sim::simulate;
+use deburr::study::claim_facts;
 use deburr::sweep::seeds::{claims_over_seeds, with_burr_seed};
 use deburr::sweep::tables::claims_over_seeds_csv;
 

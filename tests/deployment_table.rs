@@ -3,10 +3,10 @@
 //! table quoted in docs/deployment.md) is what the code computes now: each thesis scenario's row,
 //! recomputed (the sampled assessment and its noisy and noise-free runs), is the committed one.
 
-use deburr::cli::analyze::analyze_sampled;
 use deburr::record::{deployment_row, DEPLOYMENT_HEADER};
 use deburr::scenario;
 use deburr::sim::{Implementation, Noise};
+use deburr::study::analyze_sampled;
 
 #[test]
 fn committed_deployment_table_is_current() {

@@ -4,7 +4,7 @@
 
 #[test]
 fn the_committed_sensitivity_table_is_the_commands() {
-    let (table, figures) = deburr::cli::sensitivity::sensitivity().unwrap();
+    let (table, figures) = deburr::study::sensitivity().unwrap();
     assert_eq!(figures.len(), 10);
     for (name, svg) in &figures {
         roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("{name}: {e}"));

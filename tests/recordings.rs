@@ -145,8 +145,15 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
                 "position",
                 "force",
             ];
-            assert!(names.contains(&r[col("mode")].as_str()));
-            assert!(mode[k].1[0] >= 0.0);
+            assert!(names.contains(&r[col("mode_name")].as_str()));
+            // the same index in both, and the name is the index's
+            let index: usize = r[col("mode")].parse().unwrap();
+            assert_eq!(mode[k].1[0], index as f64, "{name}: mode at row {k}");
+            let sc = deburr::scenario::load(name).unwrap();
+            assert_eq!(
+                sc.closed_loop.controller.mode_names()[index],
+                r[col("mode_name")]
+            );
         }
         // the arm every 10 ms, the static geometry and the scenario text
         assert_eq!(
@@ -176,10 +183,23 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
         assert!((rows[1].0 - 10.0).abs() < 1e-9, "{name}: {}", rows[1].0);
 
         // the figures: well-formed SVG carrying the expected series
+        // each titled with its thesis figure (simulation N: 4.(2N+2) and 4.(2N+3), from 5 on
+        // one later, past figure 4.12), a schedule's force mode shaded and keyed
+        let n: u32 = name[3..].parse().unwrap();
+        let fig = |panel: u32| 2 * n + 2 + u32::from(n >= 5) + panel;
+        let scheduled = ["sim7", "sim8"].contains(&name);
         for (file, wants) in [
-            (format!("{name}_errors.svg"), ["e_n (µm)", "e_t (µm)"]),
-            (format!("{name}_forces.svg"), ["F_n (kgf)", "F_t (kgf)"]),
+            (
+                format!("{name}_errors.svg"),
+                ["e_n, normal (µm)", "e_t, tangential (µm)"],
+            ),
+            (
+                format!("{name}_forces.svg"),
+                ["F_n, normal (kgf)", "F_t, tangential (kgf)"],
+            ),
         ] {
+            let panel = u32::from(file.ends_with("forces.svg"));
+            let title = format!("Simulation {n} (thesis Fig. 4.{})", fig(panel));
             let svg = std::fs::read_to_string(out.join(&file)).unwrap();
             let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{file}: {e}"));
             assert_eq!(doc.root_element().tag_name().name(), "svg");
@@ -187,6 +207,15 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
             for w in wants {
                 assert!(texts.iter().any(|t| t.contains(w)), "{file} lacks {w}");
             }
+            assert!(
+                texts.iter().any(|t| t.trim().starts_with(&title)),
+                "{file}: no {title}"
+            );
+            assert_eq!(
+                texts.iter().any(|t| t.contains("force mode (shaded)")),
+                scheduled,
+                "{file}: force-mode key"
+            );
             let lines = doc
                 .descendants()
                 .filter(|n| n.tag_name().name() == "polyline")

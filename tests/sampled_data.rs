@@ -159,7 +159,7 @@ fn discrete_poles_approach_exp_lambda_t() {
         let (_, flat, op) = setup(name);
         for branch in [Branch::PLUNGING, Branch::RETRACTING] {
             let lin = linearise(&flat, &op, branch, 0).unwrap();
-            let lambda = eigen_analysis(&lin.a);
+            let lambda = eigen_analysis(&lin.a).unwrap();
             let scale = lambda.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
             let cl = forced(&flat, branch);
             let (mut matrix, mut poles) = (Vec::new(), Vec::new());
@@ -174,7 +174,7 @@ fn discrete_poles_approach_exp_lambda_t() {
                 assert_eq!(kept, lin.kept, "{name} {branch:?}: states kept");
                 let rate = (&a - DMatrix::identity(a.nrows(), a.ncols())) / period;
                 matrix.push(max_abs(&(&rate - &lin.a)) / max_abs(&lin.a));
-                let z = z_poles(&a, period);
+                let z = z_poles(&a, period).unwrap();
                 let worst = lambda
                     .iter()
                     .map(|l| {
@@ -315,7 +315,7 @@ fn growth_rate_matches_largest_z() {
     for f in [0.98, 1.02, 1.05] {
         let period = t_max * f;
         let (a_d, _) = discrete_model(&parts, period, 1);
-        let poles = z_poles(&kept_matrix(&a_d).1, period);
+        let poles = z_poles(&kept_matrix(&a_d).1, period).unwrap();
         // The alternating mode: the real pole on the negative axis of largest modulus.
         let alternating = poles
             .iter()

@@ -51,7 +51,7 @@ fn roots(c: &[f64]) -> Vec<(f64, f64)> {
 }
 
 fn assert_same_spectrum(a: &DMatrix<f64>, expected: &[(f64, f64)], rel: f64, what: &str) {
-    let got = eigen_analysis(a);
+    let got = eigen_analysis(a).unwrap();
     assert_eq!(got.len(), expected.len(), "{what}: {got:?} vs {expected:?}");
     let mut used = vec![false; expected.len()];
     for p in &got {
@@ -432,7 +432,7 @@ fn common_lyapunov_sdp() {
 #[test]
 fn scenarios_common_lyapunov() {
     let sc5 = scenario::load("sim5").unwrap();
-    let a5 = deburr::cli::analyze::analyze_scenario(&sc5, "sim5", 5.0, 0, &|| {})
+    let a5 = deburr::study::analyze_scenario(&sc5, "sim5", 5.0, 0, None, &|| {})
         .unwrap()
         .analysis;
     assert!(
@@ -441,7 +441,7 @@ fn scenarios_common_lyapunov() {
         a5.common_lyapunov_note
     );
     let sc1 = scenario::load("sim1").unwrap();
-    let a1 = deburr::cli::analyze::analyze_scenario(&sc1, "sim1", 5.0, 0, &|| {})
+    let a1 = deburr::study::analyze_scenario(&sc1, "sim1", 5.0, 0, None, &|| {})
         .unwrap()
         .analysis;
     assert!(a1.common_lyapunov_p.is_none());
@@ -524,4 +524,23 @@ fn map_abscissa_marks_zero_eigenvalues_marginal() {
     assert!((slow + 1e-4).abs() < 1e-9, "{slow}");
     let unstable = map_abscissa(&a(1e-4));
     assert!((unstable - 1e-4).abs() < 1e-9, "{unstable}");
+}
+
+/// A matrix with a non-finite entry has no eigenvalues: an error naming its size, not a panic;
+/// the searches that scan eigenvalues count it as unstable (a critical gain is never claimed
+/// beyond it), a map marks it as no answer, and no certificate is issued.
+#[test]
+fn eigen_analysis_of_a_non_finite_matrix_is_an_error() {
+    use deburr::analysis::stability::{map_abscissa, spectral_abscissa};
+    use deburr::analysis::AnalysisError;
+    let bad = DMatrix::from_row_slice(2, 2, &[-1.0, f64::NAN, 0.0, -2.0]);
+    assert_eq!(eigen_analysis(&bad), Err(AnalysisError::Eigen { n: 2 }));
+    assert_eq!(spectral_abscissa(&bad), f64::INFINITY);
+    assert!(map_abscissa(&bad).is_nan());
+    assert!(lyapunov_certificate(&bad).is_none());
+    let inf = DMatrix::from_row_slice(1, 1, &[f64::NEG_INFINITY]);
+    assert!(eigen_analysis(&inf).is_err());
+    // and a finite one still works
+    let ok = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -2.0]);
+    assert_eq!(spectral_abscissa(&ok), -1.0);
 }

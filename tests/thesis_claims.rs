@@ -30,7 +30,7 @@ fn claims_verdicts_hold() {
             .map_err(|e| e.to_string());
         runs.insert(n.clone(), r);
     }
-    let facts = deburr::cli::analyze::claim_facts(&claims).unwrap();
+    let facts = deburr::study::claim_facts(&claims).unwrap();
     let outcomes = evaluate_claims_with_facts(&claims, &runs, &facts);
     assert!(outcomes.len() >= 20);
     for o in &outcomes {

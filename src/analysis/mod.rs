@@ -2,6 +2,7 @@
 
 pub mod claims;
 mod convergence;
+mod error;
 pub mod estimation;
 mod metrics;
 pub mod sampled;
@@ -13,5 +14,6 @@ pub use claims::{
     CLAIMS_TOML,
 };
 pub use convergence::{compare_traces, ColumnDifference};
+pub use error::AnalysisError;
 pub use metrics::{check_name, column, metric, MetricError};
 pub use summary::{ErrorStats, ForceStats, Summary};

@@ -1,12 +1,12 @@
 //! The `deburr` command line.
 
-pub mod analyze;
+mod analyze;
 mod implementation_flags;
 mod model;
 mod recording;
-pub mod reproduce;
+mod reproduce;
 mod run;
-pub mod sensitivity;
+mod sensitivity;
 mod sweep;
 
 use std::process::ExitCode;
@@ -64,6 +64,13 @@ pub enum CliError {
         #[source]
         source: crate::sim::SimError,
     },
+    /// An assessment that could not be made.
+    #[error("{scenario}: {source}")]
+    Analysis {
+        scenario: String,
+        #[source]
+        source: crate::analysis::AnalysisError,
+    },
     /// An output file that cannot be written.
     #[error("cannot write {path}: {message}")]
     Write { path: String, message: String },
@@ -81,6 +88,29 @@ pub enum CliError {
         value: String,
         rule: String,
     },
+}
+
+impl From<crate::study::StudyError> for CliError {
+    /// A study's error as the CLI's, keeping its exit status: bad input 2, a failed run or
+    /// assessment 1.
+    fn from(e: crate::study::StudyError) -> Self {
+        use crate::study::StudyError as S;
+        match e {
+            S::Model(e) => CliError::Model(e),
+            S::Scenario(e) => CliError::Scenario(e),
+            S::Sweep(e) => CliError::Sweep(e),
+            S::Simulation { scenario, source } => CliError::Simulation { scenario, source },
+            S::Analysis { scenario, source } => CliError::Analysis { scenario, source },
+            S::Figure { figure, message } => CliError::Write {
+                path: figure,
+                message,
+            },
+            S::Missing { scenario, reason } => CliError::Simulation {
+                scenario,
+                source: crate::sim::SimError::Setup { message: reason },
+            },
+        }
+    }
 }
 
 /// Runs the CLI with the process' arguments.
@@ -107,6 +137,7 @@ pub fn main() -> ExitCode {
             eprintln!("error: {e}");
             match e {
                 CliError::Simulation { .. }
+                | CliError::Analysis { .. }
                 | CliError::Write { .. }
                 | CliError::CheckFailed { .. } => ExitCode::FAILURE,
                 _ => ExitCode::from(EXIT_BAD_INPUT),
@@ -220,8 +251,10 @@ pub(crate) fn create_dir(dir: &std::path::Path) -> Result<(), CliError> {
     })
 }
 
-/// A progress bar on stderr with `len` steps of `what`, hidden when stderr is not a terminal or
-/// there is nothing to count.
+/// The one progress bar of every command: on stderr, `len` steps of `what`, with the elapsed time
+/// and an ETA from the rate so far (each step one unit of the work: a grid point, a run, a
+/// millisecond simulated), a prefix and a message the caller may set; hidden when stderr is not
+/// a terminal or there is nothing to count.
 pub(crate) fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if len == 0 || !std::io::stderr().is_terminal() {
@@ -230,7 +263,7 @@ pub(crate) fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     let b = indicatif::ProgressBar::new(len);
     b.set_style(
         indicatif::ProgressStyle::with_template(&format!(
-            "[{{bar:30}}] {{pos}}/{{len}} {what} ({{elapsed}}, ETA {{eta}})"
+            "{{prefix}}[{{bar:30}}] {{pos}}/{{len}} {what} ({{elapsed}}, ETA {{eta}}) {{msg}}"
         ))
         .expect("valid template")
         .progress_chars("=> "),

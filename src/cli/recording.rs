@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::CliError;
 use crate::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
-use crate::record::{plot_errors, plot_forces, record_run, RerunSink};
+use crate::record::{figure_title, plot_errors, plot_forces, record_run, RerunSink};
 use crate::scenario::Scenario;
 use crate::sim::{SolverStats, Trace};
 
@@ -103,10 +103,20 @@ pub fn write_figures(
         path: p.display().to_string(),
         message: e,
     };
-    let errors = plot_errors(&format!("{}: (a) position errors", sc.name()), trace)
-        .map_err(|e| w(&dir.join(&e_name), e))?;
-    let forces = plot_forces(&format!("{}: (b) forces", sc.name()), trace, sc.force_limit)
-        .map_err(|e| w(&dir.join(&f_name), e))?;
+    let modes = sc.closed_loop.controller.mode_names();
+    let errors = plot_errors(
+        &figure_title(sc.name(), 'a', "position errors"),
+        trace,
+        modes,
+    )
+    .map_err(|e| w(&dir.join(&e_name), e))?;
+    let forces = plot_forces(
+        &figure_title(sc.name(), 'b', "forces"),
+        trace,
+        sc.force_limit,
+        modes,
+    )
+    .map_err(|e| w(&dir.join(&f_name), e))?;
     outputs.add(&dir.join(&e_name), errors.as_bytes())?;
     outputs.add(&dir.join(&f_name), forces.as_bytes())?;
     Ok((e_name, f_name))

@@ -1,12 +1,6 @@
 //! `deburr reproduce`: all ten simulations of chapter IV (and the variants the claims need),
 //! and the thesis' claims beside what we measure.
 
-use std::collections::BTreeMap;
-use std::sync::Mutex;
-
-use indicatif::{ProgressBar, ProgressStyle};
-
-use super::run::run_scenario;
 use super::CliError;
 use crate::analysis::{ClaimSet, Summary, Verdict};
 use crate::model::grinding::ForceLaw;
@@ -55,77 +49,6 @@ impl LawArg {
     }
 }
 
-/// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
-pub struct Reproduction {
-    pub scenarios: Vec<crate::scenario::Scenario>,
-    pub runs: BTreeMap<String, crate::analysis::claims::RunResult>,
-    pub outcomes: Vec<crate::analysis::Outcome>,
-}
-
-/// Runs the ten simulations and every scenario a claim names (on all cores, each run
-/// deterministic), and decides the claims.
-pub fn reproduce_all(show_progress: bool) -> Result<Reproduction, CliError> {
-    reproduce_with_law(show_progress, ForceLaw::Thesis)
-}
-
-/// [`reproduce_all`] with every scenario's force law replaced by `law` (docs/model-variants.md),
-/// the claims' stability facts included.
-pub fn reproduce_with_law(show_progress: bool, law: ForceLaw) -> Result<Reproduction, CliError> {
-    let claims = ClaimSet::thesis();
-    let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
-    let scenarios = names
-        .iter()
-        .map(|n| scenario::load(n).map(|sc| sc.with_law(law)))
-        .collect::<Result<Vec<_>, _>>()?;
-    let bar = if show_progress {
-        ProgressBar::new(scenarios.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "reproduce [{bar:30}] {pos}/{len} scenarios ({elapsed}) {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    let results = Mutex::new(BTreeMap::new());
-    let next = Mutex::new(0usize);
-    let workers = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(4);
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|| loop {
-                let i = {
-                    let mut n = next.lock().unwrap();
-                    let i = *n;
-                    *n += 1;
-                    i
-                };
-                let Some(sc) = scenarios.get(i) else { break };
-                let r = run_scenario(sc, true).map(|(t, st)| (t, st, sc.force_limit));
-                bar.set_message(sc.name().to_string());
-                bar.inc(1);
-                results
-                    .lock()
-                    .unwrap()
-                    .insert(sc.name().to_string(), r.map_err(|e| e.to_string()));
-            });
-        }
-    });
-    bar.finish_and_clear();
-    let runs = results.into_inner().unwrap();
-    let facts = super::analyze::claim_facts_with_law(&claims, law)?;
-    let outcomes = crate::analysis::evaluate_claims_with_facts(&claims, &runs, &facts);
-    Ok(Reproduction {
-        scenarios,
-        runs,
-        outcomes,
-    })
-}
-
 /// `deburr reproduce --seeds N`.
 fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError> {
     if n == 0 {
@@ -137,7 +60,7 @@ fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError>
     }
     let claims = ClaimSet::thesis();
     let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
-    let facts = super::analyze::claim_facts(&claims)?;
+    let facts = crate::study::claim_facts(&claims)?;
     let seeds: Vec<u64> = (1..=n).collect();
     let bar = super::progress_bar(n * names.len() as u64, "runs (at most)");
     let table =
@@ -188,11 +111,22 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         return over_seeds(n, args.out.as_deref());
     }
     let mut outputs = super::Outputs::default();
-    let Reproduction {
+    let crate::study::Reproduction {
         scenarios,
         runs,
         outcomes,
-    } = reproduce_with_law(true, args.law.law())?;
+    } = {
+        let n = ClaimSet::thesis()
+            .scenarios(&scenario::THESIS_SCENARIOS)
+            .len();
+        let bar = super::progress_bar(n as u64, "scenarios run");
+        let r = crate::study::reproduce_with_law(args.law.law(), &|name| {
+            bar.set_message(name.to_string());
+            bar.inc(1)
+        });
+        bar.finish_and_clear();
+        r?
+    };
     let mut out = String::from(
         "scenario          F_n mean   F_n max   max|e_n| (after 1 s)   steps   wall\n",
     );

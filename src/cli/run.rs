@@ -2,13 +2,12 @@
 
 use std::path::PathBuf;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::CliError;
 use crate::analysis::{compare_traces, ColumnDifference, Summary};
 use crate::scenario::{self, Scenario, BUILTIN};
-use crate::sim::{simulate, Method, SolverStats, Trace};
+use crate::sim::{Method, SolverStats, Trace};
 
 /// Arguments of `deburr run`.
 #[derive(Debug, clap::Args)]
@@ -86,28 +85,16 @@ pub fn parse_method(s: &str) -> Result<Method, CliError> {
 
 /// Runs a scenario with a progress bar on stderr.
 pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), CliError> {
-    let bar = if quiet {
-        ProgressBar::hidden()
+    let len = if quiet {
+        0
     } else {
-        let b = ProgressBar::new((sc.options.t_end * 1000.0) as u64);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{prefix} [{bar:30}] {pos}/{len} ms simulated ({elapsed})",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        b.set_prefix(sc.name().to_string());
-        b
+        (sc.options.t_end * 1000.0) as u64
     };
-    let r = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |t| {
-        bar.set_position((t * 1000.0) as u64)
-    });
+    let bar = super::progress_bar(len, "ms simulated");
+    bar.set_prefix(format!("{} ", sc.name()));
+    let r = crate::study::run_scenario(sc, &mut |t| bar.set_position((t * 1000.0) as u64));
     bar.finish_and_clear();
-    r.map_err(|e| CliError::Simulation {
-        scenario: sc.name().to_string(),
-        source: e,
-    })
+    Ok(r?)
 }
 
 /// `deburr run`.

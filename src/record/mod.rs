@@ -2,6 +2,7 @@
 //! and Markdown reports.
 
 mod analysis_json;
+mod chart;
 mod files;
 mod geometry;
 mod plots;
@@ -9,8 +10,10 @@ mod report;
 mod rerun_file;
 mod sampled;
 mod stability;
+mod stability_files;
 
 pub use analysis_json::{analysis_json, ANALYSIS_SCHEMA, ANALYSIS_UNITS};
+pub use chart::{figure_title, thesis_figure};
 pub use files::{check_target, write_atomic, Batch};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};
@@ -23,3 +26,4 @@ pub use sampled::{
 pub use stability::{
     passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary,
 };
+pub use stability_files::{certificate_files, sampled_files, stability_files, FileError};

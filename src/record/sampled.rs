@@ -458,23 +458,28 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
     use plotters::prelude::*;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (760, 780)).into_drawing_area();
+        use super::chart::{legend, ring_radius, with_legend_strip, Swatch};
+        let root = SVGBackend::with_string(&mut svg, (990, 800)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let root = root
+            .titled(
+                &format!(
+                    "{}: z-plane poles at T = {} ms, {} sample(s) of delay",
+                    a.scenario,
+                    a.implementation.sample_period_s * 1e3,
+                    a.implementation.delay_samples
+                ),
+                ("sans-serif", 18),
+            )
+            .map_err(|e| e.to_string())?;
+        let (data, strip) = with_legend_strip(&root);
         let r = a
             .modes
             .iter()
             .flat_map(|m| m.poles.iter().map(|p| p.modulus))
             .fold(1.0, f64::max)
             * 1.1;
-        let mut c = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{}: z-plane poles at T = {} ms (stable inside the unit circle)",
-                    a.scenario,
-                    a.implementation.sample_period_s * 1e3
-                ),
-                ("sans-serif", 18),
-            )
+        let mut c = ChartBuilder::on(&data)
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(55)
@@ -494,23 +499,79 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
         ))
         .map_err(|e| e.to_string())?;
         let colors = super::plots::MODE_COLORS;
+        let mut entries = Vec::new();
         for (k, m) in a.modes.iter().enumerate() {
             let col = colors[k % colors.len()];
+            let r = ring_radius(k);
             c.draw_series(
                 m.poles
                     .iter()
-                    .map(|p| Cross::new((p.re, p.im), 5, col.stroke_width(2))),
+                    .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
             )
-            .map_err(|e| e.to_string())?
-            .label(format!("{} (max |z| = {:.6})", m.name, m.spectral_radius))
-            .legend(move |(x, y)| Cross::new((x + 10, y), 5, col.stroke_width(2)));
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
             .map_err(|e| e.to_string())?;
+            entries.push((
+                format!("{} (max |z| = {:.6})", m.name, m.spectral_radius),
+                Swatch::Ring(col, r),
+            ));
+        }
+        legend(
+            &strip,
+            Some("mode (stable inside the unit circle)"),
+            &entries,
+        )?;
+        // An inset around z = 1 when the poles crowd there (slow modes at a fast rate).
+        let d = a
+            .modes
+            .iter()
+            .flat_map(|m| m.poles.iter().map(|p| (p.re - 1.0).hypot(p.im)))
+            .fold(0.0, f64::max)
+            * 1.3;
+        if d > 0.0 && d < 0.25 {
+            let (w, h) = data.dim_in_pixel();
+            let inset = data.shrink((95, h as i32 / 2 - 40), (w / 2 - 40, h / 2 - 60));
+            inset.fill(&WHITE).map_err(|e| e.to_string())?;
+            let (iw, ih) = inset.dim_in_pixel();
+            inset
+                .draw(&Rectangle::new(
+                    [(0, 0), (iw as i32 - 1, ih as i32 - 1)],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+            let mut z = ChartBuilder::on(&inset)
+                .caption(
+                    format!("near z = 1 (|z − 1| ≤ {})", crate::number::Sig(d, 2)),
+                    ("sans-serif", 13),
+                )
+                .margin(6)
+                .x_label_area_size(30)
+                .y_label_area_size(55)
+                .build_cartesian_2d((1.0 - d)..(1.0 + 0.25 * d), -d..d)
+                .map_err(|e| e.to_string())?;
+            z.configure_mesh()
+                .x_labels(4)
+                .y_labels(5)
+                .light_line_style(WHITE)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            z.draw_series(LineSeries::new(
+                (0..=400).map(|k| {
+                    let t = (k as f64 / 400.0 - 0.5) * 4.0 * d;
+                    (t.cos(), t.sin())
+                }),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+            for (k, m) in a.modes.iter().enumerate() {
+                let col = colors[k % colors.len()];
+                z.draw_series(
+                    m.poles
+                        .iter()
+                        .filter(|p| (p.re - 1.0).hypot(p.im) <= d)
+                        .map(|p| Circle::new((p.re, p.im), ring_radius(k), col.stroke_width(2))),
+                )
+                .map_err(|e| e.to_string())?;
+            }
+        }
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)

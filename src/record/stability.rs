@@ -128,6 +128,15 @@ pub fn gain_line(g: &crate::analysis::stability::CriticalGain) -> String {
     )
 }
 
+use plotters::style::RGBColor;
+
+/// The robustness maps' colours.
+const NO_POINT: RGBColor = RGBColor(170, 170, 170);
+const MARGINAL: RGBColor = RGBColor(240, 180, 40);
+const UNSTABLE: RGBColor = RGBColor(210, 60, 50);
+const STABLE_CONTACT: RGBColor = RGBColor(60, 170, 80);
+const STABLE_FREE: RGBColor = RGBColor(170, 225, 170);
+
 /// A robustness map as SVG: one panel per cutting mode; green stable and in contact, pale green
 /// stable out of contact, amber marginal (a zero eigenvalue), red unstable, grey no operating
 /// point; a black dot where a torque
@@ -143,9 +152,36 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
     };
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1000, 480)).into_drawing_area();
+        use super::chart::{legend, with_legend_strip, Swatch};
+        let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((1, m.modes.len()));
+        let root = root
+            .titled(
+                &format!(
+                    "{}: stability over {} × {} (gain mode {}), each point's operating point re-solved",
+                    a.scenario, m.x_label, m.y_label, a.robustness_gain_mode
+                ),
+                ("sans-serif", 17),
+            )
+            .map_err(|e| e.to_string())?;
+        let (data, strip) = with_legend_strip(&root);
+        legend(
+            &strip,
+            Some("colour key"),
+            &[
+                ("stable, in contact".into(), Swatch::Box(STABLE_CONTACT)),
+                ("stable, out of contact".into(), Swatch::Box(STABLE_FREE)),
+                (
+                    "marginal: an eigenvalue λ = 0".into(),
+                    Swatch::Box(MARGINAL),
+                ),
+                ("unstable".into(), Swatch::Box(UNSTABLE)),
+                ("no operating point".into(), Swatch::Box(NO_POINT)),
+                ("a joint torque saturates".into(), Swatch::Dot(BLACK)),
+                ("the scenario's own parameters".into(), Swatch::Cross(BLACK)),
+            ],
+        )?;
+        let panels = data.split_evenly((1, m.modes.len()));
         for (k, panel) in panels.iter().enumerate() {
             let xs: Vec<f64> = m.x.iter().map(|v| tr(*v, &m.x_label)).collect();
             let ys: Vec<f64> = m.y.iter().map(|v| tr(*v, &m.y_label)).collect();
@@ -162,14 +198,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                 m.y_label.clone()
             };
             let mut c = ChartBuilder::on(panel)
-                .caption(
-                    format!(
-                        "{} {}: green stable (pale: no contact), amber marginal, red unstable, \
-                         grey none",
-                        a.scenario, m.modes[k]
-                    ),
-                    ("sans-serif", 12),
-                )
+                .caption(format!("{} mode", m.modes[k]), ("sans-serif", 15))
                 .margin(10)
                 .x_label_area_size(40)
                 .y_label_area_size(60)
@@ -188,15 +217,15 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                 for (ix, x) in xs.iter().enumerate() {
                     let v = m.abscissa[k][iy][ix];
                     let col = if v.is_nan() {
-                        RGBColor(170, 170, 170)
+                        NO_POINT
                     } else if v == 0.0 {
-                        RGBColor(240, 180, 40)
+                        MARGINAL
                     } else if v > 0.0 {
-                        RGBColor(210, 60, 50)
+                        UNSTABLE
                     } else if m.in_contact[iy][ix] {
-                        RGBColor(60, 170, 80)
+                        STABLE_CONTACT
                     } else {
-                        RGBColor(170, 225, 170)
+                        STABLE_FREE
                     };
                     cells.push(Rectangle::new(
                         [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
@@ -227,69 +256,77 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
     Ok(svg)
 }
 
-/// The poles of every mode on symmetric-log axes, as SVG.
+/// The poles of every mode on symmetric-log axes (sign(x)·log₁₀(1 + |x|), ticks at the real
+/// values 0, ±1, ±10, …), as SVG, the modes keyed beside the plane.
 pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
+    use super::chart::{err, legend, with_legend_strip, Swatch, SymLog};
     use plotters::prelude::*;
-    let sl = |x: f64| x.signum() * (1.0 + x.abs()).log10();
+    let re = a.modes.iter().flat_map(|m| m.poles.iter().map(|p| p.re));
+    let xmin = re.clone().fold(-1.0, f64::min);
+    let xmax = re.fold(1.0, f64::max);
+    let ymax = a
+        .modes
+        .iter()
+        .flat_map(|m| m.poles.iter().map(|p| p.im.abs()))
+        .fold(1.0, f64::max);
+    // 10 % of room beyond the outermost pole, in the axis' own (log) measure
+    let grow = |v: f64| v.signum() * (10f64.powf(1.1 * super::chart::symlog(v.abs())) - 1.0);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let pts: Vec<(f64, f64)> = a
-            .modes
-            .iter()
-            .flat_map(|m| m.poles.iter().map(|p| (sl(p.re), sl(p.im))))
-            .collect();
-        let xmax = pts.iter().map(|p| p.0.abs()).fold(1.0, f64::max) * 1.1;
-        let ymax = pts.iter().map(|p| p.1.abs()).fold(1.0, f64::max) * 1.1;
-        let mut c = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{}: poles (symmetric log axes, sign(x)·log10(1+|x|))",
-                    a.scenario
-                ),
+        let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root
+            .titled(
+                &format!("{}: poles of the linearised loop, every mode", a.scenario),
                 ("sans-serif", 20),
             )
-            .margin(15)
+            .map_err(err)?;
+        let (data, strip) = with_legend_strip(&root);
+        let mut c = ChartBuilder::on(&data)
+            .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d(-xmax..xmax.max(0.5), -ymax..ymax)
-            .map_err(|e| e.to_string())?;
+            .build_cartesian_2d(
+                SymLog(grow(xmin), grow(xmax)),
+                SymLog(-grow(ymax), grow(ymax)),
+            )
+            .map_err(err)?;
         c.configure_mesh()
-            .x_desc("Re λ (1/s, symlog)")
-            .y_desc("Im λ (1/s, symlog)")
+            .x_desc("Re λ (1/s), symmetric log scale")
+            .y_desc("Im λ (rad/s), symmetric log scale")
+            .light_line_style(WHITE)
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
+        c.draw_series(LineSeries::new(
+            [(0.0, -grow(ymax)), (0.0, grow(ymax))],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
         let colors = super::plots::MODE_COLORS;
+        let mut entries = Vec::new();
         for (k, m) in a.modes.iter().enumerate() {
             let col = colors[k % colors.len()];
+            let r = super::chart::ring_radius(k);
             c.draw_series(
                 m.poles
                     .iter()
-                    .map(|p| Circle::new((sl(p.re), sl(p.im)), 4, col.filled())),
+                    .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
             )
-            .map_err(|e| e.to_string())?
-            .label(m.name.clone())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+            .map_err(err)?;
+            entries.push((m.name.clone(), Swatch::Ring(col, r)));
         }
-        c.draw_series(LineSeries::new(
-            [(0.0, -ymax), (0.0, ymax)],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+        legend(&strip, Some("mode (stable left of the line)"), &entries)?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
 }
 
-/// The passivity sweep of one gain mode as SVG: ½λ_min(Y(jω) + Y(jω)ᴴ), normalised by the peak
-/// gain, against log10 ω; passive where the curve stays on or above zero.
+/// The passivity sweep of one gain mode as SVG: ½λ_min and ½λ_max of Y(jω) + Y(jω)ᴴ, normalised
+/// by the peak gain, against ω on a log axis; passive where the lower curve stays on or above
+/// zero. The axes reach a little beyond the sweep, so that the minimum's marker lies inside the
+/// frame wherever it falls.
 pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
+    use super::chart::{err, legend, with_legend_strip, Swatch};
     use plotters::prelude::*;
     let sw = &p.sweep;
     let peak = if sw.peak_gain > 0.0 {
@@ -301,65 +338,79 @@ pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
         sw.omega
             .iter()
             .zip(v)
-            .map(|(w, f)| (w.log10(), f / peak))
+            .map(|(w, f)| (*w, f / peak))
             .collect()
     };
     let (pts, top) = (curve(&sw.floor), curve(&sw.ceiling));
-    let (x0, x1) = (pts[0].0, pts[pts.len() - 1].0);
+    let (w0, w1) = (sw.omega[0] / 1.5, sw.omega[sw.omega.len() - 1] * 1.5);
     let lo = pts.iter().chain(&top).map(|p| p.1).fold(0.0, f64::min);
     let hi = pts.iter().chain(&top).map(|p| p.1).fold(0.0, f64::max);
     let pad = ((hi - lo) * 0.08).max(1e-3);
+    let marker = (
+        sw.omega_at_min
+            .clamp(sw.omega[0], sw.omega[sw.omega.len() - 1]),
+        sw.min / peak,
+    );
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut c = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{} port ({}): {}",
+        let root = SVGBackend::with_string(&mut svg, (1000, 520)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root
+            .titled(
+                &format!(
+                    "{}: contact port, {} gains — {}",
                     a.scenario,
                     p.gain_mode,
                     if p.passive { "passive" } else { "NOT passive" }
                 ),
                 ("sans-serif", 20),
             )
-            .margin(15)
+            .map_err(err)?;
+        let (data, strip) = with_legend_strip(&root);
+        let mut c = ChartBuilder::on(&data)
+            .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))
-            .map_err(|e| e.to_string())?;
+            .build_cartesian_2d((w0..w1).log_scale(), (lo - pad)..(hi + pad))
+            .map_err(err)?;
         c.configure_mesh()
-            .x_desc("log10 ω (rad/s)")
-            .y_desc(format!("½λ_min(Y+Yᴴ) / {peak:.3e} (m/s)/N"))
+            .x_desc("ω (rad/s)")
+            .y_desc("½λ(Y + Yᴴ) / peak gain")
+            .x_label_formatter(&|w| crate::number::Num(*w).to_string())
             .draw()
-            .map_err(|e| e.to_string())?;
-        c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label("½λ_min(Y(jω)+Y(jω)ᴴ): passive while ≥ 0")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        c.draw_series(LineSeries::new(top.iter().copied(), GREEN.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label("½λ_max(Y(jω)+Y(jω)ᴴ)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
+            .map_err(err)?;
         c.draw_series(LineSeries::new(
-            [(x0, 0.0), (x1, 0.0)],
+            [(w0, 0.0), (w1, 0.0)],
             BLACK.stroke_width(1),
         ))
-        .map_err(|e| e.to_string())?;
-        c.draw_series(std::iter::once(Circle::new(
-            (sw.omega_at_min.log10(), sw.min / peak),
-            5,
-            RED.filled(),
-        )))
-        .map_err(|e| e.to_string())?
-        .label("minimum")
-        .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+        .map_err(err)?;
+        c.draw_series(LineSeries::new(top.iter().copied(), GREEN.stroke_width(2)))
+            .map_err(err)?;
+        c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
+            .map_err(err)?;
+        c.draw_series(std::iter::once(Circle::new(marker, 5, RED.stroke_width(2))))
+            .map_err(err)?;
+        let n = crate::number::Sig;
+        legend(
+            &strip,
+            Some(&format!("peak gain {} (m/s)/N", n(peak, 4))),
+            &[
+                (
+                    "½λ_min(Y + Yᴴ): passive while ≥ 0".into(),
+                    Swatch::Line(BLUE),
+                ),
+                ("½λ_max(Y + Yᴴ)".into(), Swatch::Line(GREEN)),
+                (
+                    format!(
+                        "minimum ν = {} (m/s)/N at ω = {} rad/s",
+                        n(sw.min, 4),
+                        n(sw.omega_at_min, 3)
+                    ),
+                    Swatch::Ring(RED, 5),
+                ),
+            ],
+        )?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
 }

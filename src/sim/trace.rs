@@ -64,11 +64,11 @@ impl Trace {
 
     /// The CSV header; the columns and their units are listed in docs/recordings.md.
     pub const CSV_HEADER: &'static str =
-        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2,f_sensor_n,f_sensor_t";
+        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,mode_name,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2,f_sensor_n,f_sensor_t";
 
     /// Each CSV column's (name, unit, meaning), in [`Trace::CSV_HEADER`]'s order
     /// (docs/recordings.md).
-    pub const CSV_COLUMNS: [(&'static str, &'static str, &'static str); 21] = [
+    pub const CSV_COLUMNS: [(&'static str, &'static str, &'static str); 22] = [
         ("t", "s", "time"),
         ("x", "m", "tool point, base frame"),
         ("y", "m", "tool point, base frame"),
@@ -84,9 +84,10 @@ impl Trace {
         ("tau2", "N·m", "joint 2 torque as applied"),
         (
             "mode",
-            "",
-            "the controller's gain mode, by name (see `modes`)",
+            "index",
+            "the controller's gain mode, by index into `modes` (as the recording's state/mode)",
         ),
+        ("mode_name", "name", "the same gain mode, by name"),
         ("depth", "m", "depth of cut d"),
         ("v_n", "m/s", "tool speed into the material"),
         ("v_t", "m/s", "tool speed along the edge"),
@@ -109,7 +110,7 @@ impl Trace {
             .map(|(name, unit, what)| serde_json::json!({"name": name, "unit": unit, "what": what}))
             .collect();
         let v = serde_json::json!({
-            "schema_version": 1,
+            "schema_version": 2,
             "format": "deburr run --csv: one row per output sample, full precision",
             "columns": columns,
             "modes": self.mode_names,
@@ -126,7 +127,7 @@ impl Trace {
             use std::fmt::Write;
             let _ = writeln!(
                 s,
-                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e}",
+                "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e}",
                 p.t,
                 p.x,
                 p.y,
@@ -136,6 +137,7 @@ impl Trace {
                 p.f_t,
                 p.tau1,
                 p.tau2,
+                p.mode,
                 self.mode_names[p.mode],
                 p.depth,
                 p.v_n,
@@ -162,8 +164,6 @@ mod tests {
     fn the_csv_schema_names_the_header_s_columns_in_order() {
         let names: Vec<&str> = Trace::CSV_COLUMNS.iter().map(|c| c.0).collect();
         assert_eq!(names.join(","), Trace::CSV_HEADER);
-        assert!(Trace::CSV_COLUMNS
-            .iter()
-            .all(|c| c.0 == "mode" || !c.1.is_empty()));
+        assert!(Trace::CSV_COLUMNS.iter().all(|c| !c.1.is_empty()));
     }
 }

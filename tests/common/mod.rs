@@ -88,7 +88,7 @@ pub fn assert_routes_agree(
     use deburr::analysis::sampled::{kept_matrix, z_poles};
     let (kept, a) = kept_matrix(a_exp);
     let a_s = nalgebra::DMatrix::from_fn(kept.len(), kept.len(), |i, j| a_sim[(kept[i], kept[j])]);
-    let (pe, ps) = (z_poles(&a, period), z_poles(&a_s, period));
+    let (pe, ps) = (z_poles(&a, period).unwrap(), z_poles(&a_s, period).unwrap());
     assert_eq!(pe.len(), ps.len(), "{what}");
     let (re, rs) = (pe[0].modulus, ps[0].modulus);
     assert!(

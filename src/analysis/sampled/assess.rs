@@ -19,9 +19,10 @@ use super::robust::{box_operating_points, robust_box_at, RobustBox};
 use crate::analysis::stability::{
     operating_point, OperatingPoint, OperatingPointSpec, CONTACT_MODES,
 };
+use crate::analysis::AnalysisError;
 use crate::model::grinding::Branch;
 use crate::model::sensor::SensorFilter;
-use crate::sim::{ClosedLoop, Implementation, SimError, SolverOptions, STATES};
+use crate::sim::{ClosedLoop, Implementation, SolverOptions, STATES};
 
 /// One contact and gain mode of the sampled loop.
 #[derive(Debug, Clone, Serialize)]
@@ -127,7 +128,7 @@ pub fn assess_sampled(
     opts: &SolverOptions,
     x0: [f64; STATES],
     time: f64,
-) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), SimError> {
+) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), AnalysisError> {
     let mut continuous = cl.clone();
     continuous.implementation = None;
     let at = OperatingPointSpec::of_run(&continuous, opts, x0, time);
@@ -147,7 +148,7 @@ pub fn assess_sampled(
         .collect();
     // The modes and the robust boxes side by side, so that both cores stay busy.
     let (analysed, robust) = rayon::join(
-        || -> Result<Vec<(SampledModeReport, Option<DiscreteCertificate>)>, SimError> {
+        || -> Result<Vec<(SampledModeReport, Option<DiscreteCertificate>)>, AnalysisError> {
             jobs.par_iter()
                 .map(|&(gm, cname, branch)| {
                     let name = if gain_modes.len() > 1 {
@@ -215,14 +216,14 @@ fn analyse_mode(
     op: &OperatingPoint,
     gm: usize,
     name: String,
-) -> Result<(SampledModeReport, Option<DiscreteCertificate>), SimError> {
-    let singular = |_| SimError::Singular { t: op.t };
+) -> Result<(SampledModeReport, Option<DiscreteCertificate>), AnalysisError> {
+    let singular = |_| AnalysisError::Singular { t: op.t };
     let w0 = sampled_point(c, imp, op, gm).map_err(singular)?;
     let parts = sampled_parts(c, imp, op, &w0, gm).map_err(singular)?;
     let (a_full, b_full) = discrete_model(&parts, imp.sample_period, imp.delay_samples);
     let (kept, a) = kept_matrix(&a_full);
     let b = nalgebra::DMatrix::from_fn(kept.len(), b_full.ncols(), |i, j| b_full[(kept[i], j)]);
-    let poles = z_poles(&a, imp.sample_period);
+    let poles = z_poles(&a, imp.sample_period)?;
     let radius = poles.first().map_or(0.0, |p| p.modulus);
     let stable = is_stable(radius);
     let cert = if stable {

@@ -3,6 +3,7 @@
 use nalgebra::DMatrix;
 
 use crate::analysis::stability::eigen_analysis;
+use crate::analysis::AnalysisError;
 
 /// One eigenvalue z = re + i·im of A_d with its modulus |z|, the equivalent continuous pole
 /// s = ln(z)/T (1/s), its damping ratio ζ = −Re s/|s| and time constant τ = −T/ln|z| (s, for
@@ -19,8 +20,8 @@ pub struct ZPole {
 }
 
 /// The eigenvalues of A_d over period T (s), sorted by decreasing modulus.
-pub fn z_poles(a: &DMatrix<f64>, period: f64) -> Vec<ZPole> {
-    let mut poles: Vec<ZPole> = eigen_analysis(a)
+pub fn z_poles(a: &DMatrix<f64>, period: f64) -> Result<Vec<ZPole>, AnalysisError> {
+    let mut poles: Vec<ZPole> = eigen_analysis(a)?
         .iter()
         .map(|p| {
             let modulus = p.re.hypot(p.im);
@@ -42,19 +43,14 @@ pub fn z_poles(a: &DMatrix<f64>, period: f64) -> Vec<ZPole> {
             }
         })
         .collect();
-    poles.sort_by(|p, q| {
-        q.modulus
-            .partial_cmp(&p.modulus)
-            .unwrap_or(std::cmp::Ordering::Equal)
-            .then(p.im.partial_cmp(&q.im).unwrap_or(std::cmp::Ordering::Equal))
-    });
-    poles
+    poles.sort_by(|p, q| q.modulus.total_cmp(&p.modulus).then(p.im.total_cmp(&q.im)));
+    Ok(poles)
 }
 
 /// The spectral radius max |z| of A_d (0 for an empty matrix); the loop is stable if it is < 1.
+/// Infinite if the eigenvalues cannot be computed: the limits' scans count that as unstable.
 pub fn spectral_radius(a: &DMatrix<f64>) -> f64 {
-    eigen_analysis(a)
-        .iter()
-        .map(|p| p.re.hypot(p.im))
-        .fold(0.0, f64::max)
+    eigen_analysis(a).map_or(f64::INFINITY, |poles| {
+        poles.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max)
+    })
 }

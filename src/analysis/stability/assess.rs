@@ -11,9 +11,10 @@ use super::{
     operating_point, passivity, Certificate, EnvironmentPassivity, GainScale, OperatingPoint,
     OperatingPointSpec, Passivity, PassivityCertificate, Pole, RobustnessMap, STATE_NAMES,
 };
+use crate::analysis::AnalysisError;
 use crate::control::{Controller, Gain};
 use crate::model::grinding::Branch;
-use crate::sim::{ClosedLoop, SimError, SolverOptions, STATES};
+use crate::sim::{ClosedLoop, SolverOptions, STATES};
 
 /// The contact modes of (2.17) that a linearisation holds.
 pub const CONTACT_MODES: [(&str, Branch); 3] = [
@@ -254,7 +255,7 @@ pub fn assess(
     opts: &SolverOptions,
     x0: [f64; STATES],
     time: f64,
-) -> Result<(Analysis, Certificates), SimError> {
+) -> Result<(Analysis, Certificates), AnalysisError> {
     let mut ideal = cl.clone();
     ideal.implementation = None;
     let cl = &ideal;
@@ -267,8 +268,7 @@ pub fn assess(
     let mut ports = Vec::new();
     for (gm, gname) in gain_modes.iter().enumerate() {
         commons.push(common_over_contact_modes(&flat, &op, gm, gname));
-        let (port, pcert) =
-            passivity(&flat, &op, gm, gname).map_err(|_| SimError::Singular { t: op.t })?;
+        let (port, pcert) = passivity(&flat, &op, gm, gname)?;
         if let Some(c) = pcert {
             certs.passivity.push((format!("port-{gname}"), c));
         }
@@ -279,9 +279,9 @@ pub fn assess(
             } else {
                 cname.to_string()
             };
-            let lin =
-                linearise(&flat, &op, branch, gm).map_err(|_| SimError::Singular { t: op.t })?;
-            let poles = eigen_analysis(&lin.a);
+            let lin = linearise(&flat, &op, branch, gm)
+                .map_err(|_| AnalysisError::Singular { t: op.t })?;
+            let poles = eigen_analysis(&lin.a)?;
             let stable = poles.iter().all(|p| p.re < 0.0);
             let decays: Vec<f64> = poles.iter().filter(|p| p.re < 0.0).map(|p| -p.re).collect();
             let stiffness_ratio = (!decays.is_empty()).then(|| {

@@ -51,7 +51,7 @@ pub(crate) fn round_bits(x: f64, bits: i32) -> f64 {
 /// its supremum: the first whose rounded P verifies exactly is returned.
 pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
     let n = a.nrows();
-    let poles = eigen_analysis(a);
+    let poles = eigen_analysis(a).ok()?;
     let slowest = poles.iter().map(|p| -p.re).fold(f64::INFINITY, f64::min);
     if !(slowest > 0.0) {
         return None;

@@ -31,12 +31,12 @@ impl GainScale {
     }
 }
 
-/// The largest real part of A's eigenvalues.
+/// The largest real part of A's eigenvalues; infinite if they cannot be computed, which the
+/// critical-gain search counts as unstable (a boundary is never claimed beyond a failure).
 pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
-    eigen_analysis(a)
-        .iter()
-        .map(|p| p.re)
-        .fold(f64::NEG_INFINITY, f64::max)
+    eigen_analysis(a).map_or(f64::INFINITY, |poles| {
+        poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max)
+    })
 }
 
 /// The first factor from 1 in direction `step` (×2 up, ×½ down) at which `unstable` holds, to

@@ -3,6 +3,8 @@
 use faer::Mat;
 use nalgebra::DMatrix;
 
+use crate::analysis::AnalysisError;
+
 /// One eigenvalue λ = re + i·im (1/s) with its damping ratio ζ = −re/|λ| (none for λ = 0, a
 /// marginal mode), natural frequency ω_n = |λ| (rad/s) and time constant τ = −1/re (s, for
 /// re < 0).
@@ -15,14 +17,18 @@ pub struct Pole {
     pub time_constant: Option<f64>,
 }
 
-/// The eigenvalues of a real square matrix, sorted by real part then imaginary part.
-pub fn eigen_analysis(a: &DMatrix<f64>) -> Vec<Pole> {
+/// The eigenvalues of a real square matrix, sorted by real part then imaginary part; an error if
+/// the matrix holds a non-finite entry or the iteration does not converge.
+pub fn eigen_analysis(a: &DMatrix<f64>) -> Result<Vec<Pole>, AnalysisError> {
     let n = a.nrows();
     if n == 0 {
-        return Vec::new();
+        return Ok(Vec::new());
+    }
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(AnalysisError::Eigen { n });
     }
     let m = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let ev = m.eigenvalues().expect("the eigenvalue iteration converges");
+    let ev = m.eigenvalues().map_err(|_| AnalysisError::Eigen { n })?;
     let mut poles: Vec<Pole> = ev
         .iter()
         .map(|z| {
@@ -37,7 +43,6 @@ pub fn eigen_analysis(a: &DMatrix<f64>) -> Vec<Pole> {
             }
         })
         .collect();
-    // total_cmp: a NaN (from a matrix with one) sorts last instead of panicking.
     poles.sort_by(|p, q| p.re.total_cmp(&q.re).then(p.im.total_cmp(&q.im)));
-    poles
+    Ok(poles)
 }

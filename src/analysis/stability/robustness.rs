@@ -120,9 +120,12 @@ impl<'a> OperatingPointSpec<'a> {
 pub const MARGINAL: f64 = 1e-10;
 
 /// The spectral abscissa of A for a map, 1/s: the largest real part of its eigenvalues, or
-/// exactly 0 (marginal) where it is within [`MARGINAL`] × max(1, spectral radius) of 0.
+/// exactly 0 (marginal) where it is within [`MARGINAL`] × max(1, spectral radius) of 0; NaN
+/// (no answer, grey on a map) if the eigenvalues cannot be computed.
 pub fn map_abscissa(a: &nalgebra::DMatrix<f64>) -> f64 {
-    let poles = eigen_analysis(a);
+    let Ok(poles) = eigen_analysis(a) else {
+        return f64::NAN;
+    };
     let abscissa = poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
     let radius = poles.iter().map(|p| p.re.hypot(p.im)).fold(1.0, f64::max);
     if abscissa.abs() <= MARGINAL * radius {

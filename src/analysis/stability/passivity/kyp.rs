@@ -19,6 +19,7 @@ use super::*;
 pub(super) fn scaled(m: &PortModel, peak: f64) -> (PortModel, f64, f64) {
     let pow4 = |x: f64| 4f64.powi((x.log2() / 2.0).round() as i32);
     let mags: Vec<f64> = eigen_analysis(&m.a)
+        .unwrap_or_default()
         .iter()
         .map(|p| p.natural_frequency)
         .filter(|w| *w > 0.0)

@@ -27,7 +27,8 @@ pub(crate) use certificate::rat_rows;
 use serde::Serialize;
 
 use super::{eigen_analysis, OperatingPoint, STATE_NAMES};
-use crate::sim::{ClosedLoop, RhsError};
+use crate::analysis::AnalysisError;
+use crate::sim::ClosedLoop;
 
 /// The passivity assessment of one gain mode's port.
 #[derive(Debug, Clone, Serialize)]
@@ -59,10 +60,10 @@ pub fn passivity(
     op: &OperatingPoint,
     mode: usize,
     name: &str,
-) -> Result<(Passivity, Option<PassivityCertificate>), RhsError> {
-    let full = port_model(flat, op, mode)?;
+) -> Result<(Passivity, Option<PassivityCertificate>), AnalysisError> {
+    let full = port_model(flat, op, mode).map_err(|_| AnalysisError::Singular { t: op.t })?;
     let m = full.minimal();
-    let poles = eigen_analysis(&m.a);
+    let poles = eigen_analysis(&m.a)?;
     let stable = poles.iter().all(|p| p.re < 0.0);
     let sw = sweep(&m, 100);
     let (nu_sdp, cert) = if stable { kyp(&m, &sw) } else { (None, None) };

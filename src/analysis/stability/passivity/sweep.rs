@@ -22,6 +22,7 @@ pub struct Sweep {
 /// The frequency range of a sweep: four decades beyond the slowest and fastest poles.
 pub(super) fn sweep_range(m: &PortModel) -> (f64, f64) {
     let mags: Vec<f64> = eigen_analysis(&m.a)
+        .unwrap_or_default()
         .iter()
         .map(|p| p.natural_frequency)
         .filter(|w| *w > 0.0)

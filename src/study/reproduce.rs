@@ -1,0 +1,68 @@
+//! The reproduction of chapter IV: the ten simulations and every variant a claim names, run on
+//! up to four threads (each run deterministic, so the order does not matter), and the claims
+//! decided (reference-data/thesis_claims.toml).
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use super::{run_scenario, StudyError};
+use crate::analysis::ClaimSet;
+use crate::model::grinding::ForceLaw;
+use crate::scenario;
+
+/// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
+pub struct Reproduction {
+    pub scenarios: Vec<crate::scenario::Scenario>,
+    pub runs: BTreeMap<String, crate::analysis::claims::RunResult>,
+    pub outcomes: Vec<crate::analysis::Outcome>,
+}
+
+/// Runs the ten simulations and every scenario a claim names (on up to four threads, each run
+/// deterministic), and decides the claims; `done` is called with each scenario's name as its run
+/// ends.
+pub fn reproduce_all(done: &(dyn Fn(&str) + Sync)) -> Result<Reproduction, StudyError> {
+    reproduce_with_law(ForceLaw::Thesis, done)
+}
+
+/// [`reproduce_all`] with every scenario's force law replaced by `law` (docs/model-variants.md),
+/// the claims' stability facts included.
+pub fn reproduce_with_law(
+    law: ForceLaw,
+    done: &(dyn Fn(&str) + Sync),
+) -> Result<Reproduction, StudyError> {
+    let claims = ClaimSet::thesis();
+    let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
+    let scenarios = names
+        .iter()
+        .map(|n| scenario::load(n).map(|sc| sc.with_law(law)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let results = Mutex::new(BTreeMap::new());
+    let next = AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(4);
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(sc) = scenarios.get(i) else { break };
+                let r = run_scenario(sc, &mut |_| {}).map(|(t, st)| (t, st, sc.force_limit));
+                done(sc.name());
+                results
+                    .lock()
+                    .unwrap()
+                    .insert(sc.name().to_string(), r.map_err(|e| e.to_string()));
+            });
+        }
+    });
+    let runs = results.into_inner().unwrap();
+    let facts = super::claim_facts_with_law(&claims, law)?;
+    let outcomes = crate::analysis::evaluate_claims_with_facts(&claims, &runs, &facts);
+    Ok(Reproduction {
+        scenarios,
+        runs,
+        outcomes,
+    })
+}
