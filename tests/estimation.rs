@@ -52,6 +52,7 @@ fn stock(sc: &Scenario) -> f64 {
     let cl = &sc.closed_loop;
     let s0 = cl.physics_map_start();
     deburr::analysis::stability::flat_edge(cl, (s0, s0 + 0.1))
+        .unwrap()
         .edge
         .cut_layer
 }

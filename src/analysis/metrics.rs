@@ -64,6 +64,69 @@ pub fn check_name(name: &str, limit: Option<f64>) -> Result<(), MetricError> {
     }
 }
 
+/// A metric's unit and what it measures, in words, for a report that prints its name: any name
+/// [`check_name`] accepts, and the stability metrics of a stability sweep
+/// ([`crate::analysis::stability::STABILITY_METRICS`]); None for an unknown name.
+pub fn describe(name: &str) -> Option<(&'static str, String)> {
+    let named = match name {
+        "fraction_out_of_contact" => Some(("1", "fraction of the window's samples with d ≤ 0")),
+        "fraction_saturated" => Some((
+            "1",
+            "fraction of the window's samples with a torque at its limit",
+        )),
+        "time_out_of_contact" => Some(("s", "time in the window with d ≤ 0")),
+        "time_saturated" => Some(("s", "time in the window with a torque at its limit")),
+        "time_above_limit" => Some(("s", "time in the window with F_n above the force limit")),
+        "avg_f_n" => Some(("N", "exact time average of F_n (from its impulse)")),
+        "avg_f_t" => Some(("N", "exact time average of F_t (from its impulse)")),
+        "avg_f_n_kgf" => Some(("kgf", "exact time average of F_n (from its impulse)")),
+        "avg_f_t_kgf" => Some(("kgf", "exact time average of F_t (from its impulse)")),
+        "mode_switches" => Some(("count", "gain-mode switches in the window")),
+        "spectral_abscissa_plunging" => Some((
+            "1/s",
+            "max Re λ of the loop linearised while plunging (< 0 stable, 0 marginal)",
+        )),
+        "spectral_abscissa_retracting" => Some((
+            "1/s",
+            "max Re λ of the loop linearised while retracting (< 0 stable, 0 marginal)",
+        )),
+        "in_contact" => Some(("0/1", "the operating point cuts (d > 0)")),
+        "saturated" => Some(("0/1", "a torque at its limit at the operating point")),
+        _ => None,
+    };
+    if let Some((unit, what)) = named {
+        return Some((unit, what.to_string()));
+    }
+    let (stat, col) = split(name)?;
+    let (unit, quantity) = match col {
+        "e_n" => ("m", "the normal error e_n"),
+        "e_t" => ("m", "the tangential error e_t"),
+        "f_n" => ("N", "the normal force F_n"),
+        "f_t" => ("N", "the tangential force F_t"),
+        "f_n_kgf" => ("kgf", "the normal force F_n"),
+        "f_t_kgf" => ("kgf", "the tangential force F_t"),
+        "depth" => ("m", "the depth of cut d"),
+        "v_n" => ("m/s", "the speed into the material v_n"),
+        "v_t" => ("m/s", "the speed along the edge v_t"),
+        "tau1" => ("N·m", "the joint 1 torque τ1"),
+        "tau2" => ("N·m", "the joint 2 torque τ2"),
+        _ => return None,
+    };
+    let stat = match stat {
+        "mean" => "mean",
+        "max" => "largest value",
+        "min" => "smallest value",
+        "max_abs" => "largest magnitude",
+        "rms" => "RMS",
+        "std" => "standard deviation",
+        _ => return None,
+    };
+    Some((
+        unit,
+        format!("{stat} of {quantity} over the window's samples"),
+    ))
+}
+
 /// The value of a named column of a sample.
 pub fn column(s: &Sample, name: &str) -> Option<f64> {
     Some(match name {
@@ -149,4 +212,40 @@ pub fn metric(
         "std" => (vals.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt(),
         _ => return Err(MetricError::Unknown(name.to_string())),
     })
+}
+
+#[cfg(test)]
+mod describe_tests {
+    use super::*;
+
+    /// Every name [`check_name`] accepts, and every stability metric, has a unit and a meaning;
+    /// the unit follows the column (kgf for the `_kgf` ones); an unknown name has none.
+    #[test]
+    fn every_accepted_metric_is_described() {
+        let cols = [
+            "e_n", "e_t", "f_n", "f_t", "f_n_kgf", "f_t_kgf", "depth", "v_n", "v_t", "tau1", "tau2",
+        ];
+        let mut names: Vec<String> = NAMED.iter().map(|s| s.to_string()).collect();
+        for st in STATS {
+            for c in cols {
+                names.push(format!("{st}_{c}"));
+            }
+        }
+        for n in &names {
+            assert!(check_name(n, Some(1.0)).is_ok(), "{n}");
+            assert!(describe(n).is_some(), "{n} undescribed");
+        }
+        for n in crate::analysis::stability::STABILITY_METRICS {
+            assert!(describe(n).is_some(), "{n} undescribed");
+        }
+        assert_eq!(describe("rms_f_n_kgf").unwrap().0, "kgf");
+        assert_eq!(
+            describe("max_abs_e_n").unwrap(),
+            (
+                "m",
+                "largest magnitude of the normal error e_n over the window's samples".into()
+            )
+        );
+        assert!(describe("rms_e_x").is_none() && describe("median_e_n").is_none());
+    }
 }

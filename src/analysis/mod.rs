@@ -15,5 +15,5 @@ pub use claims::{
 };
 pub use convergence::{compare_traces, ColumnDifference};
 pub use error::AnalysisError;
-pub use metrics::{check_name, column, metric, MetricError};
+pub use metrics::{check_name, column, describe, metric, MetricError};
 pub use summary::{ErrorStats, ForceStats, Summary};

@@ -113,14 +113,20 @@ fn report(
         .unwrap_or(0)
         .max(24);
     out += &format!(
-        "\n{:<w$} {:>5} {:>11} {:>11} {:>11} {:>11} {:>11}\n",
-        "metric", "n", "mean", "std", "p05", "p50", "p95"
+        "\n{:<w$} {:>6} {:>5} {:>11} {:>11} {:>11} {:>11} {:>11}\n",
+        "metric", "unit", "n", "mean", "std", "p05", "p50", "p95"
     );
     for a in agg {
+        let unit = crate::analysis::describe(&a.metric).map_or("", |d| d.0);
         out += &format!(
-            "{:<w$} {:>5} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}\n",
-            a.metric, a.n, a.mean, a.std, a.quantiles[0], a.quantiles[2], a.quantiles[4]
+            "{:<w$} {:>6} {:>5} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}\n",
+            a.metric, unit, a.n, a.mean, a.std, a.quantiles[0], a.quantiles[2], a.quantiles[4]
         );
+    }
+    for a in agg {
+        if let Some((_, what)) = crate::analysis::describe(&a.metric) {
+            out += &format!("  {}: {what}\n", a.metric);
+        }
     }
     if !decided.is_empty() {
         out += "\nclaim                                         confirmed   fraction (95 % interval)\n";
@@ -132,7 +138,7 @@ fn report(
         }
     }
     out += &format!(
-        "\n(SI units; see docs/sweeps.md) wrote {}/results.csv, results.parquet, timings.csv, aggregate.csv, claims.csv\n",
+        "\n(see docs/sweeps.md) wrote {}/results.csv, results.parquet, timings.csv, aggregate.csv, claims.csv\n",
         dir.display()
     );
     out

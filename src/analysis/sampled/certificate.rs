@@ -49,7 +49,7 @@ pub fn discrete_certificate(a: &DMatrix<f64>) -> Option<DiscreteCertificate> {
     if !(r < 1.0) {
         return None;
     }
-    let a_rat = rat_rows(a);
+    let a_rat = rat_rows(a)?;
     for f in [0.01, 0.05, 0.1, 0.25, 0.5, 0.9, 0.99] {
         let rho = round_bits(r + f * (1.0 - r), 30).min(1.0 - 1e-12);
         let s = a / rho;
@@ -73,12 +73,13 @@ pub fn discrete_certificate(a: &DMatrix<f64>) -> Option<DiscreteCertificate> {
             let p = DMatrix::from_fn(n, n, |i, j| {
                 round_bits(0.5 * (v[i + j * n] + v[j + i * n]), bits)
             });
+            let (Some(p), Some(rho)) = (rat_rows(&p), rat(rho)) else {
+                continue;
+            };
             let cert = DiscreteCertificate {
                 a: a_rat.clone(),
-                p: (0..n)
-                    .map(|i| (0..n).map(|j| rat(p[(i, j)])).collect())
-                    .collect(),
-                rho: rat(rho),
+                p,
+                rho,
             };
             if verify_discrete(&cert).is_ok() {
                 return Some(cert);

@@ -41,7 +41,7 @@ pub struct RobustBox {
 /// The common P as rationals, symmetrised, each entry rounded to `bits` significant bits (52:
 /// as it is). Any P that verifies is a certificate; short entries keep the exact checks' integers
 /// short.
-fn rational(p: &DMatrix<f64>, bits: i32) -> Vec<Vec<BigRational>> {
+fn rational(p: &DMatrix<f64>, bits: i32) -> Option<Vec<Vec<BigRational>>> {
     let n = p.nrows();
     (0..n)
         .map(|i| {
@@ -53,8 +53,11 @@ fn rational(p: &DMatrix<f64>, bits: i32) -> Vec<Vec<BigRational>> {
 }
 
 fn verifies(p: &[Vec<BigRational>], a: &DMatrix<f64>) -> bool {
+    let Some(a_rat) = rat_rows(a) else {
+        return false;
+    };
     let c = DiscreteCertificate {
-        a: rat_rows(a),
+        a: a_rat,
         p: p.to_vec(),
         rho: BigRational::from_integer(1.into()),
     };
@@ -217,10 +220,14 @@ pub fn robust_box_at(
         }
     };
     // P rounded to 30 bits first, as found if that does not verify at every vertex.
-    let mut pr = rational(&p, 30);
+    let (Some(p30), Some(p52)) = (rational(&p, 30), rational(&p, 52)) else {
+        out.note = "the SDP's P is not finite: no common certificate".into();
+        return out;
+    };
+    let mut pr = p30;
     let mut at_vertex: Vec<bool> = mats.iter().map(|a| verifies(&pr, a)).collect();
     if at_vertex.contains(&false) {
-        pr = rational(&p, 52);
+        pr = p52;
         at_vertex = mats.iter().map(|a| verifies(&pr, a)).collect();
     }
     out.common_verified = !at_vertex.contains(&false);

@@ -31,8 +31,9 @@ pub enum CertificateError {
     Parse(String),
 }
 
-pub(crate) fn rat(x: f64) -> BigRational {
-    BigRational::from_f64(x).expect("finite")
+/// x as an exact rational; None for NaN or an infinity (which no certificate may hold).
+pub(crate) fn rat(x: f64) -> Option<BigRational> {
+    BigRational::from_f64(x)
 }
 
 /// Rounds to `bits` significant bits, so the certificate's numbers stay short.
@@ -56,9 +57,7 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
     if !(slowest > 0.0) {
         return None;
     }
-    let a_rat: Vec<Vec<BigRational>> = (0..n)
-        .map(|i| (0..n).map(|j| rat(a[(i, j)])).collect())
-        .collect();
+    let a_rat = super::passivity::rat_rows(a)?;
     let fractions = [
         0.99, 0.95, 0.9, 0.75, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625,
     ];
@@ -82,12 +81,15 @@ pub fn lyapunov_certificate(a: &DMatrix<f64>) -> Option<Certificate> {
                 let p = DMatrix::from_fn(n, n, |i, j| {
                     round_bits(0.5 * (v[i + j * n] + v[j + i * n]), bits)
                 });
+                let (Some(p), Some(alpha)) =
+                    (super::passivity::rat_rows(&p), rat(round_bits(alpha, 30)))
+                else {
+                    continue;
+                };
                 let cert = Certificate {
                     a: a_rat.clone(),
-                    p: (0..n)
-                        .map(|i| (0..n).map(|j| rat(p[(i, j)])).collect())
-                        .collect(),
-                    alpha: rat(round_bits(alpha, 30)),
+                    p,
+                    alpha,
                 };
                 if verify_certificate(&cert).is_ok() {
                     return Some(cert);
@@ -266,7 +268,7 @@ mod tests {
         ];
         for c in cases {
             let m: Vec<Vec<BigRational>> = (0..3)
-                .map(|i| (0..3).map(|j| rat(c[3 * i + j] * 0.3)).collect())
+                .map(|i| (0..3).map(|j| rat(c[3 * i + j] * 0.3).unwrap()).collect())
                 .collect();
             let (ints, _) = common_denominator(&m);
             assert_eq!(

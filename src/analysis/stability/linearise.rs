@@ -31,8 +31,9 @@ pub struct OperatingPoint {
     pub definition: String,
 }
 
-/// The scenario's closed loop with its burrs replaced by their mean height along the path.
-pub fn flat_edge(cl: &ClosedLoop, s_range: (f64, f64)) -> ClosedLoop {
+/// The scenario's closed loop with its burrs replaced by their mean height along the path; an
+/// error if that layer is not a valid edge (a mean that is not finite).
+pub fn flat_edge(cl: &ClosedLoop, s_range: (f64, f64)) -> Result<ClosedLoop, SimError> {
     let n = 20_000;
     let mean = (0..n)
         .map(|i| {
@@ -42,8 +43,10 @@ pub fn flat_edge(cl: &ClosedLoop, s_range: (f64, f64)) -> ClosedLoop {
         .sum::<f64>()
         / n as f64;
     let mut flat = cl.clone();
-    flat.edge = Edge::new(cl.edge.cut_layer + mean, vec![]).expect("a valid layer");
-    flat
+    flat.edge = Edge::new(cl.edge.cut_layer + mean, vec![]).map_err(|e| SimError::Setup {
+        message: format!("the flat edge of the operating point: {e}"),
+    })?;
+    Ok(flat)
 }
 
 /// The operating point: the state at time `t` of the run on the flat edge (the burrs as their
@@ -55,11 +58,13 @@ pub fn operating_point(
     t: f64,
     s_range: (f64, f64),
 ) -> Result<(ClosedLoop, OperatingPoint), SimError> {
-    let flat = flat_edge(cl, s_range);
+    let flat = flat_edge(cl, s_range)?;
     let mut o = *opts;
     o.t_end = t;
     let (trace, _) = simulate(&flat, &o, x0, &mut |_| {})?;
-    let last = trace.samples.last().expect("a run has samples");
+    let last = trace.samples.last().ok_or_else(|| SimError::Setup {
+        message: format!("the run to the operating point at t = {t} s output no sample"),
+    })?;
     let mut state = vec![0.0; IMPULSE];
     state[..2].copy_from_slice(&last.q);
     state[2..4].copy_from_slice(&last.qd);

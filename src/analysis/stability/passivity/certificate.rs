@@ -24,8 +24,8 @@ pub struct PassivityCertificate {
     pub sigma: f64,
 }
 
-/// A matrix's f64 entries as exact rationals, by rows.
-pub(crate) fn rat_rows(m: &DMatrix<f64>) -> Vec<Vec<BigRational>> {
+/// A matrix's f64 entries as exact rationals, by rows; None if one is not finite.
+pub(crate) fn rat_rows(m: &DMatrix<f64>) -> Option<Vec<Vec<BigRational>>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| rat(m[(i, j)])).collect())
         .collect()

@@ -194,7 +194,9 @@ pub fn kyp(m: &PortModel, sw: &Sweep) -> (Option<f64>, Option<PassivityCertifica
     };
     let mut cert = None;
     for back_off in [1e-6, 1e-5, 1e-4, 1e-3, 1e-2] {
-        let nu_c = rat(nu_s.min(0.0) - back_off);
+        let Some(nu_c) = rat(nu_s.min(0.0) - back_off) else {
+            continue;
+        };
         let nu_c_f = nu_c.to_f64().unwrap_or(f64::NAN);
         let Ok((p, t)) = solve(&ms, Some(nu_c_f)) else {
             continue;
@@ -206,12 +208,21 @@ pub fn kyp(m: &PortModel, sw: &Sweep) -> (Option<f64>, Option<PassivityCertifica
             let pr = DMatrix::from_fn(p.nrows(), p.ncols(), |i, j| {
                 round_bits(0.5 * (p[(i, j)] + p[(j, i)]), bits)
             });
+            let (Some(a), Some(b), Some(c), Some(d), Some(p)) = (
+                rat_rows(&ms.a),
+                rat_rows(&ms.b),
+                rat_rows(&ms.c),
+                rat_rows(&ms.d),
+                rat_rows(&pr),
+            ) else {
+                continue;
+            };
             let c = PassivityCertificate {
-                a: rat_rows(&ms.a),
-                b: rat_rows(&ms.b),
-                c: rat_rows(&ms.c),
-                d: rat_rows(&ms.d),
-                p: rat_rows(&pr),
+                a,
+                b,
+                c,
+                d,
+                p,
                 nu: nu_c.clone(),
                 omega0: w0,
                 sigma,
