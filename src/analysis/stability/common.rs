@@ -2,11 +2,10 @@
 //! continuous (AᵀP + PA ≺ 0) or discrete (AᵀPA − P ≺ 0), or, when there is none, a minimum dwell
 //! time from the modes' own certificates.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::SupportedConeT;
 use nalgebra::{DMatrix, SymmetricEigen};
+
+use super::sdp::{csc_from_columns, solve_sdp, svec, svec_index, symmetric_from, SdpOutcome};
 
 use super::{verify_certificate, Certificate};
 
@@ -20,30 +19,6 @@ pub enum Common {
     Infeasible,
     /// The solver stopped otherwise (status given).
     Unresolved(String),
-}
-
-pub(super) fn svec_index(n: usize) -> Vec<(usize, usize)> {
-    let mut v = Vec::with_capacity(n * (n + 1) / 2);
-    for c in 0..n {
-        for r in 0..=c {
-            v.push((r, c));
-        }
-    }
-    v
-}
-
-/// svec of a symmetric matrix (upper triangle by columns, off-diagonals × √2), clarabel's order.
-pub(super) fn svec(m: &DMatrix<f64>) -> Vec<f64> {
-    svec_index(m.nrows())
-        .into_iter()
-        .map(|(r, c)| {
-            if r == c {
-                m[(r, c)]
-            } else {
-                std::f64::consts::SQRT_2 * m[(r, c)]
-            }
-        })
-        .collect()
 }
 
 /// Solves: minimise trace P subject to P − I ⪰ 0 and −(AᵢᵀP + PAᵢ) − I ⪰ 0 for each i.
@@ -101,48 +76,18 @@ fn common_quadratic(
         cones.push(SupportedConeT::PSDTriangleConeT(n));
     }
     let m = dense.len();
-    let g = {
-        let mut colptr = vec![0usize];
-        let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-        for k in 0..nv {
-            for (r, row) in dense.iter().enumerate() {
-                if row[k] != 0.0 {
-                    rowval.push(r);
-                    nzval.push(row[k]);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        CscMatrix::new(m, nv, colptr, rowval, nzval)
-    };
+    let columns: Vec<Vec<f64>> = (0..nv)
+        .map(|k| dense.iter().map(|row| row[k]).collect())
+        .collect();
+    let g = csc_from_columns(m, &columns);
     let q: Vec<f64> = vars
         .iter()
         .map(|&(r, c)| if r == c { 1.0 } else { 0.0 })
         .collect();
-    let p = CscMatrix::zeros((nv, nv));
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(500)
-        .build()
-        .expect("valid settings");
-    super::blas::single_threaded();
-    let mut solver = match DefaultSolver::new(&p, &q, &g, &b, &cones, settings) {
-        Ok(s) => s,
-        Err(e) => return Common::Unresolved(format!("{e:?}")),
-    };
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let x = &solver.solution.x;
-            let mut pm = DMatrix::zeros(n, n);
-            for (k, &(r, c)) in vars.iter().enumerate() {
-                pm[(r, c)] = x[k];
-                pm[(c, r)] = x[k];
-            }
-            Common::Found(pm)
-        }
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Common::Infeasible,
-        other => Common::Unresolved(format!("{other:?}")),
+    match solve_sdp(&q, &g, &b, &cones) {
+        SdpOutcome::Solved(x) => Common::Found(symmetric_from(&x, n)),
+        SdpOutcome::Infeasible => Common::Infeasible,
+        SdpOutcome::Unresolved(s) => Common::Unresolved(s),
     }
 }
 
@@ -157,17 +102,25 @@ pub fn verify_common_decay(p: &DMatrix<f64>, modes: &[DMatrix<f64>], alpha: f64)
     use num_rational::BigRational;
     use num_traits::FromPrimitive;
     let n = p.nrows();
-    let r = |x: f64| BigRational::from_f64(x).expect("finite");
-    let pr: Vec<Vec<BigRational>> = (0..n)
+    // A non-finite entry verifies nothing.
+    let r = |x: f64| BigRational::from_f64(x);
+    let Some(pr) = (0..n)
         .map(|i| (0..n).map(|j| r(0.5 * (p[(i, j)] + p[(j, i)]))).collect())
-        .collect();
+        .collect::<Option<Vec<Vec<BigRational>>>>()
+    else {
+        return false;
+    };
+    let Some(alpha) = r(alpha) else {
+        return false;
+    };
     modes.iter().all(|a| {
+        let Some(a) = super::passivity::rat_rows(a) else {
+            return false;
+        };
         let c = Certificate {
-            a: (0..n)
-                .map(|i| (0..n).map(|j| r(a[(i, j)])).collect())
-                .collect(),
+            a,
             p: pr.clone(),
-            alpha: r(alpha),
+            alpha: alpha.clone(),
         };
         verify_certificate(&c).is_ok()
     })

@@ -13,6 +13,7 @@ mod frozen;
 mod linearise;
 mod passivity;
 mod robustness;
+mod sdp;
 mod verdict;
 
 /// Exact rational arithmetic shared with the sampled-data certificates.

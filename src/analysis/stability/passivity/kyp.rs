@@ -2,15 +2,15 @@
 //! and the search for an exact certificate just below its ν.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::SupportedConeT;
 use nalgebra::DMatrix;
 use num_traits::ToPrimitive;
 
 use super::super::certificate::{rat, round_bits};
-use super::super::common::{svec, svec_index};
 use super::super::eigen_analysis;
+use super::super::sdp::{
+    csc_from_columns, solve_sdp, svec, svec_index, symmetric_from, SdpOutcome,
+};
 use super::*;
 
 /// The port model scaled for the SDP: time by ω0 and gain by σ, both powers of four, so that
@@ -125,33 +125,17 @@ pub(super) fn kyp_problem(
         extra_rows = 1;
     }
     let m_rows = rows_p + rows_k + extra_rows;
-    let mut colptr = vec![0usize];
-    let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-    for j in 0..nv {
-        for (r, v) in cols_p[j].iter().enumerate() {
-            if *v != 0.0 {
-                rowval.push(r);
-                nzval.push(*v);
+    let columns: Vec<Vec<f64>> = (0..nv)
+        .map(|j| {
+            let mut col = cols_p[j].clone();
+            col.extend(&cols_k[j]);
+            if extra_rows == 1 {
+                col.push(if j == nv - 1 { 1.0 } else { 0.0 });
             }
-        }
-        for (r, v) in cols_k[j].iter().enumerate() {
-            if *v != 0.0 {
-                rowval.push(rows_p + r);
-                nzval.push(*v);
-            }
-        }
-        if j == nv - 1 && extra_rows == 1 {
-            rowval.push(rows_p + rows_k);
-            nzval.push(1.0);
-        }
-        colptr.push(rowval.len());
-    }
-    (
-        CscMatrix::new(m_rows, nv, colptr, rowval, nzval),
-        b,
-        cones,
-        nv,
-    )
+            col
+        })
+        .collect();
+    (csc_from_columns(m_rows, &columns), b, cones, nv)
 }
 
 pub(super) fn solve(m: &PortModel, nu_fixed: Option<f64>) -> Result<(DMatrix<f64>, f64), String> {
@@ -159,27 +143,10 @@ pub(super) fn solve(m: &PortModel, nu_fixed: Option<f64>) -> Result<(DMatrix<f64
     let (g, b, cones, nv) = kyp_problem(m, nu_fixed);
     let mut q = vec![0.0; nv];
     q[nv - 1] = -1.0; // maximise ν (or the margin t)
-    let p0 = CscMatrix::zeros((nv, nv));
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(500)
-        .build()
-        .expect("valid settings");
-    crate::analysis::stability::blas::single_threaded();
-    let mut solver =
-        DefaultSolver::new(&p0, &q, &g, &b, &cones, settings).map_err(|e| e.to_string())?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let x = &solver.solution.x;
-            let mut p = DMatrix::zeros(n, n);
-            for (k, &(r, c)) in svec_index(n).iter().enumerate() {
-                p[(r, c)] = x[k];
-                p[(c, r)] = x[k];
-            }
-            Ok((p, x[nv - 1]))
-        }
-        other => Err(format!("{other:?}")),
+    match solve_sdp(&q, &g, &b, &cones) {
+        SdpOutcome::Solved(x) => Ok((symmetric_from(&x, n), x[nv - 1])),
+        SdpOutcome::Infeasible => Err("PrimalInfeasible".into()),
+        SdpOutcome::Unresolved(s) => Err(s),
     }
 }
 
