@@ -485,9 +485,13 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
             .y_label_area_size(55)
             .build_cartesian_2d(-r..r, -r..r)
             .map_err(|e| e.to_string())?;
+        // a tick at zero prints as 0, not −0.0
+        let tick = |v: &f64| format!("{:.1}", if v.abs() < 1e-9 { 0.0 } else { *v });
         c.configure_mesh()
             .x_desc("Re z")
             .y_desc("Im z")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .draw()
             .map_err(|e| e.to_string())?;
         c.draw_series(LineSeries::new(
