@@ -187,16 +187,23 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
             let ys: Vec<f64> = m.y.iter().map(|v| tr(*v, &m.y_label)).collect();
             let dx = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
             let dy = (ys[ys.len() - 1] - ys[0]) / (ys.len() - 1) as f64;
-            let xl = if m.x_label.starts_with("Λm") {
-                format!("log10 {}", m.x_label)
-            } else {
-                m.x_label.clone()
+            // A Λm axis is drawn in log₁₀ Λm and labelled with Λm itself.
+            let desc = |label: &str| {
+                if label.starts_with("Λm") {
+                    format!("{label}, log scale")
+                } else {
+                    label.to_string()
+                }
             };
-            let yl = if m.y_label.starts_with("Λm") {
-                format!("log10 {}", m.y_label)
-            } else {
-                m.y_label.clone()
+            let (xl, yl) = (desc(&m.x_label), desc(&m.y_label));
+            let (x_log, y_log) = (m.x_label.starts_with("Λm"), m.y_label.starts_with("Λm"));
+            let tick = move |log: bool| {
+                move |v: &f64| {
+                    let real = if log { 10f64.powf(*v) } else { *v };
+                    crate::number::Sig(real, 2).to_string()
+                }
             };
+            let (xt, yt) = (tick(x_log), tick(y_log));
             let mut c = ChartBuilder::on(panel)
                 .caption(format!("{} mode", m.modes[k]), ("sans-serif", 15))
                 .margin(10)
@@ -210,6 +217,10 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
             c.configure_mesh()
                 .x_desc(xl)
                 .y_desc(yl)
+                .x_labels(6)
+                .y_labels(8)
+                .x_label_formatter(&xt)
+                .y_label_formatter(&yt)
                 .draw()
                 .map_err(|e| e.to_string())?;
             let mut cells = Vec::new();
