@@ -37,7 +37,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run the ten simulations of chapter IV and print the thesis' claims beside our numbers.
     Reproduce(reproduce::ReproduceArgs),
-    /// Linearise a scenario's closed loop: eigenvalues, Lyapunov certificates, critical gains.
+    /// A scenario's stability: a verdict and its margins first, then each mode's poles,
+    /// certificates and critical gains.
     Analyze(analyze::AnalyzeArgs),
     /// Run a scenario over many points (docs/sweeps.md): `deburr sweep SPEC.toml --out DIR`, on
     /// all cores, in shards (`--shard K/N`, or a Slurm job array), resumable; `deburr sweep
