@@ -62,12 +62,8 @@ impl Trace {
         }
     }
 
-    /// The CSV header; the columns and their units are listed in docs/recordings.md.
-    pub const CSV_HEADER: &'static str =
-        "t,x,y,e_n,e_t,f_n,f_t,tau1,tau2,mode,mode_name,depth,v_n,v_t,contact,saturated,q1,q2,qd1,qd2,f_sensor_n,f_sensor_t";
-
-    /// Each CSV column's (name, unit, meaning), in [`Trace::CSV_HEADER`]'s order
-    /// (docs/recordings.md).
+    /// Each CSV column's (name, unit, meaning), in the order of [`Trace::to_csv`]'s fields
+    /// (docs/recordings.md); the header is their names.
     pub const CSV_COLUMNS: [(&'static str, &'static str, &'static str); 22] = [
         ("t", "s", "time"),
         ("x", "m", "tool point, base frame"),
@@ -121,7 +117,12 @@ impl Trace {
     /// The trace as CSV text, one row per sample, full precision (`{:e}` round-trips f64).
     pub fn to_csv(&self) -> String {
         let mut s = String::with_capacity(self.samples.len() * 200 + 100);
-        s.push_str(Self::CSV_HEADER);
+        for (k, (name, _, _)) in Self::CSV_COLUMNS.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            s.push_str(name);
+        }
         s.push('\n');
         for p in &self.samples {
             use std::fmt::Write;
@@ -160,10 +161,21 @@ impl Trace {
 mod tests {
     use super::Trace;
 
+    /// The header is the schema's column names, and every row has exactly one field per column
+    /// (a field added to the row without a column, or the reverse, fails here).
     #[test]
     fn the_csv_schema_names_the_header_s_columns_in_order() {
+        let trace = Trace {
+            mode_names: vec!["impedance".into()],
+            samples: vec![super::Sample::default(); 2],
+        };
+        let csv = trace.to_csv();
+        let mut lines = csv.lines();
         let names: Vec<&str> = Trace::CSV_COLUMNS.iter().map(|c| c.0).collect();
-        assert_eq!(names.join(","), Trace::CSV_HEADER);
+        assert_eq!(lines.next().unwrap(), names.join(","));
+        for row in lines {
+            assert_eq!(row.split(',').count(), Trace::CSV_COLUMNS.len(), "{row}");
+        }
         assert!(Trace::CSV_COLUMNS.iter().all(|c| !c.1.is_empty()));
     }
 }
