@@ -2,9 +2,9 @@
 //! scenario a claim names analysed once, its modes' abscissae, critical gains, passivity indices
 //! and, where asked, its sampled loop's limits at [`reference_implementation`].
 
-use super::{analyze_sampled, analyze_scenario, StudyError};
-use crate::analysis::sampled::reference_implementation;
-use crate::scenario::{self, Scenario};
+use super::{analyze_scenario, StudyError};
+use crate::analysis::sampled::{reference_implementation, SampledAnalysis};
+use crate::scenario;
 
 /// The facts the claims' `fact` checks need, by key, from analysing each scenario they name
 /// (no robustness maps).
@@ -30,13 +30,25 @@ pub fn claim_facts_with_law(
             continue;
         }
         let sc = scenario::load(&name)?.with_law(law);
-        if claims.claim.iter().any(|c| {
+        let wants_sampled = claims.claim.iter().any(|c| {
             matches!(&c.check, crate::analysis::Check::Fact { key, .. }
                 if key.starts_with(&format!("{name}/sampled/")))
-        }) {
-            sampled_facts(&sc, &mut facts)?;
+        });
+        // With sampled facts, the assessment's own sampled loop at the reference implementation
+        // (the one its sampling margin is computed from) gives them.
+        let reference = reference_implementation();
+        let r = analyze_scenario(
+            &sc,
+            &name,
+            5.0,
+            0,
+            wants_sampled.then_some(&reference),
+            &|| {},
+        )?;
+        if let Some(s) = &r.sampled {
+            sampled_facts(sc.name(), &s.analysis, &mut facts);
         }
-        let a = analyze_scenario(&sc, &name, 5.0, 0, None, &|| {})?.analysis;
+        let a = r.analysis;
         for m in &a.modes {
             let abscissa = m
                 .poles
@@ -71,17 +83,17 @@ pub fn claim_facts_with_law(
 /// none), `lowest_cutoff` (Hz; the lowest stable sensor cut-off, 1 Hz if stable to the scan's
 /// end, infinite if none).
 fn sampled_facts(
-    sc: &Scenario,
+    name: &str,
+    a: &SampledAnalysis,
     facts: &mut std::collections::BTreeMap<String, f64>,
-) -> Result<(), StudyError> {
+) {
     use crate::analysis::sampled::Limit;
-    let r = analyze_sampled(sc, &reference_implementation(), 5.0)?;
     let value = |l: &Limit| match *l {
         Limit::Never(_) => 0.0,
         Limit::Found(v) | Limit::BeyondRange(v) => v,
     };
-    for m in &r.analysis.modes {
-        let key = |what: &str| format!("{}/sampled/{}/{what}", sc.name(), m.name);
+    for m in &a.modes {
+        let key = |what: &str| format!("{name}/sampled/{}/{what}", m.name);
         facts.insert(key("radius"), m.spectral_radius);
         facts.insert(key("period_max"), value(&m.largest_period_s));
         facts.insert(
@@ -93,5 +105,4 @@ fn sampled_facts(
             m.cutoff_bands.first().map_or(f64::INFINITY, |b| b.lo),
         );
     }
-    Ok(())
 }

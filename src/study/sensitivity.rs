@@ -1,7 +1,7 @@
 //! The force-law sensitivity study of `deburr sensitivity`: the ten scenarios and the thesis' claims under each force-law variant
 //! beside the thesis' law (docs/model-sensitivity.md, docs/model-variants.md).
 
-use super::{analyze_sampled, analyze_scenario, reproduce_with_law, Reproduction, StudyError};
+use super::{analyze_scenario, reproduce_with_law, Reproduction, StudyError};
 use crate::analysis::sampled::reference_implementation;
 use crate::analysis::Summary;
 use crate::model::grinding::{ForceLaw, KGF};
@@ -40,6 +40,7 @@ pub fn sensitivity_table() -> Result<String, StudyError> {
 pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
     let mut rows: Vec<Vec<Row>> = Vec::new();
     let mut reproductions: Vec<Reproduction> = Vec::new();
+    let reference = reference_implementation();
     for law in LAWS {
         let rep = reproduce_with_law(law, &|_| {})?;
         let mut per = Vec::new();
@@ -57,12 +58,12 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
                     scenario: name.to_string(),
                     reason: format!("did not run under law {}: {e}", law.name()),
                 })?;
-            let a = analyze_scenario(sc, name, 5.0, 0, None, &|| {})?.analysis;
-            let stability = verdicts(a.modes.iter().map(|m| (m.name.as_str(), m.stable)));
-            let sampled = analyze_sampled(sc, &reference_implementation(), 5.0)?
-                .analysis
-                .modes
+            let r = analyze_scenario(sc, name, 5.0, 0, Some(&reference), &|| {})?;
+            let stability = verdicts(r.analysis.modes.iter().map(|m| (m.name.as_str(), m.stable)));
+            let sampled = r
+                .sampled
                 .iter()
+                .flat_map(|s| &s.analysis.modes)
                 .find(|m| m.name.ends_with("plunging"))
                 .map_or("—".to_string(), |m| {
                     format!(
