@@ -39,28 +39,23 @@ pub fn sampling_margin(a: &SampledAnalysis, verdict: &Verdict) -> Option<Samplin
             m.largest_period_delayed_s
         }
     };
-    let (mode, l) = a
+    let (mode, period, l) = a
         .modes
         .iter()
         .filter(|m| stable(&m.name))
         .map(|m| {
             let l = limit(m);
-            let v = if let Limit::Never(_) = l {
+            let period = if let Limit::Never(_) = l {
                 0.0
             } else {
                 l.value()
             };
-            (m, v, l)
+            (m.name.clone(), period, l)
         })
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .map(|(m, _, l)| (m.name.clone(), l))?;
+        .min_by(|x, y| x.1.total_cmp(&y.1))?;
     let imp = &a.implementation;
     Some(SamplingMargin {
-        period_s: if let Limit::Never(_) = l {
-            0.0
-        } else {
-            l.value()
-        },
+        period_s: period,
         beyond_scan: matches!(l, Limit::BeyondRange(_)),
         delay_samples: delay,
         mode,

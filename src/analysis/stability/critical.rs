@@ -19,15 +19,22 @@ pub struct GainScale {
 }
 
 impl GainScale {
-    /// The gain margin in dB the narrower side leaves, 20 log₁₀ of min(upper, 1/lower); None if
-    /// neither side has a boundary within the search.
-    pub fn margin_db(&self) -> Option<f64> {
-        let up = self.upper.map(|u| u.log10());
-        let down = self.lower.map(|l| -l.log10());
-        match (up, down) {
-            (Some(a), Some(b)) => Some(20.0 * a.min(b)),
-            (a, b) => a.or(b).map(|x| 20.0 * x),
+    /// The boundary nearer to the scenario's g = 1 in log scale, upper if tied; None if neither
+    /// side has a boundary within the search.
+    pub fn nearest(&self) -> Option<f64> {
+        let up = self.upper.map_or(f64::INFINITY, f64::log10);
+        let down = self.lower.map_or(f64::INFINITY, |l| -l.log10());
+        if up <= down {
+            self.upper.or(self.lower)
+        } else {
+            self.lower
         }
+    }
+
+    /// The gain margin in dB the narrower side leaves, 20 |log₁₀| of [`GainScale::nearest`]:
+    /// 20 log₁₀ of min(upper, 1/lower).
+    pub fn margin_db(&self) -> Option<f64> {
+        self.nearest().map(|g| 20.0 * g.log10().abs())
     }
 }
 

@@ -126,22 +126,15 @@ impl Margins {
                 continue;
             }
             for g in gs {
-                let Some(db) = g.scale.margin_db() else {
+                let (Some(factor), Some(db)) = (g.scale.nearest(), g.scale.margin_db()) else {
                     continue;
-                };
-                let up = g.scale.upper.map_or(f64::INFINITY, f64::log10);
-                let down = g.scale.lower.map_or(f64::INFINITY, |l| -l.log10());
-                let factor = if up <= down {
-                    g.scale.upper
-                } else {
-                    g.scale.lower
                 };
                 if gain.as_ref().is_none_or(|m| db < m.margin_db) {
                     gain = Some(GainMargin {
                         mode: mode.clone(),
                         gain: g.gain.clone(),
                         margin_db: db,
-                        factor: factor.unwrap_or(f64::NAN),
+                        factor,
                     });
                 }
             }
