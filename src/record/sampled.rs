@@ -1,6 +1,7 @@
 //! Reports of the sampled-data assessment ([`SampledAnalysis`]): the readable summary with its
 //! verdict first, the Markdown report, and the deployment table over several scenarios.
 
+use super::chart::err;
 use crate::analysis::sampled::{
     is_stable, Band, Limit, SampledAnalysis, SampledModeReport, SimulatedNoise, ZPole,
     CUTOFF_RANGE, PERIOD_RANGE,
@@ -460,7 +461,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
     {
         use super::chart::{legend, ring_radius, with_legend_strip, Swatch};
         let root = SVGBackend::with_string(&mut svg, (990, 800)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(err)?;
         let root = root
             .titled(
                 &format!(
@@ -471,7 +472,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                 ),
                 ("sans-serif", 18),
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
         let (data, strip) = with_legend_strip(&root);
         let r = a
             .modes
@@ -484,7 +485,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
             .x_label_area_size(45)
             .y_label_area_size(55)
             .build_cartesian_2d(-r..r, -r..r)
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
         // a tick at zero prints as 0, not −0.0
         let tick = |v: &f64| format!("{:.1}", if v.abs() < 1e-9 { 0.0 } else { *v });
         c.configure_mesh()
@@ -493,7 +494,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
             .x_label_formatter(&tick)
             .y_label_formatter(&tick)
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
         c.draw_series(LineSeries::new(
             (0..=360).map(|k| {
                 let t = (k as f64).to_radians();
@@ -501,7 +502,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
             }),
             BLACK.stroke_width(1),
         ))
-        .map_err(|e| e.to_string())?;
+        .map_err(err)?;
         let colors = super::plots::MODE_COLORS;
         let mut entries = Vec::new();
         for (k, m) in a.modes.iter().enumerate() {
@@ -512,7 +513,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                     .iter()
                     .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
             entries.push((
                 format!("{} (max |z| = {:.6})", m.name, m.spectral_radius),
                 Swatch::Ring(col, r),
@@ -533,14 +534,14 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
         if d > 0.0 && d < 0.25 {
             let (w, h) = data.dim_in_pixel();
             let inset = data.shrink((95, h as i32 / 2 - 40), (w / 2 - 40, h / 2 - 60));
-            inset.fill(&WHITE).map_err(|e| e.to_string())?;
+            inset.fill(&WHITE).map_err(err)?;
             let (iw, ih) = inset.dim_in_pixel();
             inset
                 .draw(&Rectangle::new(
                     [(0, 0), (iw as i32 - 1, ih as i32 - 1)],
                     BLACK.stroke_width(1),
                 ))
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             let mut z = ChartBuilder::on(&inset)
                 .caption(
                     format!("near z = 1 (|z − 1| ≤ {})", crate::number::Sig(d, 2)),
@@ -550,13 +551,13 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                 .x_label_area_size(30)
                 .y_label_area_size(55)
                 .build_cartesian_2d((1.0 - d)..(1.0 + 0.25 * d), -d..d)
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             z.configure_mesh()
                 .x_labels(4)
                 .y_labels(5)
                 .light_line_style(WHITE)
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             z.draw_series(LineSeries::new(
                 (0..=400).map(|k| {
                     let t = (k as f64 / 400.0 - 0.5) * 4.0 * d;
@@ -564,7 +565,7 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                 }),
                 BLACK.stroke_width(1),
             ))
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
             for (k, m) in a.modes.iter().enumerate() {
                 let col = colors[k % colors.len()];
                 z.draw_series(
@@ -573,10 +574,10 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                         .filter(|p| (p.re - 1.0).hypot(p.im) <= d)
                         .map(|p| Circle::new((p.re, p.im), ring_radius(k), col.stroke_width(2))),
                 )
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             }
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
 }

@@ -1,6 +1,7 @@
 //! Stability reports: the readable summary, the pole map, passivity sweeps and robustness maps
 //! (SVG) and the Markdown report of an [`Analysis`].
 
+use super::chart::err;
 use crate::analysis::stability::{Analysis, Passivity, RobustnessMap};
 
 /// The readable summary.
@@ -154,7 +155,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
     {
         use super::chart::{legend, with_legend_strip, Swatch};
         let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(err)?;
         let root = root
             .titled(
                 &format!(
@@ -163,7 +164,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                 ),
                 ("sans-serif", 17),
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
         let (data, strip) = with_legend_strip(&root);
         legend(
             &strip,
@@ -213,7 +214,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                     (xs[0] - dx / 2.0)..(xs[xs.len() - 1] + dx / 2.0),
                     (ys[0] - dy / 2.0)..(ys[ys.len() - 1] + dy / 2.0),
                 )
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             c.configure_mesh()
                 .x_desc(xl)
                 .y_desc(yl)
@@ -222,7 +223,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                 .x_label_formatter(&xt)
                 .y_label_formatter(&yt)
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             let mut cells = Vec::new();
             for (iy, y) in ys.iter().enumerate() {
                 for (ix, x) in xs.iter().enumerate() {
@@ -244,7 +245,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                     ));
                 }
             }
-            c.draw_series(cells).map_err(|e| e.to_string())?;
+            c.draw_series(cells).map_err(err)?;
             let mut dots = Vec::new();
             for (iy, y) in ys.iter().enumerate() {
                 for (ix, x) in xs.iter().enumerate() {
@@ -253,16 +254,16 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
                     }
                 }
             }
-            c.draw_series(dots).map_err(|e| e.to_string())?;
+            c.draw_series(dots).map_err(err)?;
             let nominal = (tr(m.nominal.0, &m.x_label), tr(m.nominal.1, &m.y_label));
             c.draw_series(std::iter::once(Cross::new(
                 nominal,
                 8,
                 BLACK.stroke_width(3),
             )))
-            .map_err(|e| e.to_string())?;
+            .map_err(err)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
 }
@@ -270,7 +271,7 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
 /// The poles of every mode on symmetric-log axes (sign(x)·log₁₀(1 + |x|), ticks at the real
 /// values 0, ±1, ±10, …), as SVG, the modes keyed beside the plane.
 pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
-    use super::chart::{err, legend, with_legend_strip, Swatch, SymLog};
+    use super::chart::{legend, with_legend_strip, Swatch, SymLog};
     use plotters::prelude::*;
     let re = a.modes.iter().flat_map(|m| m.poles.iter().map(|p| p.re));
     let xmin = re.clone().fold(-1.0, f64::min);
@@ -337,7 +338,7 @@ pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
 /// zero. The axes reach a little beyond the sweep, so that the minimum's marker lies inside the
 /// frame wherever it falls.
 pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
-    use super::chart::{err, legend, with_legend_strip, Swatch};
+    use super::chart::{legend, with_legend_strip, Swatch};
     use plotters::prelude::*;
     let sw = &p.sweep;
     let peak = if sw.peak_gain > 0.0 {
