@@ -495,30 +495,49 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
             .y_label_formatter(&tick)
             .draw()
             .map_err(err)?;
-        c.draw_series(LineSeries::new(
-            (0..=360).map(|k| {
-                let t = (k as f64).to_radians();
-                (t.cos(), t.sin())
-            }),
-            BLACK.stroke_width(1),
-        ))
-        .map_err(err)?;
         let colors = super::plots::MODE_COLORS;
-        let mut entries = Vec::new();
-        for (k, m) in a.modes.iter().enumerate() {
-            let col = colors[k % colors.len()];
-            let r = ring_radius(k);
-            c.draw_series(
-                m.poles
-                    .iter()
-                    .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
-            )
+        // The unit circle over angles `arc` (rad) and every mode's poles, mode k a ring of its
+        // own radius: the whole plane, and the inset below.
+        type Plane<'a, 'b> = ChartContext<
+            'a,
+            SVGBackend<'b>,
+            Cartesian2d<
+                plotters::coord::types::RangedCoordf64,
+                plotters::coord::types::RangedCoordf64,
+            >,
+        >;
+        let draw_plane = |c: &mut Plane<'_, '_>, arc: (f64, f64)| -> Result<(), String> {
+            c.draw_series(LineSeries::new(
+                (0..=400).map(|k| {
+                    let t = arc.0 + (arc.1 - arc.0) * k as f64 / 400.0;
+                    (t.cos(), t.sin())
+                }),
+                BLACK.stroke_width(1),
+            ))
             .map_err(err)?;
-            entries.push((
-                format!("{} (max |z| = {:.6})", m.name, m.spectral_radius),
-                Swatch::Ring(col, r),
-            ));
-        }
+            for (k, m) in a.modes.iter().enumerate() {
+                let col = colors[k % colors.len()];
+                c.draw_series(
+                    m.poles
+                        .iter()
+                        .map(|p| Circle::new((p.re, p.im), ring_radius(k), col.stroke_width(2))),
+                )
+                .map_err(err)?;
+            }
+            Ok(())
+        };
+        draw_plane(&mut c, (0.0, std::f64::consts::TAU))?;
+        let entries: Vec<(String, Swatch)> = a
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                (
+                    format!("{} (max |z| = {:.6})", m.name, m.spectral_radius),
+                    Swatch::Ring(colors[k % colors.len()], ring_radius(k)),
+                )
+            })
+            .collect();
         legend(
             &strip,
             Some("mode (stable inside the unit circle)"),
@@ -558,24 +577,8 @@ pub fn z_pole_map_svg(a: &SampledAnalysis) -> Result<String, String> {
                 .light_line_style(WHITE)
                 .draw()
                 .map_err(err)?;
-            z.draw_series(LineSeries::new(
-                (0..=400).map(|k| {
-                    let t = (k as f64 / 400.0 - 0.5) * 4.0 * d;
-                    (t.cos(), t.sin())
-                }),
-                BLACK.stroke_width(1),
-            ))
-            .map_err(err)?;
-            for (k, m) in a.modes.iter().enumerate() {
-                let col = colors[k % colors.len()];
-                z.draw_series(
-                    m.poles
-                        .iter()
-                        .filter(|p| (p.re - 1.0).hypot(p.im) <= d)
-                        .map(|p| Circle::new((p.re, p.im), ring_radius(k), col.stroke_width(2))),
-                )
-                .map_err(err)?;
-            }
+            // every pole lies within d of z = 1 (d is 1.3 × the farthest), so all are drawn
+            draw_plane(&mut z, (-2.0 * d, 2.0 * d))?;
         }
         root.present().map_err(err)?;
     }
