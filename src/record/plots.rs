@@ -84,14 +84,16 @@ fn panel(
     to: f64,
     caption: Option<&str>,
 ) -> Result<(), String> {
-    let (lo, hi) = value_range(&fig.lines, from, to).unwrap_or((0.0, 1.0));
-    let (lo, hi) = fig
-        .lines
-        .iter()
-        .filter(|l| l.dashed)
-        .flat_map(|l| l.points.iter().map(|p| p.1))
-        .filter(|v| v.is_finite() && (from == 0.0 || (*v >= lo && *v <= hi)))
-        .fold((lo, hi), |(a, b), v| (a.min(v), b.max(v)));
+    let (mut lo, mut hi) = value_range(&fig.lines, from, to).unwrap_or((0.0, 1.0));
+    // The limits widen the whole run's panel so that they show; a panel past the start-up
+    // transient keeps the data's own scale.
+    if from == 0.0 {
+        for l in fig.lines.iter().filter(|l| l.dashed) {
+            for &(_, v) in l.points.iter().filter(|p| p.1.is_finite()) {
+                (lo, hi) = (lo.min(v), hi.max(v));
+            }
+        }
+    }
     let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
     let mut b = ChartBuilder::on(area);
     b.margin(12).x_label_area_size(45).y_label_area_size(80);
