@@ -117,7 +117,7 @@ impl Margins {
     /// The narrowest gain margin over `gains` (mode name, its class, and its gains' margins),
     /// and the ports' passivity margins.
     pub fn of(
-        gains: &[(String, Class, Vec<super::CriticalGain>)],
+        gains: &[(&str, Class, &[super::CriticalGain])],
         ports: &[super::Passivity],
     ) -> Margins {
         let mut gain: Option<GainMargin> = None;
@@ -125,13 +125,13 @@ impl Margins {
             if *class > Class::Slow {
                 continue;
             }
-            for g in gs {
+            for g in gs.iter() {
                 let (Some(factor), Some(db)) = (g.scale.nearest(), g.scale.margin_db()) else {
                     continue;
                 };
                 if gain.as_ref().is_none_or(|m| db < m.margin_db) {
                     gain = Some(GainMargin {
-                        mode: mode.clone(),
+                        mode: mode.to_string(),
                         gain: g.gain.clone(),
                         margin_db: db,
                         factor,
@@ -330,25 +330,18 @@ mod tests {
                 searched: [1e-6, 1e6],
             },
         };
-        let modes = vec![
-            (
-                "a".to_string(),
-                Class::Stable,
-                vec![
-                    gain("kp_n", None, Some(100.0)),
-                    gain("kd_n", Some(0.05), None),
-                ],
-            ),
-            (
-                "b".to_string(),
-                Class::Slow,
-                vec![gain("ki_t", Some(0.2), Some(1e3))],
-            ),
-            (
-                "c".to_string(),
-                Class::Marginal,
-                vec![gain("kf_n", None, Some(1.01))],
-            ),
+        let (a, b, c) = (
+            [
+                gain("kp_n", None, Some(100.0)),
+                gain("kd_n", Some(0.05), None),
+            ],
+            [gain("ki_t", Some(0.2), Some(1e3))],
+            [gain("kf_n", None, Some(1.01))],
+        );
+        let modes: [(&str, Class, &[CriticalGain]); 3] = [
+            ("a", Class::Stable, &a),
+            ("b", Class::Slow, &b),
+            ("c", Class::Marginal, &c),
         ];
         let m = Margins::of(&modes, &[]).gain.unwrap();
         assert_eq!(

@@ -169,7 +169,7 @@ pub fn assess(
     let gains: Vec<_> = modes
         .iter()
         .zip(&verdict.modes)
-        .map(|(m, v)| (m.name.clone(), v.class, m.critical_gains.clone()))
+        .map(|(m, v)| (m.name.as_str(), v.class, &m.critical_gains[..]))
         .collect();
     verdict.margins = super::Margins::of(&gains, &ports);
     Ok((
