@@ -33,6 +33,26 @@ pub(super) enum Swatch {
 /// The width of the legend strip, px.
 pub(super) const LEGEND_WIDTH: u32 = 230;
 
+/// A figure as SVG text: a white canvas of `size` px titled `title` (font size `font`), split
+/// into the data area and the legend strip ([`with_legend_strip`]), which `draw` fills.
+pub(super) fn figure(
+    size: (u32, u32),
+    title: &str,
+    font: u32,
+    draw: impl FnOnce(&Area<'_>, &Area<'_>) -> Result<(), String>,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, ("sans-serif", font)).map_err(err)?;
+        let (data, strip) = with_legend_strip(&root);
+        draw(&data, &strip)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
 /// Splits `root` into the data area (left) and the legend strip (right, [`LEGEND_WIDTH`] px).
 pub(super) fn with_legend_strip<'a>(root: &Area<'a>) -> (Area<'a>, Area<'a>) {
     let (w, _) = root.dim_in_pixel();

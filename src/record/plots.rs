@@ -5,7 +5,7 @@
 
 use plotters::prelude::*;
 
-use super::chart::{err, legend, with_legend_strip, Area, Swatch};
+use super::chart::{err, figure, legend, Area, Swatch};
 use crate::model::grinding::KGF;
 use crate::sim::Trace;
 
@@ -146,15 +146,10 @@ fn panel(
 impl TimeFigure {
     fn render(&self) -> Result<String, String> {
         let second = steady_start(&self.lines, self.t_end);
-        let mut svg = String::new();
-        {
-            let height = if second.is_some() { 900 } else { 600 };
-            let root = SVGBackend::with_string(&mut svg, (1000, height)).into_drawing_area();
-            root.fill(&WHITE).map_err(err)?;
-            let root = root.titled(&self.title, ("sans-serif", 20)).map_err(err)?;
-            let (data, strip) = with_legend_strip(&root);
+        let height = if second.is_some() { 900 } else { 600 };
+        figure((1000, height), &self.title, 20, |data, strip| {
             match second {
-                None => panel(&data, self, 0.0, self.t_end, None)?,
+                None => panel(data, self, 0.0, self.t_end, None)?,
                 Some(t0) => {
                     let (top, bottom) = data.split_vertically(460);
                     panel(&top, self, 0.0, self.t_end, Some("the whole run"))?;
@@ -177,10 +172,8 @@ impl TimeFigure {
             if !self.shade.is_empty() {
                 entries.push((self.shade_label.clone(), Swatch::Box(FORCE_MODE_SHADE)));
             }
-            legend(&strip, None, &entries)?;
-            root.present().map_err(err)?;
-        }
-        Ok(svg)
+            legend(strip, None, &entries)
+        })
     }
 }
 

@@ -151,127 +151,121 @@ pub fn robustness_svg(a: &Analysis, m: &RobustnessMap) -> Result<String, String>
             v
         }
     };
-    let mut svg = String::new();
-    {
-        use super::chart::{legend, with_legend_strip, Swatch};
-        let root = SVGBackend::with_string(&mut svg, (1200, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let root = root
-            .titled(
-                &format!(
-                    "{}: stability over {} × {} (gain mode {}), each point's operating point re-solved",
-                    a.scenario, m.x_label, m.y_label, a.robustness_gain_mode
-                ),
-                ("sans-serif", 17),
-            )
-            .map_err(err)?;
-        let (data, strip) = with_legend_strip(&root);
-        legend(
-            &strip,
-            Some("colour key"),
-            &[
-                ("stable, in contact".into(), Swatch::Box(STABLE_CONTACT)),
-                ("stable, out of contact".into(), Swatch::Box(STABLE_FREE)),
-                (
-                    "marginal: an eigenvalue λ = 0".into(),
-                    Swatch::Box(MARGINAL),
-                ),
-                ("unstable".into(), Swatch::Box(UNSTABLE)),
-                ("no operating point".into(), Swatch::Box(NO_POINT)),
-                ("a joint torque saturates".into(), Swatch::Dot(BLACK)),
-                ("the scenario's own parameters".into(), Swatch::Cross(BLACK)),
-            ],
-        )?;
-        let panels = data.split_evenly((1, m.modes.len()));
-        for (k, panel) in panels.iter().enumerate() {
-            let xs: Vec<f64> = m.x.iter().map(|v| tr(*v, &m.x_label)).collect();
-            let ys: Vec<f64> = m.y.iter().map(|v| tr(*v, &m.y_label)).collect();
-            let dx = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
-            let dy = (ys[ys.len() - 1] - ys[0]) / (ys.len() - 1) as f64;
-            // A Λm axis is drawn in log₁₀ Λm and labelled with Λm itself.
-            let desc = |label: &str| {
-                if label.starts_with("Λm") {
-                    format!("{label}, log scale")
-                } else {
-                    label.to_string()
-                }
-            };
-            let (xl, yl) = (desc(&m.x_label), desc(&m.y_label));
-            let (x_log, y_log) = (m.x_label.starts_with("Λm"), m.y_label.starts_with("Λm"));
-            let tick = move |log: bool| {
-                move |v: &f64| {
-                    let real = if log { 10f64.powf(*v) } else { *v };
-                    crate::number::Sig(real, 2).to_string()
-                }
-            };
-            let (xt, yt) = (tick(x_log), tick(y_log));
-            let mut c = ChartBuilder::on(panel)
-                .caption(format!("{} mode", m.modes[k]), ("sans-serif", 15))
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(60)
-                .build_cartesian_2d(
-                    (xs[0] - dx / 2.0)..(xs[xs.len() - 1] + dx / 2.0),
-                    (ys[0] - dy / 2.0)..(ys[ys.len() - 1] + dy / 2.0),
-                )
-                .map_err(err)?;
-            c.configure_mesh()
-                .x_desc(xl)
-                .y_desc(yl)
-                .x_labels(6)
-                .y_labels(8)
-                .x_label_formatter(&xt)
-                .y_label_formatter(&yt)
-                .draw()
-                .map_err(err)?;
-            let mut cells = Vec::new();
-            for (iy, y) in ys.iter().enumerate() {
-                for (ix, x) in xs.iter().enumerate() {
-                    let v = m.abscissa[k][iy][ix];
-                    let col = if v.is_nan() {
-                        NO_POINT
-                    } else if v == 0.0 {
-                        MARGINAL
-                    } else if v > 0.0 {
-                        UNSTABLE
-                    } else if m.in_contact[iy][ix] {
-                        STABLE_CONTACT
+    use super::chart::{legend, Swatch};
+    super::chart::figure(
+        (1200, 520),
+        &format!(
+            "{}: stability over {} × {} (gain mode {}), each point's operating point re-solved",
+            a.scenario, m.x_label, m.y_label, a.robustness_gain_mode
+        ),
+        17,
+        |data, strip| {
+            legend(
+                &strip,
+                Some("colour key"),
+                &[
+                    ("stable, in contact".into(), Swatch::Box(STABLE_CONTACT)),
+                    ("stable, out of contact".into(), Swatch::Box(STABLE_FREE)),
+                    (
+                        "marginal: an eigenvalue λ = 0".into(),
+                        Swatch::Box(MARGINAL),
+                    ),
+                    ("unstable".into(), Swatch::Box(UNSTABLE)),
+                    ("no operating point".into(), Swatch::Box(NO_POINT)),
+                    ("a joint torque saturates".into(), Swatch::Dot(BLACK)),
+                    ("the scenario's own parameters".into(), Swatch::Cross(BLACK)),
+                ],
+            )?;
+            let panels = data.split_evenly((1, m.modes.len()));
+            for (k, panel) in panels.iter().enumerate() {
+                let xs: Vec<f64> = m.x.iter().map(|v| tr(*v, &m.x_label)).collect();
+                let ys: Vec<f64> = m.y.iter().map(|v| tr(*v, &m.y_label)).collect();
+                let dx = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
+                let dy = (ys[ys.len() - 1] - ys[0]) / (ys.len() - 1) as f64;
+                // A Λm axis is drawn in log₁₀ Λm and labelled with Λm itself.
+                let desc = |label: &str| {
+                    if label.starts_with("Λm") {
+                        format!("{label}, log scale")
                     } else {
-                        STABLE_FREE
-                    };
-                    cells.push(Rectangle::new(
-                        [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
-                        col.filled(),
-                    ));
-                }
-            }
-            c.draw_series(cells).map_err(err)?;
-            let mut dots = Vec::new();
-            for (iy, y) in ys.iter().enumerate() {
-                for (ix, x) in xs.iter().enumerate() {
-                    if m.saturated[iy][ix] {
-                        dots.push(Circle::new((*x, *y), 2, BLACK.filled()));
+                        label.to_string()
+                    }
+                };
+                let (xl, yl) = (desc(&m.x_label), desc(&m.y_label));
+                let (x_log, y_log) = (m.x_label.starts_with("Λm"), m.y_label.starts_with("Λm"));
+                let tick = move |log: bool| {
+                    move |v: &f64| {
+                        let real = if log { 10f64.powf(*v) } else { *v };
+                        crate::number::Sig(real, 2).to_string()
+                    }
+                };
+                let (xt, yt) = (tick(x_log), tick(y_log));
+                let mut c = ChartBuilder::on(panel)
+                    .caption(format!("{} mode", m.modes[k]), ("sans-serif", 15))
+                    .margin(10)
+                    .x_label_area_size(40)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d(
+                        (xs[0] - dx / 2.0)..(xs[xs.len() - 1] + dx / 2.0),
+                        (ys[0] - dy / 2.0)..(ys[ys.len() - 1] + dy / 2.0),
+                    )
+                    .map_err(err)?;
+                c.configure_mesh()
+                    .x_desc(xl)
+                    .y_desc(yl)
+                    .x_labels(6)
+                    .y_labels(8)
+                    .x_label_formatter(&xt)
+                    .y_label_formatter(&yt)
+                    .draw()
+                    .map_err(err)?;
+                let mut cells = Vec::new();
+                for (iy, y) in ys.iter().enumerate() {
+                    for (ix, x) in xs.iter().enumerate() {
+                        let v = m.abscissa[k][iy][ix];
+                        let col = if v.is_nan() {
+                            NO_POINT
+                        } else if v == 0.0 {
+                            MARGINAL
+                        } else if v > 0.0 {
+                            UNSTABLE
+                        } else if m.in_contact[iy][ix] {
+                            STABLE_CONTACT
+                        } else {
+                            STABLE_FREE
+                        };
+                        cells.push(Rectangle::new(
+                            [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                            col.filled(),
+                        ));
                     }
                 }
+                c.draw_series(cells).map_err(err)?;
+                let mut dots = Vec::new();
+                for (iy, y) in ys.iter().enumerate() {
+                    for (ix, x) in xs.iter().enumerate() {
+                        if m.saturated[iy][ix] {
+                            dots.push(Circle::new((*x, *y), 2, BLACK.filled()));
+                        }
+                    }
+                }
+                c.draw_series(dots).map_err(err)?;
+                let nominal = (tr(m.nominal.0, &m.x_label), tr(m.nominal.1, &m.y_label));
+                c.draw_series(std::iter::once(Cross::new(
+                    nominal,
+                    8,
+                    BLACK.stroke_width(3),
+                )))
+                .map_err(err)?;
             }
-            c.draw_series(dots).map_err(err)?;
-            let nominal = (tr(m.nominal.0, &m.x_label), tr(m.nominal.1, &m.y_label));
-            c.draw_series(std::iter::once(Cross::new(
-                nominal,
-                8,
-                BLACK.stroke_width(3),
-            )))
-            .map_err(err)?;
-        }
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+            Ok(())
+        },
+    )
 }
 
 /// The poles of every mode on symmetric-log axes (sign(x)·log₁₀(1 + |x|), ticks at the real
 /// values 0, ±1, ±10, …), as SVG, the modes keyed beside the plane.
 pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
-    use super::chart::{legend, with_legend_strip, Swatch, SymLog};
+    use super::chart::{legend, Swatch, SymLog};
     use plotters::prelude::*;
     let re = a.modes.iter().flat_map(|m| m.poles.iter().map(|p| p.re));
     let xmin = re.clone().fold(-1.0, f64::min);
@@ -283,54 +277,48 @@ pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
         .fold(1.0, f64::max);
     // 10 % of room beyond the outermost pole, in the axis' own (log) measure
     let grow = |v: f64| v.signum() * (10f64.powf(1.1 * super::chart::symlog(v.abs())) - 1.0);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let root = root
-            .titled(
-                &format!("{}: poles of the linearised loop, every mode", a.scenario),
-                ("sans-serif", 20),
-            )
+    super::chart::figure(
+        (1000, 600),
+        &format!("{}: poles of the linearised loop, every mode", a.scenario),
+        20,
+        |data, strip| {
+            let mut c = ChartBuilder::on(&data)
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(60)
+                .build_cartesian_2d(
+                    SymLog(grow(xmin), grow(xmax)),
+                    SymLog(-grow(ymax), grow(ymax)),
+                )
+                .map_err(err)?;
+            c.configure_mesh()
+                .x_desc("Re λ (1/s), symmetric log scale")
+                .y_desc("Im λ (rad/s), symmetric log scale")
+                .light_line_style(WHITE)
+                .draw()
+                .map_err(err)?;
+            c.draw_series(LineSeries::new(
+                [(0.0, -grow(ymax)), (0.0, grow(ymax))],
+                BLACK.stroke_width(1),
+            ))
             .map_err(err)?;
-        let (data, strip) = with_legend_strip(&root);
-        let mut c = ChartBuilder::on(&data)
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                SymLog(grow(xmin), grow(xmax)),
-                SymLog(-grow(ymax), grow(ymax)),
-            )
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("Re λ (1/s), symmetric log scale")
-            .y_desc("Im λ (rad/s), symmetric log scale")
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(err)?;
-        c.draw_series(LineSeries::new(
-            [(0.0, -grow(ymax)), (0.0, grow(ymax))],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(err)?;
-        let colors = super::plots::MODE_COLORS;
-        let mut entries = Vec::new();
-        for (k, m) in a.modes.iter().enumerate() {
-            let col = colors[k % colors.len()];
-            let r = super::chart::ring_radius(k);
-            c.draw_series(
-                m.poles
-                    .iter()
-                    .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
-            )
-            .map_err(err)?;
-            entries.push((m.name.clone(), Swatch::Ring(col, r)));
-        }
-        legend(&strip, Some("mode (stable left of the line)"), &entries)?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+            let colors = super::plots::MODE_COLORS;
+            let mut entries = Vec::new();
+            for (k, m) in a.modes.iter().enumerate() {
+                let col = colors[k % colors.len()];
+                let r = super::chart::ring_radius(k);
+                c.draw_series(
+                    m.poles
+                        .iter()
+                        .map(|p| Circle::new((p.re, p.im), r, col.stroke_width(2))),
+                )
+                .map_err(err)?;
+                entries.push((m.name.clone(), Swatch::Ring(col, r)));
+            }
+            legend(&strip, Some("mode (stable left of the line)"), &entries)?;
+            Ok(())
+        },
+    )
 }
 
 /// The passivity sweep of one gain mode as SVG: ½λ_min and ½λ_max of Y(jω) + Y(jω)ᴴ, normalised
@@ -338,7 +326,7 @@ pub fn pole_map_svg(a: &Analysis) -> Result<String, String> {
 /// zero. The axes reach a little beyond the sweep, so that the minimum's marker lies inside the
 /// frame wherever it falls.
 pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
-    use super::chart::{legend, with_legend_strip, Swatch};
+    use super::chart::{legend, Swatch};
     use plotters::prelude::*;
     let sw = &p.sweep;
     let peak = if sw.peak_gain > 0.0 {
@@ -363,68 +351,62 @@ pub fn passivity_svg(a: &Analysis, p: &Passivity) -> Result<String, String> {
             .clamp(sw.omega[0], sw.omega[sw.omega.len() - 1]),
         sw.min / peak,
     );
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let root = root
-            .titled(
-                &format!(
-                    "{}: contact port, {} gains — {}",
-                    a.scenario,
-                    p.gain_mode,
-                    if p.passive { "passive" } else { "NOT passive" }
-                ),
-                ("sans-serif", 20),
-            )
+    super::chart::figure(
+        (1000, 520),
+        &format!(
+            "{}: contact port, {} gains — {}",
+            a.scenario,
+            p.gain_mode,
+            if p.passive { "passive" } else { "NOT passive" }
+        ),
+        20,
+        |data, strip| {
+            let mut c = ChartBuilder::on(&data)
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(80)
+                .build_cartesian_2d((w0..w1).log_scale(), (lo - pad)..(hi + pad))
+                .map_err(err)?;
+            c.configure_mesh()
+                .x_desc("ω (rad/s)")
+                .y_desc("½λ(Y + Yᴴ) / peak gain")
+                .x_label_formatter(&|w| crate::number::Num(*w).to_string())
+                .draw()
+                .map_err(err)?;
+            c.draw_series(LineSeries::new(
+                [(w0, 0.0), (w1, 0.0)],
+                BLACK.stroke_width(1),
+            ))
             .map_err(err)?;
-        let (data, strip) = with_legend_strip(&root);
-        let mut c = ChartBuilder::on(&data)
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d((w0..w1).log_scale(), (lo - pad)..(hi + pad))
-            .map_err(err)?;
-        c.configure_mesh()
-            .x_desc("ω (rad/s)")
-            .y_desc("½λ(Y + Yᴴ) / peak gain")
-            .x_label_formatter(&|w| crate::number::Num(*w).to_string())
-            .draw()
-            .map_err(err)?;
-        c.draw_series(LineSeries::new(
-            [(w0, 0.0), (w1, 0.0)],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(err)?;
-        c.draw_series(LineSeries::new(top.iter().copied(), GREEN.stroke_width(2)))
-            .map_err(err)?;
-        c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
-            .map_err(err)?;
-        c.draw_series(std::iter::once(Circle::new(marker, 5, RED.stroke_width(2))))
-            .map_err(err)?;
-        let n = crate::number::Sig;
-        legend(
-            &strip,
-            Some(&format!("peak gain {} (m/s)/N", n(peak, 4))),
-            &[
-                (
-                    "½λ_min(Y + Yᴴ): passive while ≥ 0".into(),
-                    Swatch::Line(BLUE),
-                ),
-                ("½λ_max(Y + Yᴴ)".into(), Swatch::Line(GREEN)),
-                (
-                    format!(
-                        "minimum ν = {} (m/s)/N at ω = {} rad/s",
-                        n(sw.min, 4),
-                        n(sw.omega_at_min, 3)
+            c.draw_series(LineSeries::new(top.iter().copied(), GREEN.stroke_width(2)))
+                .map_err(err)?;
+            c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
+                .map_err(err)?;
+            c.draw_series(std::iter::once(Circle::new(marker, 5, RED.stroke_width(2))))
+                .map_err(err)?;
+            let n = crate::number::Sig;
+            legend(
+                &strip,
+                Some(&format!("peak gain {} (m/s)/N", n(peak, 4))),
+                &[
+                    (
+                        "½λ_min(Y + Yᴴ): passive while ≥ 0".into(),
+                        Swatch::Line(BLUE),
                     ),
-                    Swatch::Ring(RED, 5),
-                ),
-            ],
-        )?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+                    ("½λ_max(Y + Yᴴ)".into(), Swatch::Line(GREEN)),
+                    (
+                        format!(
+                            "minimum ν = {} (m/s)/N at ω = {} rad/s",
+                            n(sw.min, 4),
+                            n(sw.omega_at_min, 3)
+                        ),
+                        Swatch::Ring(RED, 5),
+                    ),
+                ],
+            )?;
+            Ok(())
+        },
+    )
 }
 
 /// The Markdown report: figures (file names beside the report), the summary, the certificates.
