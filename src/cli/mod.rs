@@ -49,7 +49,8 @@ enum Command {
     Sensitivity(sensitivity::SensitivityArgs),
 }
 
-/// An error the CLI reports on stderr before exiting with [`EXIT_BAD_INPUT`].
+/// An error the CLI reports on stderr before exiting with its status (`CliError::exit_status`):
+/// 1 for failed work, [`EXIT_BAD_INPUT`] for bad input.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// A model-layer error (bad parameter file, bad value).
@@ -72,6 +73,9 @@ pub enum CliError {
         #[source]
         source: crate::analysis::AnalysisError,
     },
+    /// A scenario a study needs that is missing from, or did not run in, the runs it made.
+    #[error("{scenario}: {reason}")]
+    Incomplete { scenario: String, reason: String },
     /// An output file that cannot be written.
     #[error("cannot write {path}: {message}")]
     Write { path: String, message: String },
@@ -106,10 +110,7 @@ impl From<crate::study::StudyError> for CliError {
                 path: figure,
                 message,
             },
-            S::Missing { scenario, reason } => CliError::Simulation {
-                scenario,
-                source: crate::sim::SimError::Setup { message: reason },
-            },
+            S::Missing { scenario, reason } => CliError::Incomplete { scenario, reason },
         }
     }
 }
@@ -136,13 +137,22 @@ pub fn main() -> ExitCode {
                 print!("{report}");
             }
             eprintln!("error: {e}");
-            match e {
-                CliError::Simulation { .. }
-                | CliError::Analysis { .. }
-                | CliError::Write { .. }
-                | CliError::CheckFailed { .. } => ExitCode::FAILURE,
-                _ => ExitCode::from(EXIT_BAD_INPUT),
-            }
+            ExitCode::from(e.exit_status())
+        }
+    }
+}
+
+impl CliError {
+    /// The process' exit status for this error: 1 for work that failed (a run, an assessment,
+    /// a study missing a run, a write, a check), [`EXIT_BAD_INPUT`] for bad input.
+    fn exit_status(&self) -> u8 {
+        match self {
+            CliError::Simulation { .. }
+            | CliError::Analysis { .. }
+            | CliError::Incomplete { .. }
+            | CliError::Write { .. }
+            | CliError::CheckFailed { .. } => 1,
+            _ => EXIT_BAD_INPUT,
         }
     }
 }
@@ -270,4 +280,30 @@ pub(crate) fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
         .progress_chars("=> "),
     );
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CliError, EXIT_BAD_INPUT};
+    use crate::study::StudyError;
+
+    /// A study missing one of its runs is failed work (exit 1) and says which scenario and why,
+    /// not a simulation-setup error; a bad scenario stays bad input (exit 2).
+    #[test]
+    fn a_study_missing_a_run_is_failed_work() {
+        let e = CliError::from(StudyError::Missing {
+            scenario: "sim7".into(),
+            reason: "did not run under law exact_arc: step size too small".into(),
+        });
+        assert!(matches!(e, CliError::Incomplete { .. }), "{e:?}");
+        assert_eq!(e.exit_status(), 1);
+        assert_eq!(
+            e.to_string(),
+            "sim7: did not run under law exact_arc: step size too small"
+        );
+        let bad = CliError::from(StudyError::Scenario(
+            crate::scenario::load("no_such_scenario").unwrap_err(),
+        ));
+        assert_eq!(bad.exit_status(), EXIT_BAD_INPUT);
+    }
 }

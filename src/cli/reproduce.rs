@@ -115,6 +115,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         scenarios,
         runs,
         outcomes,
+        ..
     } = {
         let n = ClaimSet::thesis()
             .scenarios(&scenario::THESIS_SCENARIOS)

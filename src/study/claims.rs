@@ -1,8 +1,8 @@
 //! The facts the thesis' claims check (reference-data/thesis_claims.toml, `fact` checks): each
 //! scenario a claim names analysed once, its modes' abscissae, critical gains, passivity indices
-//! and, where asked, its sampled loop's limits at [`reference_implementation`].
+//! and its sampled loop's limits at [`reference_implementation`].
 
-use super::{analyze_scenario, StudyError};
+use super::{analyze_scenario, ScenarioAnalysis, StudyError};
 use crate::analysis::sampled::{reference_implementation, SampledAnalysis};
 use crate::scenario;
 
@@ -19,36 +19,47 @@ pub fn claim_facts_with_law(
     claims: &crate::analysis::ClaimSet,
     law: crate::model::grinding::ForceLaw,
 ) -> Result<std::collections::BTreeMap<String, f64>, StudyError> {
-    let mut facts = std::collections::BTreeMap::new();
-    let mut done = std::collections::BTreeSet::new();
+    Ok(facts_of(&claim_assessments(claims, law)?))
+}
+
+/// Each scenario a claim's `fact` check names, with its force law replaced by `law`, assessed
+/// once at t = 5 s, by name. Each includes its sampled loop at [`reference_implementation`]: the
+/// verdict's sampling margin is computed from that loop in any case, so keeping it costs
+/// nothing, and the sampled facts and the sensitivity study read it from here.
+pub fn claim_assessments(
+    claims: &crate::analysis::ClaimSet,
+    law: crate::model::grinding::ForceLaw,
+) -> Result<std::collections::BTreeMap<String, ScenarioAnalysis>, StudyError> {
+    let reference = reference_implementation();
+    let mut assessments = std::collections::BTreeMap::new();
     for c in &claims.claim {
         let crate::analysis::Check::Fact { key, .. } = &c.check else {
             continue;
         };
         let name = key.split('/').next().unwrap_or("").to_string();
-        if !done.insert(name.clone()) {
+        if assessments.contains_key(&name) {
             continue;
         }
         let sc = scenario::load(&name)?.with_law(law);
-        let wants_sampled = claims.claim.iter().any(|c| {
-            matches!(&c.check, crate::analysis::Check::Fact { key, .. }
-                if key.starts_with(&format!("{name}/sampled/")))
-        });
-        // With sampled facts, the assessment's own sampled loop at the reference implementation
-        // (the one its sampling margin is computed from) gives them.
-        let reference = reference_implementation();
-        let r = analyze_scenario(
-            &sc,
-            &name,
-            5.0,
-            0,
-            wants_sampled.then_some(&reference),
-            &|| {},
-        )?;
+        let r = analyze_scenario(&sc, &name, 5.0, 0, Some(&reference), &|| {})?;
+        assessments.insert(name, r);
+    }
+    Ok(assessments)
+}
+
+/// The facts of [`claim_facts`] read from the scenarios' assessments, keyed
+/// `NAME/MODE/abscissa` (1/s), `NAME/MODE/critical:GAIN` (the gain's unit),
+/// `NAME/environment/BRANCH/floor_10`, `NAME/port-GAINMODE/passivity_index` ((m/s)/N) and the
+/// sampled facts of [`sampled_facts`].
+pub(super) fn facts_of(
+    assessments: &std::collections::BTreeMap<String, ScenarioAnalysis>,
+) -> std::collections::BTreeMap<String, f64> {
+    let mut facts = std::collections::BTreeMap::new();
+    for (name, r) in assessments {
         if let Some(s) = &r.sampled {
-            sampled_facts(sc.name(), &s.analysis, &mut facts);
+            sampled_facts(name, &s.analysis, &mut facts);
         }
-        let a = r.analysis;
+        let a = &r.analysis;
         for m in &a.modes {
             let abscissa = m
                 .poles
@@ -75,7 +86,7 @@ pub fn claim_facts_with_law(
             );
         }
     }
-    Ok(facts)
+    facts
 }
 
 /// The sampled facts of a scenario at [`reference_implementation`], per mode: `radius` (max |z|),

@@ -11,11 +11,13 @@ use crate::analysis::ClaimSet;
 use crate::model::grinding::ForceLaw;
 use crate::scenario;
 
-/// What `deburr reproduce` computes: the scenarios, their runs, and the claims' outcomes.
+/// What `deburr reproduce` computes: the scenarios, their runs, the claims' outcomes, and the
+/// assessments the claims' facts were read from ([`super::claim_assessments`]), by scenario.
 pub struct Reproduction {
     pub scenarios: Vec<crate::scenario::Scenario>,
     pub runs: BTreeMap<String, crate::analysis::claims::RunResult>,
     pub outcomes: Vec<crate::analysis::Outcome>,
+    pub assessments: BTreeMap<String, super::ScenarioAnalysis>,
 }
 
 /// Runs the ten simulations and every scenario a claim names (on up to four threads, each run
@@ -58,11 +60,13 @@ pub fn reproduce_with_law(
         }
     });
     let runs = results.into_inner().unwrap();
-    let facts = super::claim_facts_with_law(&claims, law)?;
+    let assessments = super::claim_assessments(&claims, law)?;
+    let facts = super::claims::facts_of(&assessments);
     let outcomes = crate::analysis::evaluate_claims_with_facts(&claims, &runs, &facts);
     Ok(Reproduction {
         scenarios,
         runs,
         outcomes,
+        assessments,
     })
 }

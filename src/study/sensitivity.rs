@@ -58,7 +58,15 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
                     scenario: name.to_string(),
                     reason: format!("did not run under law {}: {e}", law.name()),
                 })?;
-            let r = analyze_scenario(sc, name, 5.0, 0, Some(&reference), &|| {})?;
+            // The claims' facts assessed some scenarios already, in the same way.
+            let fresh;
+            let r = match rep.assessments.get(name) {
+                Some(r) => r,
+                None => {
+                    fresh = analyze_scenario(sc, name, 5.0, 0, Some(&reference), &|| {})?;
+                    &fresh
+                }
+            };
             let stability = verdicts(r.analysis.modes.iter().map(|m| (m.name.as_str(), m.stable)));
             let sampled = r
                 .sampled
