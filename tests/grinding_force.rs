@@ -85,6 +85,52 @@ proptest! {
     }
 }
 
+/// After (2.22): "in the normal direction z_nn has both capacitive and resistive properties,
+/// while in the tangential direction z_tt has only resistive properties". The classes are those
+/// of (1.3) on the velocity form Z_v = Z/s of (1.4), Z of (2.22) mapping displacement to force as
+/// (1.1) does. So |z_nn(iω)/iω| grows without bound as ω → 0, like k_d/ω (capacitive), and
+/// tends to k_vn as ω → ∞ (resistive); z_tt(iω)/iω is μ k_vt at every ω (resistive only).
+/// Checked at three nominals, ω from 1e-6 to 1e10 rad/s, to 1e-9 relative.
+#[test]
+fn environment_is_capacitive_normal_and_resistive_tangential() {
+    let p = params();
+    for (v_t, v_n, d0) in [
+        (0.01, 0.0, 0.55e-3),
+        (0.01, 1e-3, 0.55e-3),
+        (0.015, 5e-4, 1.55e-3),
+    ] {
+        let lin = LinearForce::exact(&p, &Nominal::new(v_t, v_n, d0).unwrap());
+        let (k_d, k_vn, k_vt) = (lin.k_e[(0, 0)], lin.b_e[(0, 0)], lin.b_e[(0, 1)]);
+        assert!(k_d > 0.0 && k_vn > 0.0 && k_vt > 0.0);
+        let zv = |w: f64| {
+            let s = Complex::new(0.0, w);
+            impedance(&lin, s).map(|z| z / s)
+        };
+        // Capacitive in n: |Z_v,nn(iω)| · ω → k_d as ω → 0, so |Z_v,nn(0)| = ∞.
+        let w = 1e-6;
+        let low = zv(w)[(0, 0)].norm() * w;
+        assert!(
+            (low - k_d).abs() <= 1e-9 * k_d,
+            "ω |z_v,nn| = {low}, k_d = {k_d}"
+        );
+        // Its resistive part: Z_v,nn(iω) → k_vn as ω → ∞.
+        let high = zv(1e10)[(0, 0)];
+        assert!(
+            (high - k_vn).norm() <= 1e-9 * k_vn,
+            "z_v,nn(i 1e10) = {high}, k_vn = {k_vn}"
+        );
+        // Resistive only in t: Z_v,tt(iω) = μ k_vt, real, at every ω.
+        for w in [1e-6, 1.0, 1e6] {
+            let z = zv(w)[(1, 1)];
+            let want = p.mu * k_vt;
+            assert!(
+                (z.re - want).abs() <= 1e-9 * want && z.im.abs() <= 1e-9 * want,
+                "z_v,tt(i{w}) = {z}, μ k_vt = {want}"
+            );
+        }
+    }
+}
+
 /// K_e, B_e, F_0 at the SymPy sample nominals (proofs/derive.py §4), exact linearisation and
 /// the thesis' k_d, to 1e-12 relative.
 #[test]
