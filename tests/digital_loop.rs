@@ -5,6 +5,7 @@
 
 use deburr::model::sensor::SensorFilter;
 use deburr::scenario::{self, Scenario};
+use deburr::model::robot::FrictionModel;
 use deburr::sim::{simulate, Implementation, Noise, SimError, Trace};
 
 fn load(name: &str) -> Scenario {
@@ -345,6 +346,7 @@ fn csv_carries_the_sensor_reading() {
 #[test]
 fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
     let mut sc = load("sim4");
+    sc.closed_loop.friction = FrictionModel::StickSlip;
     sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
     sc.options.t_end = 5.0;
     let tr = run(&sc).unwrap();

@@ -137,11 +137,11 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
             Ok((trace, stats, limit)) => {
                 let s = Summary::of(sc.name(), trace, sc.transient, *limit, *stats);
                 out += &format!(
-                    "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12.3} µm {:>10} {:>7.1} ms\n",
+                    "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12} µm {:>10} {:>7.1} ms\n",
                     sc.name(),
                     s.f_n.mean / crate::model::grinding::KGF,
                     s.f_n.max / crate::model::grinding::KGF,
-                    s.e_n.max_abs * 1e6,
+                    crate::number::Fixed(s.e_n.max_abs * 1e6, 3),
                     s.solver.steps,
                     s.solver.wall_time_s * 1e3
                 );

@@ -2,6 +2,7 @@
 
 use crate::analysis::{Outcome, Summary};
 use crate::model::grinding::KGF;
+use crate::number::Fixed;
 
 /// The report: per scenario a summary line and links to its two figures, then the claims table.
 /// `figures` are (scenario, errors file, forces file) relative to the report.
@@ -19,13 +20,13 @@ pub fn reproduce_report(
     );
     for m in summaries {
         s += &format!(
-            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.1} |\n",
+            "| {} | {:.3} | {:.3} | {} | {} | {} | {} | {:.1} |\n",
             m.scenario,
             m.f_n.mean / KGF,
             m.f_n.max / KGF,
-            m.e_n.max_abs * 1e6,
-            m.e_n.rms * 1e6,
-            m.time_out_of_contact,
+            Fixed(m.e_n.max_abs * 1e6, 3),
+            Fixed(m.e_n.rms * 1e6, 3),
+            Fixed(m.time_out_of_contact, 3),
             m.solver.steps,
             m.solver.wall_time_s * 1e3
         );

@@ -3,7 +3,7 @@
 
 use super::chart::err;
 use crate::analysis::sampled::{
-    is_stable, Band, Limit, SampledAnalysis, SampledModeReport, SimulatedNoise, ZPole,
+    sampled_class, Band, Limit, SampledAnalysis, SampledModeReport, SimulatedNoise, ZPole,
     CUTOFF_RANGE, PERIOD_RANGE,
 };
 
@@ -144,8 +144,12 @@ fn implementation_line(a: &SampledAnalysis) -> String {
     )
 }
 
-/// The verdict: stable in every mode, or which modes are unstable and by which pole.
+/// The verdict: stable in every mode, or the worst class over the modes (UNSTABLE, else
+/// MARGINAL: the words of the continuous verdict) and each mode that is not stable, with its
+/// class and its pole.
 pub fn sampled_verdict(a: &SampledAnalysis) -> String {
+    let class = |m: &SampledModeReport| sampled_class(m.spectral_radius);
+    let worst = a.modes.iter().map(class).max();
     let bad: Vec<&SampledModeReport> = a.modes.iter().filter(|m| !m.stable).collect();
     if bad.is_empty() {
         let worst = a
@@ -161,10 +165,18 @@ pub fn sampled_verdict(a: &SampledAnalysis) -> String {
     let t = a.implementation.sample_period_s;
     let parts: Vec<String> = bad
         .iter()
-        .map(|m| format!("{}: {}", m.name, mode_words(&m.poles[0], t)))
+        .map(|m| {
+            format!(
+                "{} {}: {}",
+                m.name,
+                class(m).label(),
+                mode_words(&m.poles[0], t)
+            )
+        })
         .collect();
     format!(
-        "UNSTABLE in {} of {} modes; {}",
+        "{} in {} of {} modes; {}",
+        worst.map_or("", |c| c.label()),
         bad.len(),
         a.modes.len(),
         parts.join("; ")
@@ -185,7 +197,7 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
         s += &format!(
             "\nmode {}: {} (max |z| = {:.6}; {} without delay, {} with one; {} states: {})\n",
             m.name,
-            if m.stable { "stable" } else { "UNSTABLE" },
+            sampled_class(m.spectral_radius).label(),
             m.spectral_radius,
             stability_word(m.radius_no_delay),
             stability_word(m.radius_delayed),
@@ -269,11 +281,7 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
 }
 
 fn stability_word(r: f64) -> &'static str {
-    if is_stable(r) {
-        "stable"
-    } else {
-        "unstable"
-    }
+    sampled_class(r).label()
 }
 
 /// The Markdown report of one sampled assessment.
@@ -401,16 +409,24 @@ pub fn deployment_row(
     simulated: Option<&SimulatedNoise>,
 ) -> String {
     let stable = |get: fn(&SampledModeReport) -> f64| {
-        let bad: Vec<&str> = a
-            .modes
-            .iter()
-            .filter(|m| !is_stable(get(m)))
-            .map(|m| m.name.as_str())
+        // Each class worse than stable, worst first, in the verdict's words, with its modes.
+        use crate::analysis::stability::Class;
+        let parts: Vec<String> = [Class::Unstable, Class::Marginal]
+            .into_iter()
+            .filter_map(|c| {
+                let modes: Vec<&str> = a
+                    .modes
+                    .iter()
+                    .filter(|m| sampled_class(get(m)) == c)
+                    .map(|m| m.name.as_str())
+                    .collect();
+                (!modes.is_empty()).then(|| format!("**{}** ({})", c.label(), modes.join(", ")))
+            })
             .collect();
-        if bad.is_empty() {
+        if parts.is_empty() {
             "stable".to_string()
         } else {
-            format!("**unstable** ({})", bad.join(", "))
+            parts.join(", ")
         }
     };
     let eo = worst(a, |m| &m.model_error_over);

@@ -127,6 +127,11 @@ pub struct RobotSpec {
     /// Compensate kinetic friction in the inner loop.
     #[serde(default = "yes")]
     pub friction_compensation: bool,
+    /// The joints' friction, the same in the continuous and the digital loop: "thesis"
+    /// (default; cancelled exactly by the inner loop, no joint sticks) or "stick_slip"
+    /// (Coulomb friction with stiction; docs/deployment.md, "Friction").
+    #[serde(default)]
+    pub friction: crate::model::robot::FrictionModel,
 }
 
 impl Default for RobotSpec {
@@ -134,6 +139,7 @@ impl Default for RobotSpec {
         RobotSpec {
             parameters: berkeley(),
             friction_compensation: true,
+            friction: Default::default(),
         }
     }
 }

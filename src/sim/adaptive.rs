@@ -38,6 +38,7 @@ impl Adaptive {
         t: f64,
         x: &[T],
         mode: usize,
+        stuck: [bool; 2],
     ) -> Result<Rates<T>, RhsError> {
         let s: [T; STATES] = std::array::from_fn(|i| x[i]);
         let e: [T; ESTIMATOR_STATES] = std::array::from_fn(|i| x[STATES + i]);
@@ -46,7 +47,12 @@ impl Adaptive {
             let [l, mu] = window_estimates(&e);
             self.plan.plan(g.width, l, mu)
         });
-        let (dx, aux) = cl.rhs_with_desired_force(t, &s, mode, f_d)?;
+        let at = crate::sim::Eval {
+            stuck,
+            f_d,
+            ..crate::sim::Eval::mode(mode)
+        };
+        let (dx, aux) = cl.rhs_at(t, &s, &at)?;
         let d0 = self.stock.depth_of_cut(cl.n_contour, aux.n, aux.s);
         let de = estimator_rates(
             &e,

@@ -11,7 +11,7 @@ use crate::model::edge::Edge;
 use crate::model::grinding::{
     force_with_leading_depth, leading_depth, Branch, ForceLaw, GrindingParams, ProcessVariation,
 };
-use crate::model::robot::{stick_slip, Manipulator, Scara};
+use crate::model::robot::{stick_slip, FrictionModel, Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
 
@@ -45,6 +45,9 @@ pub struct ClosedLoop {
     pub controller: Controller,
     /// Compensate kinetic friction th·sign(q̇) in the inner loop (ideal model).
     pub friction_compensation: bool,
+    /// The joints' friction and how the inner loop meets it, the same in the continuous and
+    /// the digital loop (`[robot] friction`).
+    pub friction: FrictionModel,
     /// Hold the force law on one branch of (2.17) whatever the state (for linearising each
     /// contact mode); `None`, the branch the state selects.
     pub forced_branch: Option<Branch>,
@@ -81,6 +84,38 @@ pub struct Aux<T: Scalar> {
     pub tau: Vector2<T>,
     /// Task acceleration command v, m/s².
     pub v: Vector2<T>,
+    /// The joints' friction F_s, N·m: kinetic th·sign(q̇), or the torque that holds a stuck
+    /// joint.
+    pub friction: Vector2<T>,
+}
+
+/// What one evaluation of the closed loop takes besides (t, x): the discrete state and the
+/// inputs from outside the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Eval<T: Scalar> {
+    /// The controller's mode (a gain schedule's gain mode; 0 for the other controllers).
+    pub mode: usize,
+    /// The joints stiction holds (q̇_i = 0, q̈_i = 0); only under [`FrictionModel::StickSlip`].
+    pub stuck: [bool; 2],
+    /// A force the environment exerts on the tool besides the grinding force, N, in the
+    /// controller's frame (n̂, t̂): it acts through J_cᵀ and the force sensor measures it (the
+    /// input of the contact port; zero in simulation).
+    pub f_env: Vector2<T>,
+    /// The desired force F_d set online (N, controller frame), in place of the controller's
+    /// own (an adaptive plan's, docs/adaptive.md); `None`, the controller's.
+    pub f_d: Option<Vector2<T>>,
+}
+
+impl<T: Scalar> Eval<T> {
+    /// Mode `mode`, no joint held, no port force, the controller's own F_d.
+    pub fn mode(mode: usize) -> Self {
+        Eval {
+            mode,
+            stuck: [false; 2],
+            f_env: Vector2::zeros(),
+            f_d: None,
+        }
+    }
 }
 
 impl<T: Scalar> Aux<T> {
@@ -96,6 +131,17 @@ pub enum RhsError {
     /// det J = 0.
     #[error("the task Jacobian is singular")]
     SingularJacobian,
+}
+
+/// The torque the actuators apply between two samples of the digital loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive<T: Scalar> {
+    /// τ held from the sample (N·m), saturated there.
+    Held(Vector2<T>),
+    /// τ = sat(τ_h + th·sign(q̇)) (N·m): the held command τ_h without its friction compensation,
+    /// which acts at every instant at the joints' true velocity, as (3.4) assumes under
+    /// [`FrictionModel::Thesis`].
+    Compensated(Vector2<T>),
 }
 
 impl ClosedLoop {
@@ -158,8 +204,7 @@ impl ClosedLoop {
     }
 
     /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ, with the
-    /// joints in `stuck` held by stiction ([`stick_slip`]; none in the continuous loop), and
-    /// the friction torques F_s (N·m).
+    /// joints in `stuck` held by stiction ([`stick_slip`]), and the friction torques F_s (N·m).
     pub(crate) fn plant<T: Scalar>(
         &self,
         qd: &Vector2<T>,
@@ -174,6 +219,28 @@ impl ClosedLoop {
         stick_slip(m, &tau_net, qd, stuck, [th.th1, th.th2])
     }
 
+    /// The friction compensation F̂_s = tĥ·sign(q̇) of the inner loop (3.4) at joint velocity q̇
+    /// (rad/s) with the friction magnitudes of `model` (N·m); zero without compensation.
+    pub(crate) fn friction_compensation<T: Scalar>(&self, model: &Scara, qd: &Vector2<T>) -> Vector2<T> {
+        if !self.friction_compensation {
+            return Vector2::zeros();
+        }
+        let th = model.params().friction;
+        Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
+    }
+
+    /// The torque the actuators apply at joint velocity q̇ (rad/s) under `drive`, before and
+    /// after saturation (N·m).
+    pub fn drive_torque<T: Scalar>(&self, drive: &Drive<T>, qd: &Vector2<T>) -> (Vector2<T>, Vector2<T>) {
+        match drive {
+            Drive::Held(tau) => (*tau, *tau),
+            Drive::Compensated(tau_h) => {
+                let cmd = tau_h + self.friction_compensation(&self.arm, qd);
+                (cmd, self.arm.saturate(&cmd))
+            }
+        }
+    }
+
     /// ẋ = f(t, x) in the given controller mode, and the auxiliary quantities.
     pub fn rhs<T: Scalar>(
         &self,
@@ -181,45 +248,25 @@ impl ClosedLoop {
         state: &[T; STATES],
         mode: usize,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
-        self.rhs_with_port_force(t, state, mode, &Vector2::zeros())
+        self.rhs_at(t, state, &Eval::mode(mode))
     }
 
-    /// [`ClosedLoop::rhs`] with a force `f_env` (N) that the environment exerts on the tool, in
-    /// the controller's frame (n̂, t̂), besides the grinding force: it acts on the arm through
-    /// J_cᵀ and the force sensor measures it (the input of the contact port).
-    pub fn rhs_with_port_force<T: Scalar>(
+    /// ẋ = f(t, x) and the auxiliary quantities in the discrete state and with the inputs of
+    /// `at` ([`Eval`]: the controller's mode, the joints stiction holds, a port force, a desired
+    /// force set online).
+    pub fn rhs_at<T: Scalar>(
         &self,
         t: f64,
         state: &[T; STATES],
-        mode: usize,
-        f_env: &Vector2<T>,
+        at: &Eval<T>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
-        self.rhs_with(t, state, mode, f_env, None)
-    }
-
-    /// [`ClosedLoop::rhs`] with the desired force F_d (N, controller frame) set online, in
-    /// place of the controller's own where `f_d` is given (an adaptive plan's,
-    /// docs/adaptive.md).
-    pub fn rhs_with_desired_force<T: Scalar>(
-        &self,
-        t: f64,
-        state: &[T; STATES],
-        mode: usize,
-        f_d: Option<Vector2<T>>,
-    ) -> Result<([T; STATES], Aux<T>), RhsError> {
-        self.rhs_with(t, state, mode, &Vector2::zeros(), f_d)
-    }
-
-    fn rhs_with<T: Scalar>(
-        &self,
-        t: f64,
-        state: &[T; STATES],
-        mode: usize,
-        f_env: &Vector2<T>,
-        f_d: Option<Vector2<T>>,
-    ) -> Result<([T; STATES], Aux<T>), RhsError> {
+        let (mode, f_env, f_d) = (at.mode, &at.f_env, at.f_d);
         let q = Vector2::new(state[0], state[1]);
-        let qd = Vector2::new(state[2], state[3]);
+        // A joint stiction holds is at rest exactly: the solver's round-off in its q̇_i (an
+        // implicit method leaves 1e-40-sized values) must not reach sign(q̇_i) in the
+        // compensation.
+        let held = |i: usize| if at.stuck[i] { T::zero() } else { state[2 + i] };
+        let qd = Vector2::new(held(0), held(1));
         let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
         let arm = &self.arm;
         let k = self.contact(t, &q, &qd, f_env);
@@ -239,7 +286,8 @@ impl ClosedLoop {
             f_d,
         )?;
         let (v, zdot, tau_cmd, tau, r) = (cmd.v, cmd.zdot, cmd.tau_cmd, cmd.tau, cmd.reference);
-        let (qdd, _) = self.plant(&qd, &m, &cor, &tau, &k.torque, [false; 2]);
+        let (qdd, friction) =
+            self.plant(&qd, &m, &cor, &tau, &k.torque, at.stuck);
 
         let mut dx = [T::zero(); STATES];
         dx[0] = qd[0];
@@ -264,6 +312,7 @@ impl ClosedLoop {
                 tau_cmd,
                 tau,
                 v,
+                friction,
             },
         ))
     }
@@ -301,12 +350,7 @@ impl ClosedLoop {
             f: *f_meas,
         };
         let (v, zdot) = self.controller.command(mode, &r, &meas, z);
-        let th = model.params().friction;
-        let f_hat = if self.friction_compensation {
-            Vector2::new(c::<T>(th.th1) * sign(qd[0]), c::<T>(th.th2) * sign(qd[1]))
-        } else {
-            Vector2::zeros()
-        };
+        let f_hat = self.friction_compensation(model, qd);
         let tau_cmd = computed_torque(m, cor, &ctl.j, &ctl.jdot, qd, &v, &f_hat, contact_torque)
             .ok_or(RhsError::SingularJacobian)?;
         let tau = self.arm.saturate(&tau_cmd);
@@ -315,6 +359,7 @@ impl ClosedLoop {
             zdot,
             tau_cmd,
             tau,
+            friction: f_hat,
             reference: r,
         })
     }
@@ -430,6 +475,8 @@ pub(crate) struct Command<T: Scalar> {
     /// τ before and after saturation, N·m.
     pub tau_cmd: Vector2<T>,
     pub tau: Vector2<T>,
+    /// The friction compensation F̂_s in τ, N·m.
+    pub friction: Vector2<T>,
     /// The reference the outer loop tracked.
     pub reference: Reference<T>,
 }

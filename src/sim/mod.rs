@@ -7,10 +7,11 @@ pub mod digital;
 pub(crate) mod dopri5;
 mod method;
 mod solver;
+mod stiction;
 mod trace;
 
 pub(crate) use closed_loop::Command;
-pub use closed_loop::{Aux, ClosedLoop, PlantResponse, RhsError, IMPULSE, STATES};
+pub use closed_loop::{Aux, ClosedLoop, Drive, Eval, PlantResponse, RhsError, IMPULSE, STATES};
 pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats};

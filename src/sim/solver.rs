@@ -16,6 +16,8 @@ use super::dopri5::dopri5_tableau;
 use super::trace::{Sample, Trace};
 use crate::control::{window_estimates, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 use crate::model::edge::Edge;
+use crate::model::robot::FrictionModel;
+use super::stiction::Stiction;
 
 pub use super::method::Method;
 
@@ -61,8 +63,8 @@ pub struct SolverStats {
     pub jacobian_vector_products: usize,
     pub events: usize,
     /// Events by surface: [d = 0, v_n = 0, v_t = 0, mode switch, edge discontinuity, an
-    /// adaptive plan's estimate becoming available].
-    pub events_by_surface: [usize; 6],
+    /// adaptive plan's estimate becoming available, a joint's stick–slip transition].
+    pub events_by_surface: [usize; 7],
     pub mode_switches: usize,
     pub wall_time_s: f64,
     /// With an adaptive plan: the estimates Λ̂m (m³/(s·N)) and μ̂ at the end of the run.
@@ -147,8 +149,22 @@ pub fn simulate(
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
         adaptive,
+        stiction: (cl.friction == FrictionModel::StickSlip).then(|| {
+            let th = cl.arm.params().friction;
+            Stiction::new([th.th1, th.th2], &x0)
+        }),
     };
-    let nroots = BASE_ROOTS + ctx.breaks.len() + usize::from(ctx.adaptive.is_some());
+    let nroots = ctx.stick_roots() + if ctx.stiction.is_some() { 2 } else { 0 };
+    // The joints stiction holds at the start, and those it cannot, started, before the solver
+    // first evaluates the roots.
+    let mut x0 = x0;
+    if let Some(st) = &ctx.stiction {
+        let mut full = x0.to_vec();
+        full.resize(n, 0.0);
+        let y = st.settle(&full, &|y, stuck| ctx.friction_at(0.0, y, stuck));
+        st.clear();
+        x0.copy_from_slice(&y[..STATES]);
+    }
     let atol: Vec<f64> = opts
         .atol_scale
         .iter()
@@ -174,6 +190,9 @@ pub fn simulate(
             y.copy_from_slice(x);
             if ctx.reset_integrators.get() {
                 y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
+            }
+            if let Some(st) = &ctx.stiction {
+                st.apply(&mut y[..]);
             }
         })
         .build();
@@ -240,23 +259,56 @@ struct Ctx<'a> {
     /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
     side: Cell<[bool; 3]>,
     adaptive: Option<Adaptive>,
+    /// Under [`FrictionModel::StickSlip`], the joints' stick–slip phases; `None` under the
+    /// thesis' friction.
+    stiction: Option<Stiction>,
 }
 
 impl Ctx<'_> {
+    /// Index of the first stick–slip root (the two come last).
+    fn stick_roots(&self) -> usize {
+        BASE_ROOTS + self.breaks.len() + usize::from(self.adaptive.is_some())
+    }
+
+    /// The joints stiction holds now.
+    fn stuck(&self) -> [bool; 2] {
+        self.stiction.as_ref().map_or([false; 2], |s| s.stuck())
+    }
+
+    /// The friction torques F_s (N·m) at the full state `x` with the joints in `stuck` held.
+    fn friction_at(&self, t: f64, x: &[f64], stuck: [bool; 2]) -> Option<nalgebra::Vector2<f64>> {
+        self.rhs_held(t, x, stuck).ok().map(|(_, aux, _)| aux.friction)
+    }
+
     /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
-    /// states, then the estimator's with an adaptive plan): with an adaptive plan that has its
-    /// estimate, F_d is planned from it (eq. (4) of proofs/adaptive_estimation.md).
+    /// states, then the estimator's with an adaptive plan), the joints in `stuck` held: with an
+    /// adaptive plan that has its estimate, F_d is planned from it (eq. (4) of
+    /// proofs/adaptive_estimation.md).
+    fn rhs_held<T: crate::model::Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        stuck: [bool; 2],
+    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
+        let s: [T; STATES] = std::array::from_fn(|i| x[i]);
+        let Some(a) = &self.adaptive else {
+            let at = super::closed_loop::Eval {
+                stuck,
+                ..super::closed_loop::Eval::mode(self.mode.get())
+            };
+            let (dx, aux) = self.cl.rhs_at(t, &s, &at)?;
+            return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
+        };
+        a.rates(self.cl, t, x, self.mode.get(), stuck)
+    }
+
+    /// [`Ctx::rhs_held`] with the joints stiction holds now.
     fn closed_loop_rhs<T: crate::model::Scalar>(
         &self,
         t: f64,
         x: &[T],
     ) -> Result<Rates<T>, super::closed_loop::RhsError> {
-        let s: [T; STATES] = std::array::from_fn(|i| x[i]);
-        let Some(a) = &self.adaptive else {
-            let (dx, aux) = self.cl.rhs(t, &s, self.mode.get())?;
-            return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
-        };
-        a.rates(self.cl, t, x, self.mode.get())
+        self.rhs_held(t, x, self.stuck())
     }
 
     fn eval(&self, t: f64, x: &[f64]) -> Option<Rates<f64>> {
@@ -347,6 +399,10 @@ impl Ctx<'_> {
             } else {
                 x[STATES + 1] - MIN_IMPULSE
             };
+        }
+        if let Some(st) = &self.stiction {
+            let k = self.stick_roots();
+            g[k..k + 2].copy_from_slice(&st.roots(x, &aux.friction));
         }
     }
 
@@ -506,11 +562,19 @@ where
                 }
                 solver.state_mut_back(t_now).map_err(|e| fail(t_now, e))?;
                 let edge_roots = BASE_ROOTS + ctx.breaks.len();
+                let stick_roots = ctx.stick_roots();
                 stats.events_by_surface[if idx < edge_roots {
                     idx.min(BASE_ROOTS)
-                } else {
+                } else if idx < stick_roots {
                     BASE_ROOTS + 1
+                } else {
+                    BASE_ROOTS + 2
                 }] += 1;
+                if let (Some(st), true) = (&ctx.stiction, idx >= stick_roots) {
+                    let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
+                    st.event(&y, idx - stick_roots, &|y, stuck| ctx.friction_at(t_now, y, stuck));
+                }
+
                 if let (Some(a), true) = (&ctx.adaptive, idx == edge_roots) {
                     a.ready.set(true);
                 }
@@ -532,8 +596,20 @@ where
             if let Some(m) = ctx.due_switch(t_now, &y) {
                 switch_mode(ctx, m, t_now, &mut stats);
             }
+            // Any joint the event or the switch leaves at or past its stick–slip surface, at
+            // the state the reset makes.
+            if let Some(st) = &ctx.stiction {
+                let mut y = y;
+                if ctx.reset_integrators.get() {
+                    y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
+                }
+                st.settle(&y, &|y, stuck| ctx.friction_at(t_now, y, stuck));
+            }
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
+            if let Some(st) = &ctx.stiction {
+                st.clear();
+            }
             stop = next_stop(ctx, t_now);
             if stop > t_now {
                 solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;

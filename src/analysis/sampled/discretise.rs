@@ -16,7 +16,7 @@ use crate::model::scalar::Scalar;
 use crate::model::sensor::SensorFilter;
 use crate::model::wrist::Wrist;
 use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SENSOR, PLANT_WRIST};
-use crate::sim::{ClosedLoop, Implementation};
+use crate::sim::{ClosedLoop, Drive, Implementation};
 
 /// The linearised parts of the sampled-data loop at one operating point, contact and gain mode.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +54,7 @@ pub fn plant_task_rates<T: Scalar>(
     p[3] = qd[1];
     p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..8]);
     p[PLANT_WRIST..].copy_from_slice(&xp[8..]);
-    let dp = plant_rates(cl, t, sensor, wrist, &p, tau, [false; 2]);
+    let dp = plant_rates(cl, t, sensor, wrist, &p, &Drive::Held(*tau), [false; 2]);
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
     let mut f = [T::zero(); 12];

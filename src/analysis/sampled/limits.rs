@@ -45,6 +45,20 @@ pub fn is_stable(radius: f64) -> bool {
     radius < 1.0 - STABLE_MARGIN
 }
 
+/// The verdict's class of a sampled mode of spectral radius max |z|, in the words of the
+/// continuous verdict (docs/stability.md, "Verdict"): stable inside the unit circle by more than
+/// [`STABLE_MARGIN`], marginal on it (the image z = e^(λT) of λ = 0), unstable outside.
+pub fn sampled_class(radius: f64) -> crate::analysis::stability::Class {
+    use crate::analysis::stability::Class;
+    if is_stable(radius) {
+        Class::Stable
+    } else if radius <= 1.0 + STABLE_MARGIN {
+        Class::Marginal
+    } else {
+        Class::Unstable
+    }
+}
+
 /// A_d on its kept states.
 pub fn kept_matrix(a: &DMatrix<f64>) -> (Vec<usize>, DMatrix<f64>) {
     let kept = reduce_sampled(a);

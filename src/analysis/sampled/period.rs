@@ -17,7 +17,7 @@ use crate::model::sensor::{SensorFilter, SENSOR_STATES};
 use crate::sim::digital::controller::sample_command;
 use crate::sim::digital::integrate::{integrate_measured, StepControl, StepStats};
 use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
-use crate::sim::{ClosedLoop, Implementation};
+use crate::sim::{ClosedLoop, Drive, Implementation};
 
 /// Step control of the period's integration: tight, so that the dual part (the derivative of
 /// the numerical flow) is the flow's derivative to about 1e-10.
@@ -152,7 +152,7 @@ pub fn period_map<T: Scalar>(
     let mut h = period.min(1e-5);
     let mut stats = StepStats::default();
     integrate_measured(
-        &mut |_t, x: &[T; PLANT]| plant_rates(cl, op.t, sensor, wrist, x, &tau, [false; 2]),
+        &mut |_t, x: &[T; PLANT]| plant_rates(cl, op.t, sensor, wrist, x, &Drive::Held(tau), [false; 2]),
         0.0,
         period,
         &mut p,

@@ -114,7 +114,7 @@ pub fn task_rhs<T: crate::model::Scalar>(
 }
 
 /// [`task_rhs`] with the contact port: the input u = F_env (N), a force the environment exerts
-/// on the tool in the controller's frame (n̂, t̂) (see [`ClosedLoop::rhs_with_port_force`]), and
+/// on the tool in the controller's frame (n̂, t̂) (see [`crate::sim::Eval::f_env`]), and
 /// the output y = [n̂·Ẏ, t̂·Ẏ] (m/s), the tool's velocity resolved in that frame, so that u·y is
 /// the power (W) flowing into the manipulator at the port.
 pub fn task_rhs_port<T: crate::model::Scalar>(
@@ -135,7 +135,11 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     state[2] = qd[0];
     state[3] = qd[1];
     state[4..IMPULSE].copy_from_slice(&xi[4..IMPULSE]);
-    let (dx, _) = cl.rhs_with_port_force(op.t, &state, mode, u)?;
+    let at = crate::sim::Eval {
+        f_env: *u,
+        ..crate::sim::Eval::mode(mode)
+    };
+    let (dx, _) = cl.rhs_at(op.t, &state, &at)?;
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
     let mut f = [T::zero(); IMPULSE];

@@ -2,6 +2,37 @@
 
 use crate::model::scalar::{c, sign, Scalar};
 
+/// The plant's joint friction and how the inner loop (3.4) meets it, `[robot] friction` in a
+/// scenario file: one model for the continuous and the digital loop, so that the digital loop
+/// tends to the continuous one as its sample period T → 0 (docs/deployment.md, "Friction").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// (3.4) as the thesis assumes it: the dynamics known exactly, so the inner loop's F̂_s is the
+    /// plant's own F_s of (2.31) at every instant and the two cancel. No joint sticks. In the
+    /// continuous loop F̂_s = th·sign(q̇) at the true q̇; in the digital loop the plant's friction
+    /// is the compensation the held torque carries, so the held F̂_s cancels too.
+    #[default]
+    Thesis,
+    /// Coulomb friction with stiction as a physical joint has it: a joint whose velocity reaches
+    /// zero sticks while the friction can hold it ([`stick_slip`]) and breaks away when the
+    /// holding torque exceeds th_i, in both loops. The inner loop compensates tĥ·sign(q̇) of the
+    /// measured velocity, which is zero at rest: a stuck joint gets none (model-based
+    /// compensation on the measured velocity, one of the schemes surveyed by Armstrong-Hélouvry,
+    /// Dupont and Canudas de Wit, Automatica 30(7), 1994; docs/deployment.md, "Friction").
+    StickSlip,
+}
+
+impl FrictionModel {
+    /// The name used in scenario files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FrictionModel::Thesis => "thesis",
+            FrictionModel::StickSlip => "stick_slip",
+        }
+    }
+}
+
 /// Friction torque of one joint (N·m), chapter II's f_si with the erratum
 /// docs/errata.md E6: at zero velocity the cases test the applied torque, not q.
 ///
@@ -20,6 +51,19 @@ pub fn coulomb_friction<T: Scalar>(qd: T, tau_applied: T, th: f64) -> T {
     } else {
         tau_applied
     }
+}
+
+/// q̈ = M⁻¹ b for the 2 × 2 inertia matrix M (kg·m², positive definite) and a net torque b
+/// (N·m), by Cramer's rule: rad/s².
+pub fn solve_mass<T: Scalar>(
+    m: &nalgebra::Matrix2<T>,
+    b: &nalgebra::Vector2<T>,
+) -> nalgebra::Vector2<T> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    nalgebra::Vector2::new(
+        (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det,
+        (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det,
+    )
 }
 
 /// Joint accelerations and friction torques of the arm with Coulomb friction and stiction,
@@ -46,13 +90,7 @@ pub fn stick_slip<T: Scalar>(
     match stuck {
         [false, false] => {
             let f = Vector2::new(slip(0), slip(1));
-            let b = tau_net - f;
-            let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-            let qdd = Vector2::new(
-                (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det,
-                (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det,
-            );
-            (qdd, f)
+            (solve_mass(m, &(tau_net - f)), f)
         }
         [true, true] => (Vector2::zeros(), *tau_net),
         [true, false] => {

@@ -8,7 +8,7 @@ mod params;
 mod scara;
 mod task_space;
 
-pub use friction::{coulomb_friction, stick_slip};
+pub use friction::{coulomb_friction, solve_mass, stick_slip, FrictionModel};
 pub use params::{
     Friction, Inertias, Lengths, Masses, ScaraParams, TorqueLimit, BERKELEY_SCARA_TOML,
 };

@@ -46,7 +46,7 @@ impl Builder<'_> {
                     Some(file) => self
                         .robot(&RobotSpec {
                             parameters: file.clone(),
-                            friction_compensation: true,
+                            ..RobotSpec::default()
                         })
                         .map_err(|e| match e {
                             ScenarioError::Invalid { value, rule, .. } => {

@@ -134,11 +134,13 @@ impl Builder<'_> {
             path,
             controller,
             friction_compensation: f.robot.friction_compensation,
+            friction: f.robot.friction,
             forced_branch: None,
             implementation,
             adaptation,
         };
         self.check_workspace(&closed_loop, duration)?;
+        self.check_friction(&closed_loop)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;
         let transient = f.outputs.transient;
         if !(transient.is_finite() && (0.0..duration).contains(&transient)) {
@@ -162,6 +164,25 @@ impl Builder<'_> {
             transient,
             force_limit,
         })
+    }
+
+    /// A digital loop under `friction = "thesis"` needs the inner loop to cancel the plant's
+    /// own friction ([`crate::sim::digital::THESIS_FRICTION_RULE`]).
+    fn check_friction(&self, cl: &ClosedLoop) -> Result<(), ScenarioError> {
+        let Some(imp) = &cl.implementation else {
+            return Ok(());
+        };
+        let model = imp.model.as_ref().unwrap_or(&cl.arm);
+        if cl.friction == crate::model::robot::FrictionModel::Thesis
+            && !(cl.friction_compensation && model.params().friction == cl.arm.params().friction)
+        {
+            return Err(self.invalid(
+                "robot.friction",
+                "thesis",
+                crate::sim::digital::THESIS_FRICTION_RULE,
+            ));
+        }
+        Ok(())
     }
 
     fn robot(&self, r: &RobotSpec) -> Result<Scara, ScenarioError> {

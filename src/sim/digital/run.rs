@@ -13,10 +13,11 @@ use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR,
 use super::Implementation;
 use crate::control::Controller;
 use crate::model::contour::task_state;
+use crate::model::robot::FrictionModel;
 use crate::model::sensor::SensorFilter;
 use crate::model::wrist::Wrist;
 use crate::sim::trace::{Sample, Trace};
-use crate::sim::{ClosedLoop, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
+use crate::sim::{ClosedLoop, Drive, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
 
 /// A sampled run whose tracking error exceeds this (m) in n or t has left the edge for good: it
 /// is reported as diverged ([`SimError::Unstable`]), not integrated further.
@@ -30,6 +31,13 @@ const LOCATE: f64 = 1e-10;
 /// approach it without ever crossing.
 const STILL: f64 = 1e-9;
 
+/// Why a digital loop under [`FrictionModel::Thesis`] needs the inner loop to compensate the
+/// plant's own friction.
+pub const THESIS_FRICTION_RULE: &str = "friction = \"thesis\" cancels the joints' friction \
+     exactly, which needs friction_compensation = true and the inner loop's friction equal to the \
+     plant's: with a friction error or no compensation, friction acts and stiction with it, so \
+     choose robot.friction = \"stick_slip\" (docs/deployment.md, \"Friction\")";
+
 /// Integrates the digital loop from `x0` (the continuous loop's state layout; its integrator
 /// states are the controller's initial z) for `opts.t_end` seconds.
 pub fn simulate_digital(
@@ -41,6 +49,13 @@ pub fn simulate_digital(
 ) -> Result<(Trace, SolverStats), SimError> {
     let started = Instant::now();
     let model = imp.model.as_ref().unwrap_or(&cl.arm);
+    if cl.friction == FrictionModel::Thesis
+        && !(cl.friction_compensation && model.params().friction == cl.arm.params().friction)
+    {
+        return Err(SimError::Setup {
+            message: THESIS_FRICTION_RULE.into(),
+        });
+    }
     let sensor = imp.sensor.as_ref();
     let wrist = imp.wrist.as_ref();
     let period = imp.sample_period;
@@ -52,7 +67,12 @@ pub fn simulate_digital(
     p[..4].copy_from_slice(&x0[..4]);
     p[PLANT_IMPULSE..PLANT_IMPULSE + 2].copy_from_slice(&x0[IMPULSE..]);
     let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
-    let mut stuck = [p[2] == 0.0, p[3] == 0.0];
+    // Under stick–slip a joint at rest starts held (it breaks away at the first step if the
+    // friction cannot hold it); under the thesis' friction (2.31)'s case at q̇ = 0 holds it.
+    let mut stuck = match cl.friction {
+        FrictionModel::StickSlip => [p[2] == 0.0, p[3] == 0.0],
+        FrictionModel::Thesis => [false; 2],
+    };
     if sensor.is_some() {
         let f0 = contact_reading(cl, 0.0, wrist, &p);
         p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&SensorFilter::steady(&f0));
@@ -60,7 +80,7 @@ pub fn simulate_digital(
     let mut noise = NoiseSource::new(imp);
     let mut mode = 0usize;
     let mut mode_since = 0.0;
-    let mut pending: Option<(Vector2<f64>, Vector2<f64>)> = None;
+    let mut pending: Option<Drive<f64>> = None;
 
     let ctl = StepControl {
         rtol: opts.rtol,
@@ -121,12 +141,17 @@ pub fn simulate_digital(
         // Command: the outer loop and the inner loop (3.4) with the controller's model.
         let cmd = sample_command_at(cl, model, tk, &qm, &qdm, &meas, &fm, &z, mode)
             .map_err(|_| SimError::Singular { t: tk })?;
-        let (tau_cmd, tau) = if imp.delay_samples == 1 {
-            let now = (cmd.tau_cmd, cmd.tau);
+        // Under the thesis' friction the compensation acts at every instant, the rest of (3.4)
+        // is held; under stick–slip the whole τ is held.
+        let now = match cl.friction {
+            FrictionModel::Thesis => Drive::Compensated(cmd.tau_cmd - cmd.friction),
+            FrictionModel::StickSlip => Drive::Held(cmd.tau),
+        };
+        let drive = if imp.delay_samples == 1 {
             // Before the first computation completes, the output computed at t = 0 holds.
             pending.replace(now).unwrap_or(now)
         } else {
-            (cmd.tau_cmd, cmd.tau)
+            now
         };
 
         // The plant under the held τ, with outputs on the output grid.
@@ -138,17 +163,15 @@ pub fn simulate_digital(
                 && (t_out < t_next - 1e-12 * period || (last_interval && t_out <= t_next + 1e-9));
             let target = if due { t_out.max(t) } else { t_next };
             advance(
-                cl, sensor, wrist, &tau, th, &mut p, &mut stuck, t, target, &mut h, &ctl, &mut st,
-                &mut stats, opts,
+                cl, sensor, wrist, &drive, th, &mut p, &mut stuck, t, target, &mut h, &ctl,
+                &mut st, &mut stats, opts,
             )
             .map_err(|e| e.unwrap_or_else(|f| fail(f)))?;
             t = target;
             if !due {
                 break;
             }
-            let s = sample(
-                cl, sensor, wrist, &p, stuck, t_out, &tau, &tau_cmd, mode, &z,
-            );
+            let s = sample(cl, sensor, wrist, &p, stuck, t_out, &drive, mode, &z);
             if !(s.e_n.abs() <= DIVERGENCE_BOUND && s.e_t.abs() <= DIVERGENCE_BOUND) {
                 return Err(SimError::Unstable {
                     t: t_out,
@@ -226,15 +249,16 @@ fn response(
     }
 }
 
-/// Integrates the plant from t to `target` under τ, acting on each stick–slip event: a
-/// slipping joint whose velocity reaches zero sticks if stiction can hold it (else it reverses),
-/// a stuck joint whose holding torque exceeds th_i breaks away.
+/// Integrates the plant from t to `target` under the held τ, acting on each stick–slip event
+/// (under [`FrictionModel::StickSlip`]; under [`FrictionModel::Thesis`] friction cancels and
+/// there are none): a slipping joint whose velocity reaches zero sticks if stiction can hold it
+/// (else it reverses), a stuck joint whose holding torque exceeds th_i breaks away.
 #[allow(clippy::too_many_arguments)]
 fn advance(
     cl: &ClosedLoop,
     sensor: Option<&SensorFilter>,
     wrist: Option<&Wrist>,
-    tau: &Vector2<f64>,
+    drive: &Drive<f64>,
     th: [f64; 2],
     p: &mut [f64; PLANT],
     stuck: &mut [bool; 2],
@@ -246,15 +270,19 @@ fn advance(
     stats: &mut SolverStats,
     opts: &SolverOptions,
 ) -> Result<(), Result<SimError, StepFailure>> {
+    let watch = cl.friction == FrictionModel::StickSlip;
     while target > t {
         let s = *stuck;
-        let mut f = |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, tau, s);
+        let mut f = |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, drive, s);
         // Which joints the last step checked crossed their surface.
         let hit = std::cell::Cell::new([false; 2]);
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
+            if !watch {
+                return false;
+            }
             let flags: [bool; 2] = std::array::from_fn(|i| {
                 if s[i] {
-                    holding(cl, t, wrist, new, tau, s)[i].abs() > th[i]
+                    holding(cl, t, wrist, new, drive, s)[i].abs() > th[i]
                 } else {
                     let (a, b) = (old[2 + i], new[2 + i]);
                     a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0))
@@ -286,7 +314,7 @@ fn advance(
                         trial[i] = true;
                         let mut x = *p;
                         x[2 + i] = 0.0;
-                        if holding(cl, t, wrist, &x, tau, trial)[i].abs() <= th[i] {
+                        if holding(cl, t, wrist, &x, drive, trial)[i].abs() <= th[i] {
                             stuck[i] = true;
                         }
                         // Stuck, or reversing from rest: either way it leaves q̇ = 0.
@@ -305,10 +333,11 @@ fn holding(
     t: f64,
     wrist: Option<&Wrist>,
     x: &[f64; PLANT],
-    tau: &Vector2<f64>,
+    drive: &Drive<f64>,
     stuck: [bool; 2],
 ) -> Vector2<f64> {
-    response(cl, t, wrist, x, tau, stuck).friction
+    let tau = cl.drive_torque(drive, &Vector2::new(x[2], x[3])).1;
+    response(cl, t, wrist, x, &tau, stuck).friction
 }
 
 /// One output sample of the plant state at time t.
@@ -320,11 +349,12 @@ fn sample(
     p: &[f64; PLANT],
     stuck: [bool; 2],
     t: f64,
-    tau: &Vector2<f64>,
-    tau_cmd: &Vector2<f64>,
+    drive: &Drive<f64>,
     mode: usize,
     z: &[f64; 4],
 ) -> Sample {
+    let (tau_cmd, tau) = cl.drive_torque(drive, &Vector2::new(p[2], p[3]));
+    let (tau_cmd, tau) = (&tau_cmd, &tau);
     let r = response(cl, t, wrist, p, tau, stuck);
     let e = cl.reference::<f64>(t).x - r.x;
     let f_sensor = match sensor {

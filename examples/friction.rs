@@ -1,0 +1,101 @@
+//! The digital loop tends to the continuous loop as T → 0 under either friction model: the ten
+//! thesis scenarios, each continuous and sampled at T = 1e-4 and 1e-5 s (ideal sensor, no delay,
+//! no noise, exact model), under `friction = "thesis"` and `"stick_slip"`; mean and max |e_n|
+//! and mean F_n over t ≥ 1 s, as a Markdown table (docs/deployment.md, "Friction").
+//!
+//! `cargo run --release --example friction [-- DURATION_S]` (default 10 s; about 2 min on 2
+//! cores)
+
+use deburr::model::grinding::KGF;
+use deburr::model::robot::FrictionModel;
+use deburr::number::Sig;
+use deburr::scenario;
+use deburr::sim::{simulate, Implementation, Sample};
+
+const NAMES: [&str; 10] = [
+    "sim1", "sim2", "sim3", "sim4", "sim5", "sim6", "sim7", "sim8", "sim9", "sim10",
+];
+
+/// One run's statistics over t ≥ `t0`: mean e_n and max |e_n| (m), mean F_n (N); or why it
+/// stopped.
+fn run(
+    name: &str,
+    friction: FrictionModel,
+    period: Option<f64>,
+    duration: f64,
+    t0: f64,
+) -> Result<[f64; 3], String> {
+    let mut sc = scenario::load(name).map_err(|e| e.to_string())?;
+    sc.closed_loop.friction = friction;
+    sc.closed_loop.implementation = period.map(|t| Implementation::sampled(t).unwrap());
+    sc.options.t_end = duration;
+    let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+        .map_err(|e| e.to_string())?;
+    let after: Vec<&Sample> = tr.samples.iter().filter(|s| s.t >= t0).collect();
+    let (first, last) = (after[0], after[after.len() - 1]);
+    Ok([
+        after.iter().map(|s| s.e_n).sum::<f64>() / after.len() as f64,
+        after.iter().map(|s| s.e_n.abs()).fold(0.0, f64::max),
+        // The time average from the impulse ∫F_n dt, exact however short the force's spikes.
+        (last.impulse[0] - first.impulse[0]) / (last.t - first.t),
+    ])
+}
+
+fn cell(r: &Result<[f64; 3], String>) -> String {
+    match r {
+        Ok([mean, max, f]) => format!(
+            "{} / {} µm, {} kgf",
+            Sig(mean * 1e6, 4),
+            Sig(max * 1e6, 4),
+            Sig(f / KGF, 4)
+        ),
+        Err(e) => format!("stopped: {e}"),
+    }
+}
+
+fn main() {
+    let duration: f64 = std::env::args()
+        .nth(1)
+        .map(|s| s.parse().expect("DURATION_S: a number of seconds"))
+        .unwrap_or(10.0);
+    let t0 = 1.0_f64.min(0.5 * duration);
+    let jobs: Vec<(usize, FrictionModel, Option<f64>)> = NAMES
+        .iter()
+        .enumerate()
+        .flat_map(|(k, _)| {
+            [FrictionModel::Thesis, FrictionModel::StickSlip]
+                .into_iter()
+                .flat_map(move |f| [None, Some(1e-4), Some(1e-5)].map(|p| (k, f, p)))
+        })
+        .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![None; jobs.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..std::thread::available_parallelism().map_or(2, |n| n.get()) {
+            s.spawn(|| loop {
+                let j = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&(k, f, p)) = jobs.get(j) else { break };
+                let r = run(NAMES[k], f, p, duration, t0);
+                results.lock().unwrap()[j] = Some(r);
+            });
+        }
+    });
+    let results = results.into_inner().unwrap();
+    println!(
+        "Mean e_n / max |e_n|, mean F_n over t ≥ {t0} s of {duration} s; T the sample period \
+         (ideal sensor, no delay, no noise, exact model).\n"
+    );
+    println!("| scenario | friction | continuous | T = 0.1 ms | T = 0.01 ms |");
+    println!("|---|---|---|---|---|");
+    for row in results.chunks(3).zip(jobs.chunks(3)) {
+        let (r, j) = row;
+        println!(
+            "| {} | {} | {} | {} | {} |",
+            NAMES[j[0].0],
+            j[0].1.name(),
+            cell(r[0].as_ref().unwrap()),
+            cell(r[1].as_ref().unwrap()),
+            cell(r[2].as_ref().unwrap())
+        );
+    }
+}
