@@ -1,10 +1,14 @@
-//! The digital loop tends to the continuous loop as T → 0 under either friction model: the ten
-//! thesis scenarios, each continuous and sampled at T = 1e-4 and 1e-5 s (ideal sensor, no delay,
-//! no noise, exact model), under `friction = "thesis"` and `"stick_slip"`; mean and max |e_n|
-//! and mean F_n over t ≥ 1 s, as a Markdown table (docs/deployment.md, "Friction").
+//! The ten thesis scenarios under both friction models, continuous and sampled (ideal sensor,
+//! no delay, no noise, exact model), as the Markdown tables of docs/deployment.md, "Friction":
 //!
-//! `cargo run --release --example friction [-- DURATION_S]` (default 10 s; about 2 min on 2
-//! cores)
+//! - `convergence`: each continuous and at T = 1e-4 and 1e-5 s, under `friction = "thesis"` and
+//!   `"stick_slip"`; mean and max |e_n| and mean F_n over t ≥ 1 s: the digital loop tends to the
+//!   continuous one as T → 0 under either model;
+//! - `periods`: max |e_n| over t ≥ 1 s, continuous and at T = 0.1, 1 and 5 ms, under each model:
+//!   sampling and stiction as separate effects.
+//!
+//! `cargo run --release --example friction -- convergence|periods [DURATION_S]` (default 10 s;
+//! each about 1 min on 2 cores)
 
 use deburr::model::grinding::KGF;
 use deburr::model::robot::FrictionModel;
@@ -53,22 +57,23 @@ fn cell(r: &Result<[f64; 3], String>) -> String {
     }
 }
 
-fn main() {
-    let duration: f64 = std::env::args()
-        .nth(1)
-        .map(|s| s.parse().expect("DURATION_S: a number of seconds"))
-        .unwrap_or(10.0);
-    let t0 = 1.0_f64.min(0.5 * duration);
+/// The runs of a table: per scenario and friction model, continuous then each period.
+fn runs(periods: &[f64], duration: f64, t0: f64) -> Vec<Result<[f64; 3], String>> {
     let jobs: Vec<(usize, FrictionModel, Option<f64>)> = NAMES
         .iter()
         .enumerate()
         .flat_map(|(k, _)| {
             [FrictionModel::Thesis, FrictionModel::StickSlip]
                 .into_iter()
-                .flat_map(move |f| [None, Some(1e-4), Some(1e-5)].map(|p| (k, f, p)))
+                .flat_map(move |f| {
+                    std::iter::once(None)
+                        .chain(periods.iter().map(|&p| Some(p)))
+                        .map(move |p| (k, f, p))
+                })
         })
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
+    let jobs = &jobs;
     let results = std::sync::Mutex::new(vec![None; jobs.len()]);
     std::thread::scope(|s| {
         for _ in 0..std::thread::available_parallelism().map_or(2, |n| n.get()) {
@@ -80,22 +85,74 @@ fn main() {
             });
         }
     });
-    let results = results.into_inner().unwrap();
-    println!(
-        "Mean e_n / max |e_n|, mean F_n over t ≥ {t0} s of {duration} s; T the sample period \
-         (ideal sensor, no delay, no noise, exact model).\n"
-    );
-    println!("| scenario | friction | continuous | T = 0.1 ms | T = 0.01 ms |");
-    println!("|---|---|---|---|---|");
-    for row in results.chunks(3).zip(jobs.chunks(3)) {
-        let (r, j) = row;
-        println!(
-            "| {} | {} | {} | {} | {} |",
-            NAMES[j[0].0],
-            j[0].1.name(),
-            cell(r[0].as_ref().unwrap()),
-            cell(r[1].as_ref().unwrap()),
-            cell(r[2].as_ref().unwrap())
-        );
+    results
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(Option::unwrap)
+        .collect()
+}
+
+fn max_e_n(r: &Result<[f64; 3], String>) -> String {
+    match r {
+        Ok([_, max, _]) => format!("{} µm", Sig(max * 1e6, 4)),
+        Err(e) if e.contains("unstable") => "diverges".to_string(),
+        Err(e) => format!("stopped: {e}"),
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let table = args.next().unwrap_or_default();
+    let duration: f64 = args
+        .next()
+        .map(|s| s.parse().expect("DURATION_S: a number of seconds"))
+        .unwrap_or(10.0);
+    let t0 = 1.0_f64.min(0.5 * duration);
+    let models = [FrictionModel::Thesis, FrictionModel::StickSlip];
+    match table.as_str() {
+        "convergence" => {
+            let r = runs(&[1e-4, 1e-5], duration, t0);
+            println!(
+                "Mean e_n / max |e_n|, mean F_n over t ≥ {t0} s of {duration} s; T the sample \
+                 period (ideal sensor, no delay, no noise, exact model).\n"
+            );
+            println!("| scenario | friction | continuous | T = 0.1 ms | T = 0.01 ms |");
+            println!("|---|---|---|---|---|");
+            for (k, row) in r.chunks(3).enumerate() {
+                println!(
+                    "| {} | {} | {} | {} | {} |",
+                    NAMES[k / 2],
+                    models[k % 2].name(),
+                    cell(&row[0]),
+                    cell(&row[1]),
+                    cell(&row[2])
+                );
+            }
+        }
+        "periods" => {
+            let r = runs(&[1e-4, 1e-3, 5e-3], duration, t0);
+            println!(
+                "max |e_n| over t ≥ {t0} s of {duration} s (ideal sensor, no delay, no noise, \
+                 exact model).\n"
+            );
+            println!(
+                "| scenario | friction | continuous | T = 0.1 ms | T = 1 ms | T = 5 ms |"
+            );
+            println!("|---|---|---|---|---|---|");
+            for (k, row) in r.chunks(4).enumerate() {
+                let cells: Vec<String> = row.iter().map(max_e_n).collect();
+                println!(
+                    "| {} | {} | {} |",
+                    NAMES[k / 2],
+                    models[k % 2].name(),
+                    cells.join(" | ")
+                );
+            }
+        }
+        other => {
+            eprintln!("friction: give `convergence` or `periods`, not `{other}`");
+            std::process::exit(2);
+        }
     }
 }

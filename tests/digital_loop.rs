@@ -24,11 +24,11 @@ fn max_abs_after(tr: &Trace, t0: f64, f: impl Fn(&deburr::sim::Sample) -> f64) -
         .fold(0.0, f64::max)
 }
 
-/// Item 0 of the deployable loop: sampled at 0.1, 1 and 5 ms every thesis scenario runs to its
-/// end, or stops with [`SimError::Unstable`] (the tracking error past 50 mm), never with a
-/// solver failure. Simulation 4 (hybrid impedance) is the one that diverges, at every period:
-/// stiction holds its joint 1 against the grinding force and the tool falls behind the path
-/// along t (`sim4_sampled_stalls_by_stiction_against_the_grinding_force`).
+/// Item 0 of the deployable loop: sampled at 0.1, 1 and 5 ms, every thesis scenario runs to its
+/// end under the thesis' friction, never with a solver failure or a divergence. (Under
+/// stick–slip simulation 4 stops, at every period and in the continuous loop alike: stiction
+/// holds its joint 1 against the grinding force and the tool falls 50 mm behind the path along
+/// t, `sim4_sampled_stalls_by_stiction_against_the_grinding_force`.)
 #[test]
 fn every_scenario_sampled_runs_to_the_end_or_diverges() {
     let names = [
@@ -50,11 +50,6 @@ fn every_scenario_sampled_runs_to_the_end_or_diverges() {
                     assert_eq!(tr.samples.len(), 10_001, "{name} at T = {period}");
                     outcomes.push((name, period, "completed".to_string()));
                 }
-                Err(SimError::Unstable { t, e_t, .. }) => {
-                    assert_eq!(name, "sim4", "{name} at T = {period} diverged at {t} s");
-                    assert!(e_t.abs() >= 0.05);
-                    outcomes.push((name, period, format!("unstable at {t:.3} s")));
-                }
                 Err(e) => panic!("{name} at T = {period}: {e}"),
             }
         }
@@ -74,21 +69,57 @@ fn empty_implementation_is_the_ideal_loop() {
     assert_eq!(run(&plain).unwrap().to_csv(), run(&with).unwrap().to_csv());
 }
 
-/// The zero-order hold: the applied torque is constant between samples (1 kHz control, outputs
-/// every 0.25 ms), and the sampled loop tracks simulation 5 to within 10 µm but visibly worse
-/// than the continuous loop's 1e-10 m.
+/// The zero-order hold (1 kHz control, outputs every 0.25 ms): under stick–slip the applied
+/// torque is constant between samples; under the thesis' friction the torque less its friction
+/// compensation th·sign(q̇) is, the compensation acting at every instant; either way the
+/// sampled loop tracks simulation 5 to within 10 µm but visibly worse than the continuous loop's
+/// 1e-10 m.
 #[test]
 fn zero_order_hold_holds_the_torque() {
-    let mut sc = load("sim5");
-    sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
-    sc.options.output_interval = 2.5e-4;
-    let tr = run(&sc).unwrap();
-    let worst = max_abs_after(&tr, 1.0, |s| s.e_n);
-    assert!(worst < 1e-5 && worst > 1e-7, "max |e_n| = {worst:e} m");
-    for w in tr.samples.chunks(4).take(2000) {
-        for s in &w[1..] {
-            assert_eq!((s.tau1, s.tau2), (w[0].tau1, w[0].tau2), "t = {}", s.t);
+    for friction in [FrictionModel::StickSlip, FrictionModel::Thesis] {
+        let mut sc = load("sim5");
+        sc.closed_loop.friction = friction;
+        sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
+        sc.options.output_interval = 2.5e-4;
+        let th = sc.closed_loop.arm.params().friction;
+        let compensation = |s: &deburr::sim::Sample| match friction {
+            FrictionModel::Thesis => (th.th1 * sign(s.qd[0]), th.th2 * sign(s.qd[1])),
+            FrictionModel::StickSlip => (0.0, 0.0),
+        };
+        let held = |s: &deburr::sim::Sample| {
+            let c = compensation(s);
+            (s.tau1 - c.0, s.tau2 - c.1)
+        };
+        let tr = run(&sc).unwrap();
+        let worst = max_abs_after(&tr, 1.0, |s| s.e_n);
+        assert!(worst < 1e-5 && worst > 1e-7, "{friction:?}: max |e_n| = {worst:e} m");
+        let mut compensation_changed = false;
+        for w in tr.samples.chunks(4).take(2000) {
+            for s in &w[1..] {
+                let (a, b) = (held(s), held(&w[0]));
+                assert!(
+                    (a.0 - b.0).abs() <= 1e-12 * b.0.abs().max(1.0)
+                        && (a.1 - b.1).abs() <= 1e-12 * b.1.abs().max(1.0),
+                    "{friction:?}, t = {}: {a:?} vs {b:?}",
+                    s.t
+                );
+                compensation_changed |= compensation(s) != compensation(&w[0]);
+            }
         }
+        // Sim 5 starts at rest: under the thesis' friction the compensation turns on within a
+        // sample as the joints break away, which the check above sees.
+        assert_eq!(compensation_changed, friction == FrictionModel::Thesis, "{friction:?}");
+    }
+}
+
+/// sign(x) as (3.4)'s compensation takes it: 0 at rest.
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 
@@ -336,13 +367,14 @@ fn csv_carries_the_sensor_reading() {
     assert!((sensor / force - 1.0).abs() < 0.02, "{sensor} vs {force}");
 }
 
-/// Why simulation 4 diverges when sampled (docs/deployment.md): joint 1 starts at rest, and
-/// stiction holds it for the first 5 s. The torque the controller commands on it passes th1 =
+/// Why simulation 4 diverges under stick–slip (docs/deployment.md, "Friction"): joint 1 starts
+/// at rest, and stiction holds it for the first 5 s, sampled and in the continuous loop alike. The torque the controller commands on it passes th1 =
 /// 5.5 N·m at about 2.2 s and reaches 17 N·m, but the holding torque (what friction must supply
 /// to keep q̇1 = 0) stays inside ±th1: with joint 1 held, joint 2 alone moves the tool, on an arc
 /// that pushes it into the material (e_n → −1.2 mm), and the tangential grinding force F_t = μ F_n
-/// (7 → 48 N) grows with the command and cancels it on joint 1. The continuous loop never holds a
-/// joint (its friction is th·sign(q̇) with sign(0) = 0: no stiction at rest).
+/// (7 → 48 N) grows with the command and cancels it on joint 1. Under the thesis' friction,
+/// which the inner loop cancels once the joint moves, the joint breaks away at once and the run
+/// completes (241 µm max |e_n| at 1 ms, 242 µm continuous).
 #[test]
 fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
     let mut sc = load("sim4");
@@ -376,4 +408,10 @@ fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
         last.e_n
     );
     assert!(max_hold > 0.8 * th1, "{max_hold}");
+
+    // The continuous loop under the same friction holds joint 1 as long.
+    sc.closed_loop.implementation = None;
+    let tr = run(&sc).unwrap();
+    let moving = tr.samples.iter().find(|s| s.qd[0] != 0.0).map(|s| s.t);
+    assert!(moving.is_none(), "joint 1 moves at t = {moving:?} s");
 }

@@ -145,8 +145,8 @@ fn implementation_line(a: &SampledAnalysis) -> String {
 }
 
 /// The verdict: stable in every mode, or the worst class over the modes (UNSTABLE, else
-/// MARGINAL: the words of the continuous verdict) and each mode that is not stable, with its
-/// class and its pole.
+/// MARGINAL: the words of the continuous verdict) and each mode that is not stable with its
+/// pole (and its class where it is not the verdict's).
 pub fn sampled_verdict(a: &SampledAnalysis) -> String {
     let class = |m: &SampledModeReport| sampled_class(m.spectral_radius);
     let worst = a.modes.iter().map(class).max();
@@ -166,12 +166,12 @@ pub fn sampled_verdict(a: &SampledAnalysis) -> String {
     let parts: Vec<String> = bad
         .iter()
         .map(|m| {
-            format!(
-                "{} {}: {}",
-                m.name,
-                class(m).label(),
-                mode_words(&m.poles[0], t)
-            )
+            // A mode of a lesser class than the verdict's says its own.
+            let own = match Some(class(m)) == worst {
+                true => String::new(),
+                false => format!(" ({})", class(m).label()),
+            };
+            format!("{}{own}: {}", m.name, mode_words(&m.poles[0], t))
         })
         .collect();
     format!(

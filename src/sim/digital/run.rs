@@ -278,7 +278,11 @@ fn advance(
         let hit = std::cell::Cell::new([false; 2]);
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
             if !watch {
-                return false;
+                // The thesis' friction: (2.31)'s case at q̇ = 0 holds the arm at rest (both
+                // joints, at the start) until the torque on a joint passes th_i; the step that
+                // leaves rest is located, so that the break-away is timed to `LOCATE` and not
+                // to the step size. Once moving the friction cancels: no event.
+                return old[2] == 0.0 && old[3] == 0.0 && (new[2] != 0.0 || new[3] != 0.0);
             }
             let flags: [bool; 2] = std::array::from_fn(|i| {
                 if s[i] {
