@@ -33,8 +33,8 @@ fn run(
     sc.closed_loop.friction = friction;
     sc.closed_loop.implementation = period.map(|t| Implementation::sampled(t).unwrap());
     sc.options.t_end = duration;
-    let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
-        .map_err(|e| e.to_string())?;
+    let (tr, _) =
+        simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).map_err(|e| e.to_string())?;
     let after: Vec<&Sample> = tr.samples.iter().filter(|s| s.t >= t0).collect();
     let (first, last) = (after[0], after[after.len() - 1]);
     Ok([
@@ -136,9 +136,7 @@ fn main() {
                 "max |e_n| over t ≥ {t0} s of {duration} s (ideal sensor, no delay, no noise, \
                  exact model).\n"
             );
-            println!(
-                "| scenario | friction | continuous | T = 0.1 ms | T = 1 ms | T = 5 ms |"
-            );
+            println!("| scenario | friction | continuous | T = 0.1 ms | T = 1 ms | T = 5 ms |");
             println!("|---|---|---|---|---|---|");
             for (k, row) in r.chunks(4).enumerate() {
                 let cells: Vec<String> = row.iter().map(max_e_n).collect();

@@ -3,9 +3,9 @@
 //! `[implementation]`; the zero-order hold, the delay, the sensor filter, noise, quantisation
 //! and model error do what their equations say.
 
+use deburr::model::robot::FrictionModel;
 use deburr::model::sensor::SensorFilter;
 use deburr::scenario::{self, Scenario};
-use deburr::model::robot::FrictionModel;
 use deburr::sim::{simulate, Implementation, Noise, SimError, Trace};
 
 fn load(name: &str) -> Scenario {
@@ -92,7 +92,10 @@ fn zero_order_hold_holds_the_torque() {
         };
         let tr = run(&sc).unwrap();
         let worst = max_abs_after(&tr, 1.0, |s| s.e_n);
-        assert!(worst < 1e-5 && worst > 1e-7, "{friction:?}: max |e_n| = {worst:e} m");
+        assert!(
+            worst < 1e-5 && worst > 1e-7,
+            "{friction:?}: max |e_n| = {worst:e} m"
+        );
         let mut compensation_changed = false;
         for w in tr.samples.chunks(4).take(2000) {
             for s in &w[1..] {
@@ -108,7 +111,11 @@ fn zero_order_hold_holds_the_torque() {
         }
         // Sim 5 starts at rest: under the thesis' friction the compensation turns on within a
         // sample as the joints break away, which the check above sees.
-        assert_eq!(compensation_changed, friction == FrictionModel::Thesis, "{friction:?}");
+        assert_eq!(
+            compensation_changed,
+            friction == FrictionModel::Thesis,
+            "{friction:?}"
+        );
     }
 }
 

@@ -60,7 +60,11 @@ fn converges(friction: FrictionModel) {
             }
         }
     }
-    assert!(failures.is_empty(), "{friction:?}:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{friction:?}:\n{}",
+        failures.join("\n")
+    );
 }
 
 #[test]

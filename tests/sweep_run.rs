@@ -346,3 +346,33 @@ fn identities_are_stable_when_points_are_added() {
     assert_eq!(Shard::from_slurm(|_| None), Ok(None));
     assert!(Shard::from_slurm(|v| (v != "SLURM_ARRAY_TASK_MIN").then(|| "4".to_string())).is_err());
 }
+
+/// A point's wall-time budget (`point_budget_s`): a run that spends it stops with the status
+/// `budget` and its simulated time in the message, and the other points are untouched; a budget
+/// that is not finite and > 0 is refused, naming the field.
+#[test]
+fn a_point_over_its_budget_is_reported_as_such() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spec = |budget: &str| {
+        format!(
+            "base = \"sim5\"\ndesign = \"grid\"\npoint_budget_s = {budget}\n\
+             [[axis]]\npath = \"duration\"\nvalues = [1.5]\n"
+        )
+    };
+    let sweep = Sweep::from_toml(&spec("1e-12"), "budget.toml", dir).unwrap();
+    let r = deburr::sweep::run::evaluate_points(&sweep, &[0], &|| {});
+    assert_eq!(r[0].status, "budget", "{:?}", r[0]);
+    assert!(
+        r[0].message
+            .contains("wall-time budget of 1e-12 s by t = 0 s"),
+        "{}",
+        r[0].message
+    );
+    let sweep = Sweep::from_toml(&spec("600.0"), "budget.toml", dir).unwrap();
+    let r = deburr::sweep::run::evaluate_points(&sweep, &[0], &|| {});
+    assert_eq!(r[0].status, "ok", "{:?}", r[0]);
+    for bad in ["0.0", "-1.0", "inf"] {
+        let e = Sweep::from_toml(&spec(bad), "budget.toml", dir).unwrap_err();
+        assert!(e.to_string().contains("point_budget_s"), "{bad}: {e}");
+    }
+}

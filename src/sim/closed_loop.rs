@@ -221,7 +221,11 @@ impl ClosedLoop {
 
     /// The friction compensation F̂_s = tĥ·sign(q̇) of the inner loop (3.4) at joint velocity q̇
     /// (rad/s) with the friction magnitudes of `model` (N·m); zero without compensation.
-    pub(crate) fn friction_compensation<T: Scalar>(&self, model: &Scara, qd: &Vector2<T>) -> Vector2<T> {
+    pub(crate) fn friction_compensation<T: Scalar>(
+        &self,
+        model: &Scara,
+        qd: &Vector2<T>,
+    ) -> Vector2<T> {
         if !self.friction_compensation {
             return Vector2::zeros();
         }
@@ -231,7 +235,11 @@ impl ClosedLoop {
 
     /// The torque the actuators apply at joint velocity q̇ (rad/s) under `drive`, before and
     /// after saturation (N·m).
-    pub fn drive_torque<T: Scalar>(&self, drive: &Drive<T>, qd: &Vector2<T>) -> (Vector2<T>, Vector2<T>) {
+    pub fn drive_torque<T: Scalar>(
+        &self,
+        drive: &Drive<T>,
+        qd: &Vector2<T>,
+    ) -> (Vector2<T>, Vector2<T>) {
         match drive {
             Drive::Held(tau) => (*tau, *tau),
             Drive::Compensated(tau_h) => {
@@ -286,8 +294,7 @@ impl ClosedLoop {
             f_d,
         )?;
         let (v, zdot, tau_cmd, tau, r) = (cmd.v, cmd.zdot, cmd.tau_cmd, cmd.tau, cmd.reference);
-        let (qdd, friction) =
-            self.plant(&qd, &m, &cor, &tau, &k.torque, at.stuck);
+        let (qdd, friction) = self.plant(&qd, &m, &cor, &tau, &k.torque, at.stuck);
 
         let mut dx = [T::zero(); STATES];
         dx[0] = qd[0];

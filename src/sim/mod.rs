@@ -7,7 +7,7 @@ pub mod digital;
 pub(crate) mod dopri5;
 mod method;
 mod solver;
-mod stiction;
+pub(crate) mod stiction;
 mod trace;
 
 pub(crate) use closed_loop::Command;

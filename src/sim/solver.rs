@@ -13,11 +13,11 @@ use num_dual::Dual64;
 use super::adaptive::{Adaptive, Rates, ESTIMATOR_ATOL_SCALE};
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
+use super::stiction::{near_limit, Probe, Rule, Stiction};
 use super::trace::{Sample, Trace};
 use crate::control::{window_estimates, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 use crate::model::edge::Edge;
 use crate::model::robot::FrictionModel;
-use super::stiction::Stiction;
 
 pub use super::method::Method;
 
@@ -38,6 +38,10 @@ pub struct SolverOptions {
     pub max_steps: usize,
     /// Give up after this many events (a chattering surface the run cannot resolve).
     pub max_events: usize,
+    /// Give up once the run has taken this much wall time, s ([`SimError::Budget`]); `None`,
+    /// no limit. A sweep's `point_budget_s` sets it. The same run stops at another simulated
+    /// time on another machine, so a run that reaches it is reported, never used.
+    pub max_wall_time_s: Option<f64>,
 }
 
 impl Default for SolverOptions {
@@ -50,6 +54,7 @@ impl Default for SolverOptions {
             output_interval: 1e-3,
             max_steps: 5_000_000,
             max_events: 200_000,
+            max_wall_time_s: None,
         }
     }
 }
@@ -83,6 +88,13 @@ pub enum SimError {
     Singular { t: f64 },
     #[error("more than {max} events by t = {t} s: the motion chatters on a switching surface")]
     EventStorm { t: f64, max: usize },
+    /// The run spent its wall-time budget ([`SolverOptions::max_wall_time_s`]).
+    #[error(
+        "the run spent its wall-time budget of {} s by t = {} s (simulated)",
+        crate::number::Num(*budget_s),
+        crate::number::Num(*t)
+    )]
+    Budget { t: f64, budget_s: f64 },
     /// A sampled loop whose tracking error grew past a bound: unstable as implemented.
     #[error(
         "the loop is unstable as implemented: at t = {t} s the tracking error is \
@@ -149,9 +161,13 @@ pub fn simulate(
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
         adaptive,
-        stiction: (cl.friction == FrictionModel::StickSlip).then(|| {
+        stiction: Some({
             let th = cl.arm.params().friction;
-            Stiction::new([th.th1, th.th2], &x0)
+            let rule = match cl.friction {
+                FrictionModel::StickSlip => Rule::Threshold,
+                FrictionModel::Thesis => Rule::Filippov,
+            };
+            Stiction::new(rule, [th.th1, th.th2], &x0)
         }),
     };
     let nroots = ctx.stick_roots() + if ctx.stiction.is_some() { 2 } else { 0 };
@@ -161,7 +177,7 @@ pub fn simulate(
     if let Some(st) = &ctx.stiction {
         let mut full = x0.to_vec();
         full.resize(n, 0.0);
-        let y = st.settle(&full, &|y, stuck| ctx.friction_at(0.0, y, stuck));
+        let y = st.settle(&full, &|y, stuck| ctx.probe(0.0, y, stuck));
         st.clear();
         x0.copy_from_slice(&y[..STATES]);
     }
@@ -275,9 +291,21 @@ impl Ctx<'_> {
         self.stiction.as_ref().map_or([false; 2], |s| s.stuck())
     }
 
-    /// The friction torques F_s (N·m) at the full state `x` with the joints in `stuck` held.
-    fn friction_at(&self, t: f64, x: &[f64], stuck: [bool; 2]) -> Option<nalgebra::Vector2<f64>> {
-        self.rhs_held(t, x, stuck).ok().map(|(_, aux, _)| aux.friction)
+    /// The stick–slip rule's [`Probe`] at the full state `x` with the joints in `stuck` held.
+    fn probe(&self, t: f64, x: &[f64], stuck: [bool; 2]) -> Option<Probe> {
+        self.rhs_held(t, x, stuck).ok().map(|(dx, aux, _)| Probe {
+            friction: aux.friction,
+            qdd: nalgebra::Vector2::new(dx[2], dx[3]),
+            near_limit: self.near_limit(&aux.tau_cmd),
+        })
+    }
+
+    /// [`near_limit`] of the commanded torque (N·m) with this arm's limits and friction.
+    fn near_limit(&self, tau_cmd: &nalgebra::Vector2<f64>) -> [bool; 2] {
+        let arm = &self.cl.arm;
+        let th = arm.params().friction;
+        let lim = crate::model::robot::Manipulator::torque_limits(arm);
+        near_limit(tau_cmd, [lim[0], lim[1]], [th.th1, th.th2])
     }
 
     /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
@@ -402,7 +430,12 @@ impl Ctx<'_> {
         }
         if let Some(st) = &self.stiction {
             let k = self.stick_roots();
-            g[k..k + 2].copy_from_slice(&st.roots(x, &aux.friction));
+            let now = Probe {
+                friction: aux.friction,
+                qdd: nalgebra::Vector2::new(f64::NAN, f64::NAN),
+                near_limit: self.near_limit(&aux.tau_cmd),
+            };
+            g[k..k + 2].copy_from_slice(&st.roots(x, &now, &|y, stuck| self.probe(t, y, stuck)));
         }
     }
 
@@ -520,9 +553,18 @@ where
         solver.set_stop_time(stop).map_err(|e| fail(t0, e))?;
     }
     let mut last_progress = 0.0;
+    let started = Instant::now();
 
     loop {
         let t_prev = solver.state().t;
+        if let Some(budget_s) = opts.max_wall_time_s {
+            if stats.steps % 256 == 0 && started.elapsed().as_secs_f64() > budget_s {
+                return Err(SimError::Budget {
+                    t: t_prev,
+                    budget_s,
+                });
+            }
+        }
         let reason = solver.step().map_err(|e| fail(t_prev, e))?;
         let (t_now, at_event) = match reason {
             OdeSolverStopReason::InternalTimestep => (solver.state().t, None),
@@ -572,7 +614,9 @@ where
                 }] += 1;
                 if let (Some(st), true) = (&ctx.stiction, idx >= stick_roots) {
                     let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
-                    st.event(&y, idx - stick_roots, &|y, stuck| ctx.friction_at(t_now, y, stuck));
+                    st.event(&y, idx - stick_roots, &|y, stuck| {
+                        ctx.probe(t_now, y, stuck)
+                    });
                 }
 
                 if let (Some(a), true) = (&ctx.adaptive, idx == edge_roots) {
@@ -603,7 +647,7 @@ where
                 if ctx.reset_integrators.get() {
                     y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
                 }
-                st.settle(&y, &|y, stuck| ctx.friction_at(t_now, y, stuck));
+                st.settle(&y, &|y, stuck| ctx.probe(t_now, y, stuck));
             }
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);

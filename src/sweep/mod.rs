@@ -164,8 +164,9 @@ impl Sweep {
                 path::set(&mut table, &a.path, v.clone()).map_err(|e| point_err(e.to_string()))?;
             }
             let text = toml::to_string(&table).map_err(|e| point_err(e.to_string()))?;
-            let sc = Scenario::from_toml(&text, base_origin, base_dir)
+            let mut sc = Scenario::from_toml(&text, base_origin, base_dir)
                 .map_err(|e| point_err(e.to_string()))?;
+            sc.options.max_wall_time_s = file.point_budget_s;
             if file.evaluate == Evaluate::Run {
                 for (k, m) in file.metrics.iter().enumerate() {
                     crate::analysis::check_name(m, sc.force_limit)

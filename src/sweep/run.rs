@@ -28,7 +28,8 @@ pub struct PointResult {
     /// Each axis' value, as in `describe`.
     pub values: Vec<String>,
     /// `ok`, `unstable` (a sampled loop that diverged), `solver` (the integrator gave up),
-    /// `singular` (the arm reached a singular configuration) or `event_storm`.
+    /// `singular` (the arm reached a singular configuration), `event_storm` or `budget` (the
+    /// run spent the sweep's `point_budget_s` of wall time).
     pub status: String,
     /// The failure's message, empty for `ok`.
     pub message: String,
@@ -56,6 +57,7 @@ fn status(e: &SimError) -> &'static str {
         SimError::Unstable { .. } => "unstable",
         SimError::Singular { .. } => "singular",
         SimError::EventStorm { .. } => "event_storm",
+        SimError::Budget { .. } => "budget",
         _ => "solver",
     }
 }

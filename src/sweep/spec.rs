@@ -40,6 +40,9 @@ pub struct SweepFile {
     /// The axes, at least one.
     #[serde(rename = "axis")]
     pub axes: Vec<Axis>,
+    /// Each point's wall-time budget, s (finite, > 0): a run that spends it stops with the
+    /// status `budget`, its simulated time in the message. Absent: no budget.
+    pub point_budget_s: Option<f64>,
 }
 
 fn one() -> u64 {
@@ -196,6 +199,15 @@ impl SweepFile {
             value,
             rule: rule.to_string(),
         };
+        if let Some(b) = self.point_budget_s {
+            if !(b.is_finite() && b > 0.0) {
+                return Err(invalid(
+                    "point_budget_s".into(),
+                    b.to_string(),
+                    "must be finite and > 0 (s of wall time per point)",
+                ));
+            }
+        }
         match self.evaluate {
             Evaluate::Run => {
                 if let Some(t) = self.operating_time {

@@ -152,7 +152,9 @@ pub fn period_map<T: Scalar>(
     let mut h = period.min(1e-5);
     let mut stats = StepStats::default();
     integrate_measured(
-        &mut |_t, x: &[T; PLANT]| plant_rates(cl, op.t, sensor, wrist, x, &Drive::Held(tau), [false; 2]),
+        &mut |_t, x: &[T; PLANT]| {
+            plant_rates(cl, op.t, sensor, wrist, x, &Drive::Held(tau), [false; 2])
+        },
         0.0,
         period,
         &mut p,

@@ -46,8 +46,7 @@ pub fn plant_rates<T: Scalar>(
         Some(w) => {
             let delta = Vector2::new(x[PLANT_WRIST], x[PLANT_WRIST + 1]);
             let delta_dot = Vector2::new(x[PLANT_WRIST + 2], x[PLANT_WRIST + 3]);
-            let (r, dd) =
-                cl.plant_response_wrist(t, w, &q, &qd, &delta, &delta_dot, tau, stuck);
+            let (r, dd) = cl.plant_response_wrist(t, w, &q, &qd, &delta, &delta_dot, tau, stuck);
             dx[PLANT_WRIST] = delta_dot[0];
             dx[PLANT_WRIST + 1] = delta_dot[1];
             dx[PLANT_WRIST + 2] = dd[0];

@@ -16,6 +16,7 @@ use crate::model::contour::task_state;
 use crate::model::robot::FrictionModel;
 use crate::model::sensor::SensorFilter;
 use crate::model::wrist::Wrist;
+use crate::sim::stiction::{filippov_way, near_limit, KICK, STILL};
 use crate::sim::trace::{Sample, Trace};
 use crate::sim::{ClosedLoop, Drive, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
 
@@ -25,11 +26,6 @@ pub const DIVERGENCE_BOUND: f64 = 0.05;
 
 /// Step location of the stick–slip events, s.
 const LOCATE: f64 = 1e-10;
-
-/// A slipping joint whose speed falls to this (rad/s) has reached q̇ = 0: the solver, facing
-/// friction that points back at the surface from both sides (a Filippov sliding motion), would
-/// approach it without ever crossing.
-const STILL: f64 = 1e-9;
 
 /// Why a digital loop under [`FrictionModel::Thesis`] needs the inner loop to compensate the
 /// plant's own friction.
@@ -112,6 +108,11 @@ pub fn simulate_digital(
     let mut k = 0usize;
     loop {
         let tk = k as f64 * period;
+        if let Some(budget_s) = opts.max_wall_time_s {
+            if k % 64 == 0 && started.elapsed().as_secs_f64() > budget_s {
+                return Err(SimError::Budget { t: tk, budget_s });
+            }
+        }
         let t_next = ((k + 1) as f64 * period).min(opts.t_end);
 
         // Measure: encoder angles, velocities, the force reading, each with its noise.
@@ -276,23 +277,60 @@ fn advance(
         let mut f = |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, drive, s);
         // Which joints the last step checked crossed their surface.
         let hit = std::cell::Cell::new([false; 2]);
+        // q̈_i just above and just below q̇_i = 0, joint i slipping (Filippov's sides).
+        let sides = |tt: f64, x: &[f64; PLANT], i: usize| {
+            let side = |v: f64| {
+                let mut y = *x;
+                y[2 + i] = v;
+                let mut free = s;
+                free[i] = false;
+                plant_rates(cl, tt, sensor, wrist, &y, drive, free)[2 + i]
+            };
+            (side(STILL), side(-STILL))
+        };
+        let reached_rest =
+            |a: f64, b: f64| a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0));
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
-            if !watch {
-                // The thesis' friction: (2.31)'s case at q̇ = 0 holds the arm at rest (both
-                // joints, at the start) until the torque on a joint passes th_i; the step that
-                // leaves rest is located, so that the break-away is timed to `LOCATE` and not
-                // to the step size. Once moving the friction cancels: no event.
-                return old[2] == 0.0 && old[3] == 0.0 && (new[2] != 0.0 || new[3] != 0.0);
-            }
-            let flags: [bool; 2] = std::array::from_fn(|i| {
-                if s[i] {
-                    holding(cl, t, wrist, new, drive, s)[i].abs() > th[i]
-                } else {
-                    let (a, b) = (old[2 + i], new[2 + i]);
-                    a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0))
-                }
-            });
+            let flags: [bool; 2] = if watch {
+                std::array::from_fn(|i| {
+                    if s[i] {
+                        holding(cl, t, wrist, new, drive, s)[i].abs() > th[i]
+                    } else {
+                        reached_rest(old[2 + i], new[2 + i])
+                    }
+                })
+            } else {
+                // The thesis' friction: friction and its compensation cancel, so a joint
+                // crosses q̇_i = 0, but where a saturated torque cuts the compensation off q̈_i
+                // can point back at rest from both sides (a Filippov sliding mode): a joint
+                // reaching rest under saturation is an event, and a joint held so leaves when
+                // one side's q̈_i points away (sim/stiction.rs).
+                let near = {
+                    let cmd = cl.drive_torque(drive, &Vector2::new(new[2], new[3])).0;
+                    let lim = crate::model::robot::Manipulator::torque_limits(&cl.arm);
+                    near_limit(&cmd, [lim[0], lim[1]], th)
+                };
+                std::array::from_fn(|i| {
+                    if s[i] {
+                        let (up, down) = sides(t, new, i);
+                        up > 0.0 || down < 0.0
+                    } else {
+                        // Only where it would slide: a joint crossing q̇_i = 0 is no event.
+                        reached_rest(old[2 + i], new[2 + i]) && near[i] && {
+                            let (up, down) = sides(t, new, i);
+                            filippov_way(up, down, None).is_none()
+                        }
+                    }
+                })
+            };
             hit.set(flags);
+            if !watch && !s[0] && !s[1] {
+                // (2.31)'s case at q̇ = 0 holds the arm at rest (both joints, at the start)
+                // until the torque on a joint passes th_i; the step that leaves rest is
+                // located, so that the break-away is timed to `LOCATE`, not to the step.
+                let leaves = old[2] == 0.0 && old[3] == 0.0 && (new[2] != 0.0 || new[3] != 0.0);
+                return leaves || flags[0] || flags[1];
+            }
             flags[0] || flags[1]
         };
         let res = integrate(&mut f, t, target, p, h, &PLANT_SCALE, ctl, st, &mut crossed);
@@ -308,7 +346,32 @@ fn advance(
                     }));
                 }
                 let flags = hit.get();
-                for i in (0..2).filter(|&i| flags[i]) {
+                for i in (0..2).filter(|&i| flags[i] && !watch) {
+                    // The thesis' friction: held while sliding, else on the way q̈_i points.
+                    let (up, down) = sides(t, p, i);
+                    let going = (!s[i]).then(|| p[2 + i].signum());
+                    if std::env::var_os("DEBURR_TRACE_EVENTS").is_some() {
+                        eprintln!(
+                            "joint {i} t = {t:.9} stuck {:?} qd {:?} up {up:e} down {down:e}",
+                            s,
+                            &p[2..4]
+                        );
+                    }
+                    match filippov_way(up, down, going) {
+                        None => {
+                            stuck[i] = true;
+                            p[2 + i] = 0.0;
+                        }
+                        // Crossing, it goes on as it is; from rest, or hovering at it, it leaves
+                        // at KICK the way q̈_i points.
+                        Some(dir) if s[i] || p[2 + i].abs() <= STILL || p[2 + i] * dir <= 0.0 => {
+                            stuck[i] = false;
+                            p[2 + i] = dir * KICK;
+                        }
+                        Some(_) => {}
+                    }
+                }
+                for i in (0..2).filter(|&i| flags[i] && watch) {
                     if s[i] {
                         // The holding torque passed th_i: the joint breaks away.
                         stuck[i] = false;
