@@ -93,7 +93,7 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
     let mut s = String::from(
         "# Model sensitivity: the thesis' force law against its variants\n\n\
          Made by `deburr sensitivity --out docs/model-sensitivity.md` and checked by \
-         tests/model_sensitivity.rs; the variants and what the numbers mean are in \
+         tests/suite/model_sensitivity.rs; the variants and what the numbers mean are in \
          docs/model-variants.md. Each scenario is run for its 10 s under each law; statistics \
          after its transient; stability of the continuous loop linearised at t = 5 s, and of the \
          sampled loop (zero-order hold, ideal sensor; docs/deployment.md) in its first gain mode \

@@ -7,8 +7,8 @@ use deburr::analysis::estimation::estimate_over_trace;
 use deburr::scenario::Scenario;
 use deburr::sim::{simulate, Trace};
 
-const SIM5: &str = include_str!("../scenarios/sim5.toml");
-const WORN: &str = include_str!("../scenarios/sim2-worn-wheel.toml");
+const SIM5: &str = include_str!("../../scenarios/sim5.toml");
+const WORN: &str = include_str!("../../scenarios/sim2-worn-wheel.toml");
 
 fn load(text: &str) -> Scenario {
     Scenario::from_toml(
@@ -64,7 +64,7 @@ fn stock(sc: &Scenario) -> f64 {
 fn rough_edge_error_is_the_burrs_term() {
     for (name, text) in [
         ("sim5", SIM5),
-        ("sim6", include_str!("../scenarios/sim6.toml")),
+        ("sim6", include_str!("../../scenarios/sim6.toml")),
     ] {
         let sc = load(text);
         let cl = &sc.closed_loop;

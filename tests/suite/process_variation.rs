@@ -161,7 +161,7 @@ fn force_plan_gives_chapter_four_desired_force() {
 /// Bad wear, sections and plans: field, value and rule.
 #[test]
 fn bad_process_fields_are_refused() {
-    let sim2 = include_str!("../scenarios/sim2.toml");
+    let sim2 = include_str!("../../scenarios/sim2.toml");
     let grinding = |extra: &str| {
         sim2.replace(
             "removal_parameter_kgf = 1.0e-8\n",

@@ -1,6 +1,6 @@
 //! Kinematics of the SCARA arm: forward kinematics, J_c (2.34), J̇_c q̇, inverse kinematics.
 
-mod common;
+use crate::common;
 
 use common::strategies::{joint_angles, joint_rates};
 use common::{assert_rel, fd_jacobian, m2, v2, FD_STEP, FD_TOL};

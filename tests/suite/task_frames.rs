@@ -1,7 +1,7 @@
 //! Task frames: the straight edge, the thesis' ellipse mapping (2.36)–(2.42), the project's
 //! normal-distance/arc-length coordinates, and the composite J, J̇ of (2.45).
 
-mod common;
+use crate::common;
 
 use common::reference::{flat, load};
 use common::strategies::{joint_rates, near_arc_point, planar_velocity};

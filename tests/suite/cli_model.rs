@@ -1,6 +1,6 @@
 //! `deburr model`: its JSON against an independent rigid-body model, its table, its errors.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
@@ -25,7 +25,7 @@ fn nums(v: &Value) -> Vec<f64> {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
-    /// `deburr model --json` agrees with the independent rigid-body model (tests/common/
+    /// `deburr model --json` agrees with the independent rigid-body model (tests/suite/common/
     /// rigid_body.rs) to 1e-12 relative at random states, for every field docs/conventions.md names.
     #[test]
     fn model_json_matches_independent_rigid_body(q in joint_angles(), qd in joint_rates()) {

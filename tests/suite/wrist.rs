@@ -2,7 +2,7 @@
 //! over its stiffness, the sensor behind it reads the contact force on average, and as it
 //! stiffens the loop approaches the rigid one at first order in 1/k_w.
 
-mod common;
+use crate::common;
 
 use deburr::model::robot::Manipulator;
 use deburr::model::wrist::Wrist;

@@ -4,7 +4,7 @@
 //! ones rejected), the growth rate of a sampled simulation against max |z|, the predicted noise
 //! RMS against a noisy simulation, and the assessment the same on one thread as on all.
 
-mod common;
+use crate::common;
 
 use deburr::analysis::sampled::{
     assess_sampled, discrete_certificate, discrete_lyapunov, discrete_model, kept_matrix,

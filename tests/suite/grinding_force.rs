@@ -1,6 +1,6 @@
 //! The grinding-force law (2.17), its linearisation (2.18)–(2.21) and impedance (2.22).
 
-mod common;
+use crate::common;
 
 use common::reference::{flat, load};
 use common::strategies::{nominal, ten_percent};

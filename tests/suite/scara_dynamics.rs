@@ -1,7 +1,7 @@
 //! Dynamics of the SCARA arm: M, C, friction, saturation, passivity, and agreement with the
 //! SymPy derivation and with an independent rigid-body model.
 
-mod common;
+use crate::common;
 
 use common::reference::{flat, load};
 use common::rigid_body;

@@ -1,7 +1,7 @@
 //! Stability analysis: the exact linearisation against closed forms and finite differences,
 //! eigenvalues, Lyapunov certificates verified in exact arithmetic, critical gains.
 
-mod common;
+use crate::common;
 
 use deburr::analysis::stability::{
     critical_scale, eigen_analysis, linearise, lyapunov_certificate, operating_point, task_point,

@@ -5,7 +5,7 @@ use std::process::Command;
 
 use deburr::scenario::{self, Scenario, BUILTIN};
 
-const SIM5: &str = include_str!("../scenarios/sim5.toml");
+const SIM5: &str = include_str!("../../scenarios/sim5.toml");
 
 fn parse(text: &str) -> Result<Scenario, String> {
     Scenario::from_toml(text, "test.toml", std::path::Path::new(".")).map_err(|e| e.to_string())
@@ -98,8 +98,8 @@ fn invalid_scenarios_are_rejected() {
 #[test]
 fn time_scale_retimes_the_path() {
     use deburr::model::trajectory::Trajectory;
-    let sim3 = include_str!("../scenarios/sim3.toml");
-    let sim10 = include_str!("../scenarios/sim10.toml");
+    let sim3 = include_str!("../../scenarios/sim3.toml");
+    let sim10 = include_str!("../../scenarios/sim10.toml");
     let scaled = |text: &str, k: &str| {
         text.replace("[trajectory]", &format!("[trajectory]\ntime_scale = {k}"))
     };
@@ -140,7 +140,7 @@ fn time_scale_retimes_the_path() {
 /// An LSPB that cannot reach its end, a negative mass.
 #[test]
 fn invalid_lspb_and_mass() {
-    let sim3 = include_str!("../scenarios/sim3.toml");
+    let sim3 = include_str!("../../scenarios/sim3.toml");
     let e = parse(&sim3.replace("speed = 0.015", "speed = 0.009")).unwrap_err();
     assert!(
         e.contains("trajectory.speed = 0.009") && e.contains("0.01 < |speed| ≤ 0.02 m/s"),

@@ -128,7 +128,7 @@ fn adaptation_plans_the_pf_set_point() {
     let (l, _) = st.estimates.unwrap();
     let truth = sc.closed_loop.grinding.removal_parameter;
     assert!((l / truth - 1.0).abs() < 0.015, "Λ̂m/Λm = {}", l / truth);
-    let text = include_str!("../scenarios/sim6-sharp-wheel-adaptive.toml");
+    let text = include_str!("../../scenarios/sim6-sharp-wheel-adaptive.toml");
     let right = text.replace(
         "removal_parameter_kgf = 1.0e-8 }",
         "removal_parameter_kgf = 2.0e-8 }",
@@ -165,7 +165,7 @@ fn adaptation_with_a_digital_implementation_is_refused() {
 /// An adaptation needs a plan, and runs in the continuous loop only.
 #[test]
 fn bad_adaptations_are_refused() {
-    let text = include_str!("../scenarios/sim2-unknown-wheel-adaptive.toml");
+    let text = include_str!("../../scenarios/sim2-unknown-wheel-adaptive.toml");
     let no_plan = text.replace(
         "desired_force_plan = { depth_of_cut = 0.55e-3, removal_parameter_kgf = 4.0e-8 }",
         "desired_force_kgf = [5.5, 3.85]",
@@ -173,7 +173,7 @@ fn bad_adaptations_are_refused() {
     let digital = format!("{text}\n[implementation]\nsample_period = 1e-3\n");
     let zero = text.replace("stock = 5.32e-4", "stock = 0.0");
     let period = text.replace("stock = 5.32e-4", "stock = 5.32e-4, period = 1e-3");
-    let sim7 = include_str!("../scenarios/sim7.toml");
+    let sim7 = include_str!("../../scenarios/sim7.toml");
     let plan = "desired_force_plan = { depth_of_cut = 0.55e-3, removal_parameter_kgf = 1e-8 }\n";
     let in_mode = sim7.replace(
         "[controller.schedule]",

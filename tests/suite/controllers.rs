@@ -7,7 +7,7 @@
 //! to hide a sign. Tolerances: 1e-9 relative to the largest term (each side is a sum of terms of
 //! up to ~1e3 N·m, rounded a few times).
 
-mod common;
+use crate::common;
 
 use common::strategies::{joint_angles, joint_rates};
 use deburr::control::{

@@ -6,7 +6,7 @@
 //! `DEBURR_FUZZ_CASES` sets the number of executions (default 3000, about a second; the measured
 //! run of 10⁶ is in benches/README.md, "Fuzzing").
 
-mod common;
+use crate::common;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -97,7 +97,7 @@ fn mutated_scenarios_never_panic() {
 /// Replays one input (a file named by `DEBURR_FUZZ_REPLAY`) through the fuzz target, e.g. a
 /// failing case printed by `mutated_scenarios_never_panic`.
 #[test]
-#[ignore = "a tool: DEBURR_FUZZ_REPLAY=FILE cargo test --release --test fuzz_scenarios -- --ignored replay"]
+#[ignore = "a tool: DEBURR_FUZZ_REPLAY=FILE cargo test --release --test suite fuzz_scenarios::replay -- --ignored"]
 fn replay() {
     let path = std::env::var("DEBURR_FUZZ_REPLAY").expect("DEBURR_FUZZ_REPLAY names a file");
     let text = std::fs::read_to_string(&path).expect("a readable file");

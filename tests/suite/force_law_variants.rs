@@ -87,7 +87,7 @@ fn exact_arc_vanishes_at_zero_depth() {
 #[test]
 fn scenario_files_select_the_law() {
     use deburr::scenario::Scenario;
-    let text = include_str!("../scenarios/sim1.toml");
+    let text = include_str!("../../scenarios/sim1.toml");
     let with = text.replace("[grinding]", "[grinding]\nlaw = \"exact_arc\"");
     let dir = std::path::Path::new("scenarios");
     let sc = Scenario::from_toml(&with, "t.toml", dir).unwrap();

@@ -13,7 +13,7 @@ fn the_committed_sensitivity_table_is_the_commands() {
             "{name}"
         );
     }
-    let committed = include_str!("../docs/model-sensitivity.md");
+    let committed = include_str!("../../docs/model-sensitivity.md");
     assert!(
         table == committed,
         "docs/model-sensitivity.md is stale: run `deburr sensitivity --out docs/model-sensitivity.md`\n{table}"

@@ -2,7 +2,7 @@
 //! against the closed forms of each controller, the KYP SDP against the frequency sweep, the
 //! passivity boundary of simultaneous P/F control, and the exact certificates.
 
-mod common;
+use crate::common;
 
 use deburr::analysis::stability::{
     operating_point, passivity, port_model, verify_passivity, OperatingPoint, PassivityCertificate,

@@ -1,0 +1,40 @@
+//! The integration tests, one binary with a module per thing proven, laid out like `src/`'s
+//! concerns (one link of the library and its dependencies instead of one per file). Run one
+//! module with `cargo test --release --test suite MODULE::`.
+
+mod common;
+
+mod adaptive;
+mod adaptive_stability;
+mod claims_over_seeds;
+mod cli_analyze;
+mod cli_model;
+mod closed_loop;
+mod controllers;
+mod deployment_table;
+mod digital_loop;
+mod estimation;
+mod force_law_variants;
+mod friction_models;
+mod fuzz_scenarios;
+mod grinding_force;
+mod malformed_inputs;
+mod model_sensitivity;
+mod passivity;
+mod process_variation;
+mod recordings;
+mod rhs_allocation;
+mod rough_edges;
+mod sampled_data;
+mod saturation_sliding;
+mod scara_dynamics;
+mod scara_kinematics;
+mod scenario_files;
+mod stability;
+mod stability_reports;
+mod sweep_run;
+mod sweep_spec;
+mod task_frames;
+mod thesis_claims;
+mod trajectories;
+mod wrist;
