@@ -1,7 +1,6 @@
 //! Rough edges: the Park–Miller generator, random burrs, scallops, large burrs, measured
 //! profiles (docs/edges.md).
 
-
 use deburr::model::edge::{
     Edge, EdgeComponent, LargeBurr, MeasuredProfile, ParkMiller, RandomBurrs, Scallops,
 };

@@ -1,7 +1,6 @@
 //! Desired trajectories: constant speed, LSPB (4.1), the ellipse arc at constant V_x and at
 //! constant task-space speed.
 
-
 use deburr::model::contour::{Ellipse, EllipseNormalMap, TaskMap};
 use deburr::model::trajectory::{
     ConstantSpeed, EllipseConstantSpeed, EllipseConstantVx, Lspb, LspbLine, Trajectory,
