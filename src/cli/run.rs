@@ -67,20 +67,12 @@ struct RunReport<'a> {
 
 /// Parses a method name.
 pub fn parse_method(s: &str) -> Result<Method, CliError> {
-    Ok(match s {
-        "dopri5" => Method::Dopri5,
-        "tsit45" => Method::Tsit45,
-        "esdirk34" => Method::Esdirk34,
-        "tr_bdf2" => Method::TrBdf2,
-        "bdf" => Method::Bdf,
-        other => {
-            return Err(CliError::Argument {
-                field: "--method".into(),
-                value: other.into(),
-                rule: "must be one of dopri5, tsit45, esdirk34, tr_bdf2, bdf".into(),
-            })
-        }
-    })
+    s.parse()
+        .map_err(|e: crate::sim::UnknownMethod| CliError::Argument {
+            field: "--method".into(),
+            value: s.into(),
+            rule: e.to_string(),
+        })
 }
 
 /// Runs a scenario with a progress bar on stderr.

@@ -17,6 +17,15 @@ pub enum Method {
 }
 
 impl Method {
+    /// Every method, in the order the docs list them.
+    pub const ALL: [Method; 5] = [
+        Method::Dopri5,
+        Method::Tsit45,
+        Method::Esdirk34,
+        Method::TrBdf2,
+        Method::Bdf,
+    ];
+
     /// The name used in scenario files and on the command line.
     pub fn name(&self) -> &'static str {
         match self {
@@ -50,5 +59,41 @@ impl Method {
                 self.name()
             ))
         }
+    }
+}
+
+/// A name that is not a method's, and the rule: the names accepted.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("must be one of dopri5, tsit45, esdirk34, tr_bdf2, bdf")]
+pub struct UnknownMethod;
+
+impl std::str::FromStr for Method {
+    type Err = UnknownMethod;
+
+    /// The method of a scenario file's or the command line's name ([`Method::name`]).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or(UnknownMethod)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every method parses from its own name, and the rule lists exactly those names.
+    #[test]
+    fn methods_parse_their_own_names() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert!(UnknownMethod.to_string().contains(m.name()));
+        }
+        assert_eq!("rk4".parse::<Method>(), Err(UnknownMethod));
+        assert_eq!(
+            UnknownMethod.to_string().matches(", ").count(),
+            Method::ALL.len() - 1
+        );
     }
 }

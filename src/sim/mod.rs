@@ -14,5 +14,6 @@ pub(crate) use closed_loop::Command;
 pub use closed_loop::{Aux, ClosedLoop, Drive, Eval, PlantResponse, RhsError, IMPULSE, STATES};
 pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
+pub use method::UnknownMethod;
 pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats};
 pub use trace::{Sample, Trace};

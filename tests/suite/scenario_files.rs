@@ -261,3 +261,32 @@ fn cli_convergence_report_for_sim6() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The choices a scenario file names parse from those names with `FromStr` exactly as serde
+/// reads them from the file: every force law and friction model round-trips, and a name that is
+/// neither is refused by both.
+#[test]
+fn named_choices_parse_as_the_scenario_file_reads_them() {
+    use deburr::model::grinding::ForceLaw;
+    use deburr::model::robot::FrictionModel;
+    #[derive(serde::Deserialize)]
+    struct Choice<T> {
+        v: T,
+    }
+    fn serde_of<T: serde::de::DeserializeOwned>(name: &str) -> Option<T> {
+        toml::from_str::<Choice<T>>(&format!("v = \"{name}\""))
+            .ok()
+            .map(|c| c.v)
+    }
+    for law in ForceLaw::ALL {
+        assert_eq!(law.name().parse::<ForceLaw>(), Ok(law));
+        assert_eq!(serde_of::<ForceLaw>(law.name()), Some(law));
+    }
+    for m in [FrictionModel::Thesis, FrictionModel::StickSlip] {
+        assert_eq!(m.name().parse::<FrictionModel>(), Ok(m));
+        assert_eq!(serde_of::<FrictionModel>(m.name()), Some(m));
+    }
+    assert!("round".parse::<ForceLaw>().is_err() && serde_of::<ForceLaw>("round").is_none());
+    assert!("karnopp".parse::<FrictionModel>().is_err());
+    assert!(serde_of::<FrictionModel>("karnopp").is_none());
+}

@@ -16,5 +16,5 @@ pub use geometry::{contact_angle_exact, contact_angle_thesis, plunge_coefficient
 pub use impedance::impedance;
 pub use leading::leading_depth;
 pub use linear::{LinearForce, Nominal};
-pub use params::{ForceLaw, GrindingParams, KGF, PLUNGE_COEFFICIENT};
+pub use params::{ForceLaw, GrindingParams, UnknownForceLaw, KGF, PLUNGE_COEFFICIENT};
 pub use process::{MaterialSection, ProcessVariation, Wear, DEFAULT_TRANSITION};

@@ -24,6 +24,9 @@ pub enum ForceLaw {
 }
 
 impl ForceLaw {
+    /// Every law, the thesis' first.
+    pub const ALL: [ForceLaw; 3] = [ForceLaw::Thesis, ForceLaw::ExactArc, ForceLaw::RoundWheel];
+
     /// The name used in scenario files.
     pub fn name(&self) -> &'static str {
         match self {
@@ -31,6 +34,23 @@ impl ForceLaw {
             ForceLaw::ExactArc => "exact_arc",
             ForceLaw::RoundWheel => "round_wheel",
         }
+    }
+}
+
+/// A name that is not a force law's, and the rule: the names accepted.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("must be one of thesis, exact_arc, round_wheel (docs/model-variants.md)")]
+pub struct UnknownForceLaw;
+
+impl std::str::FromStr for ForceLaw {
+    type Err = UnknownForceLaw;
+
+    /// The law of a scenario file's name ([`ForceLaw::name`]).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ForceLaw::ALL
+            .into_iter()
+            .find(|l| l.name() == s)
+            .ok_or(UnknownForceLaw)
     }
 }
 

@@ -23,6 +23,18 @@ pub enum FrictionModel {
     StickSlip,
 }
 
+impl std::str::FromStr for FrictionModel {
+    type Err = String;
+
+    /// The model of a scenario file's name ([`FrictionModel::name`]); the error is the rule.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [FrictionModel::Thesis, FrictionModel::StickSlip]
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| "must be \"thesis\" or \"stick_slip\"".to_string())
+    }
+}
+
 impl FrictionModel {
     /// The name used in scenario files.
     pub fn name(&self) -> &'static str {
