@@ -40,10 +40,9 @@ fn stats(name: &str, friction: FrictionModel, period: Option<f64>) -> [f64; 3] {
     ]
 }
 
-/// Every scenario's digital run at T = 1e-5 s within the tolerances of its continuous run, and
-/// the difference at 1e-5 s no larger than at 1e-4 s (plus the tolerance's tenth): the loop
-/// converges, not merely lands near.
-fn converges(friction: FrictionModel) {
+/// Each way a scenario's digital run fails to converge: at T = 1e-5 s outside the tolerances of
+/// its continuous run, or further from it than at 1e-4 s (plus the tolerance's tenth).
+fn divergences(friction: FrictionModel) -> Vec<String> {
     let mut failures = Vec::new();
     for name in NAMES {
         let c = stats(name, friction, None);
@@ -60,21 +59,19 @@ fn converges(friction: FrictionModel) {
             }
         }
     }
-    assert!(
-        failures.is_empty(),
-        "{friction:?}:\n{}",
-        failures.join("\n")
-    );
+    failures
 }
 
 #[test]
 fn digital_loop_converges_to_the_continuous_loop_under_the_thesis_friction() {
-    converges(FrictionModel::Thesis);
+    let failures = divergences(FrictionModel::Thesis);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
 fn digital_loop_converges_to_the_continuous_loop_under_stick_slip() {
-    converges(FrictionModel::StickSlip);
+    let failures = divergences(FrictionModel::StickSlip);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Stiction is its own effect, apart from sampling: in the continuous loop, stick–slip holds

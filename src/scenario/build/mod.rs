@@ -173,9 +173,7 @@ impl Builder<'_> {
             return Ok(());
         };
         let model = imp.model.as_ref().unwrap_or(&cl.arm);
-        if cl.friction == crate::model::robot::FrictionModel::Thesis
-            && !(cl.friction_compensation && model.params().friction == cl.arm.params().friction)
-        {
+        if !crate::sim::digital::thesis_friction_holds(cl, model) {
             return Err(self.invalid(
                 "robot.friction",
                 "thesis",

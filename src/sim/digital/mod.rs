@@ -16,4 +16,4 @@ pub mod run;
 mod wrist;
 
 pub use implementation::{Implementation, Noise, MIN_SAMPLE_PERIOD};
-pub use run::{simulate_digital, DIVERGENCE_BOUND, THESIS_FRICTION_RULE};
+pub use run::{simulate_digital, thesis_friction_holds, DIVERGENCE_BOUND, THESIS_FRICTION_RULE};

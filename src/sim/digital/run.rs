@@ -34,6 +34,13 @@ pub const THESIS_FRICTION_RULE: &str = "friction = \"thesis\" cancels the joints
      plant's: with a friction error or no compensation, friction acts and stiction with it, so \
      choose robot.friction = \"stick_slip\" (docs/deployment.md, \"Friction\")";
 
+/// Whether [`THESIS_FRICTION_RULE`] holds for the loop with the inner loop's arm `model`
+/// (always, under stick–slip).
+pub fn thesis_friction_holds(cl: &ClosedLoop, model: &crate::model::robot::Scara) -> bool {
+    cl.friction != FrictionModel::Thesis
+        || (cl.friction_compensation && model.params().friction == cl.arm.params().friction)
+}
+
 /// Integrates the digital loop from `x0` (the continuous loop's state layout; its integrator
 /// states are the controller's initial z) for `opts.t_end` seconds.
 pub fn simulate_digital(
@@ -45,9 +52,7 @@ pub fn simulate_digital(
 ) -> Result<(Trace, SolverStats), SimError> {
     let started = Instant::now();
     let model = imp.model.as_ref().unwrap_or(&cl.arm);
-    if cl.friction == FrictionModel::Thesis
-        && !(cl.friction_compensation && model.params().friction == cl.arm.params().friction)
-    {
+    if !thesis_friction_holds(cl, model) {
         return Err(SimError::Setup {
             message: THESIS_FRICTION_RULE.into(),
         });
@@ -250,10 +255,12 @@ fn response(
     }
 }
 
-/// Integrates the plant from t to `target` under the held τ, acting on each stick–slip event
-/// (under [`FrictionModel::StickSlip`]; under [`FrictionModel::Thesis`] friction cancels and
-/// there are none): a slipping joint whose velocity reaches zero sticks if stiction can hold it
-/// (else it reverses), a stuck joint whose holding torque exceeds th_i breaks away.
+/// Integrates the plant from t to `target` under the held τ, acting on each joint's event.
+/// Under [`FrictionModel::StickSlip`]: a slipping joint whose velocity reaches zero sticks if
+/// stiction can hold it (else it reverses), a stuck joint whose holding torque exceeds th_i
+/// breaks away. Under [`FrictionModel::Thesis`] (Filippov's rule, `sim/stiction.rs`): a joint
+/// near its torque limit that reaches rest where q̈_i points back from both sides is held, and
+/// leaves when one side points away; the arm's first step from rest is located.
 #[allow(clippy::too_many_arguments)]
 fn advance(
     cl: &ClosedLoop,
