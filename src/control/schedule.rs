@@ -1,8 +1,14 @@
 //! Gain scheduling between position-dominated and force-dominated simultaneous position/force
 //! control (simulations 7, 8), with the default switching rule of docs/conventions.md.
 
-use super::SimultaneousPF;
+use nalgebra::Vector2;
+use serde::Deserialize;
+
+use super::law::{Law, Setting, StateInfo, PF_STATES};
+use super::{Gain, GainKind, GainsTable, Measurement, Reference, SimultaneousPF, INTEGRATORS};
 use crate::error::{require_non_negative, require_positive, ModelError};
+use crate::model::grinding::KGF;
+use crate::model::scalar::Scalar;
 
 /// When to switch (docs/conventions.md, every threshold settable): to force mode when
 /// F_n ≥ `switch_fraction`·F_limit; back to position mode once force mode has lasted at least
@@ -112,5 +118,109 @@ impl GainSchedule {
             }
             _ => None,
         }
+    }
+}
+
+/// `kind = "scheduled"`: (3.21) with gain switching between `position` and `force` gains
+/// (simulations 7, 8), and the switching rule.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduledTable {
+    pub position: GainsTable,
+    pub force: GainsTable,
+    pub schedule: ScheduleTable,
+}
+
+/// The switching rule (docs/conventions.md defaults); F_limit in kgf or N, exactly one.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleTable {
+    pub force_limit_kgf: Option<f64>,
+    pub force_limit: Option<f64>,
+    #[serde(default = "switch_fraction")]
+    pub switch_fraction: f64,
+    #[serde(default = "setpoint_fraction")]
+    pub setpoint_fraction: f64,
+    #[serde(default = "min_dwell")]
+    pub min_dwell: f64,
+    #[serde(default)]
+    pub return_error: f64,
+    #[serde(default = "yes")]
+    pub reset_integrators: bool,
+}
+
+fn switch_fraction() -> f64 {
+    0.9
+}
+fn setpoint_fraction() -> f64 {
+    0.8
+}
+fn min_dwell() -> f64 {
+    0.1
+}
+fn yes() -> bool {
+    true
+}
+
+impl Law for GainSchedule {
+    type Table = ScheduledTable;
+    const MODES: &'static [&'static str] = &["position", "force"];
+    const STATES: [StateInfo; INTEGRATORS] = PF_STATES;
+    const GAINS: &'static [GainKind] = <SimultaneousPF as Law>::GAINS;
+
+    fn from_table(t: &ScheduledTable, _at: &Setting) -> Result<Self, ModelError> {
+        let s = &t.schedule;
+        let limit = match (s.force_limit_kgf, s.force_limit) {
+            (Some(k), None) => k * KGF,
+            (None, Some(n)) => n,
+            _ => {
+                return Err(ModelError::invalid(
+                    "schedule.force_limit",
+                    "none or both of force_limit and force_limit_kgf",
+                    "give exactly one of them",
+                ))
+            }
+        };
+        let rule = ScheduleRule {
+            force_limit: limit,
+            switch_fraction: s.switch_fraction,
+            setpoint_fraction: s.setpoint_fraction,
+            min_dwell: s.min_dwell,
+            return_error: s.return_error,
+            reset_integrators: s.reset_integrators,
+        };
+        GainSchedule::new(
+            SimultaneousPF::from_gains(&t.position, None).map_err(|e| e.within("position"))?,
+            SimultaneousPF::from_gains(&t.force, None).map_err(|e| e.within("force"))?,
+            rule,
+        )
+        .map_err(|e| e.within("schedule"))
+    }
+
+    /// (3.21) with the gains of mode `mode`.
+    fn command<T: Scalar>(
+        &self,
+        mode: usize,
+        r: &Reference<T>,
+        m: &Measurement<T>,
+        z: &[T; INTEGRATORS],
+    ) -> (Vector2<T>, [T; INTEGRATORS]) {
+        self.mode(mode).law(r, m, z)
+    }
+
+    fn gain_mut(&mut self, mode: usize, gain: Gain) -> Option<&mut f64> {
+        if mode == Self::FORCE {
+            self.force.entry(gain)
+        } else {
+            self.position.entry(gain)
+        }
+    }
+
+    fn absorber(&self, mode: usize, axis: usize) -> Option<(usize, f64)> {
+        self.mode(mode).integrator(axis)
+    }
+
+    fn schedule(&self) -> Option<&GainSchedule> {
+        Some(self)
     }
 }

@@ -27,7 +27,7 @@ pub struct ScenarioFile {
     #[serde(default)]
     pub initial: InitialSpec,
     #[serde(deserialize_with = "tagged::one")]
-    pub controller: ControllerSpec,
+    pub controller: crate::control::ControllerTable,
     #[serde(default)]
     pub solver: SolverSpec,
     /// How the controller is implemented (docs/deployment.md); absent, the thesis' ideal loop.
@@ -360,119 +360,6 @@ pub struct InitialSpec {
     /// Start this far outside the rough edge's surface at the start point (m, > 0), instead of
     /// on the desired contour (`sim4-approach`: 1 mm).
     pub clearance_from_edge: Option<f64>,
-}
-
-/// F_d planned as simulation 2 plans it, from (2.6) and (2.15) at steady traverse:
-/// F_d = [b v d/Λm, μ b v d/Λm], with the depth of cut d (m), the wheel the controller assumes
-/// (Λm in m³/(s·kgf), which may differ from the plant's: an unknown wheel) and the traverse speed
-/// v (m/s; default the trajectory's speed). b and μ are the scenario's.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForcePlanSpec {
-    pub depth_of_cut: f64,
-    pub removal_parameter_kgf: f64,
-    pub speed: Option<f64>,
-}
-
-/// The force plan adapted online (docs/adaptive.md): the stock's nominal surface `stock` (m
-/// beyond the desired contour: h_c plus the burrs' mean height) and the estimator's forgetting
-/// time constant (s, default 1).
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AdaptationSpec {
-    pub stock: f64,
-    pub forgetting: Option<f64>,
-    /// The most normal force the plan may ask for, kgf.
-    pub force_limit_kgf: Option<f64>,
-}
-
-/// The outer loop.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "snake_case")]
-pub enum ControllerSpec {
-    /// (3.7) or, with a desired force, (3.14): given, or planned from the wheel the controller
-    /// assumes (`desired_force_plan`).
-    Impedance {
-        mass: [f64; 2],
-        damping: [f64; 2],
-        stiffness: [f64; 2],
-        desired_force_kgf: Option<[f64; 2]>,
-        desired_force: Option<[f64; 2]>,
-        desired_force_plan: Option<ForcePlanSpec>,
-        /// Re-plan F_d online from estimates of Λm and μ (needs `desired_force_plan`).
-        adaptation: Option<AdaptationSpec>,
-    },
-    /// (3.17)–(3.19); `position_controlled` is the diagonal of S.
-    HybridImpedance {
-        mass: [f64; 2],
-        damping: [f64; 2],
-        stiffness: [f64; 2],
-        position_controlled: [bool; 2],
-        desired_force_kgf: Option<[f64; 2]>,
-        desired_force: Option<[f64; 2]>,
-    },
-    /// (3.20)–(3.21).
-    Simultaneous(GainsSpec),
-    /// (3.21) with gain switching between `position` and `force` gains.
-    Scheduled {
-        position: GainsSpec,
-        force: GainsSpec,
-        schedule: ScheduleSpec,
-    },
-}
-
-/// Gains of (3.21), diagonal (normal, tangential), the thesis' units.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GainsSpec {
-    /// 1/s².
-    pub kp: [f64; 2],
-    /// 1/s.
-    pub kd: [f64; 2],
-    /// 1/s³.
-    #[serde(default)]
-    pub ki: [f64; 2],
-    /// m/(s²·N).
-    #[serde(default)]
-    pub kf: [f64; 2],
-    /// m/(s³·N).
-    #[serde(default)]
-    pub kfi: [f64; 2],
-    pub desired_force_kgf: Option<[f64; 2]>,
-    pub desired_force: Option<[f64; 2]>,
-    /// The force set-point planned from the wheel the controller assumes (a simultaneous
-    /// controller only, not a schedule's mode).
-    pub desired_force_plan: Option<ForcePlanSpec>,
-    /// Re-plan the set-point online from estimates of Λm and μ (needs `desired_force_plan`).
-    pub adaptation: Option<AdaptationSpec>,
-}
-
-/// The switching rule (docs/conventions.md defaults).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScheduleSpec {
-    pub force_limit_kgf: Option<f64>,
-    pub force_limit: Option<f64>,
-    #[serde(default = "switch_fraction")]
-    pub switch_fraction: f64,
-    #[serde(default = "setpoint_fraction")]
-    pub setpoint_fraction: f64,
-    #[serde(default = "min_dwell")]
-    pub min_dwell: f64,
-    #[serde(default)]
-    pub return_error: f64,
-    #[serde(default = "yes")]
-    pub reset_integrators: bool,
-}
-
-fn switch_fraction() -> f64 {
-    0.9
-}
-fn setpoint_fraction() -> f64 {
-    0.8
-}
-fn min_dwell() -> f64 {
-    0.1
 }
 
 /// Integration.

@@ -15,7 +15,7 @@ use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
 use super::stiction::{near_limit, Probe, Rule, Stiction};
 use super::trace::{Sample, Trace};
-use crate::control::{window_estimates, Controller, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
+use crate::control::{window_estimates, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 use crate::model::edge::Edge;
 use crate::model::robot::FrictionModel;
 
@@ -441,15 +441,15 @@ impl Ctx<'_> {
 
     /// Position mode: F_n − threshold; force mode after the dwell: e_n − return_error; else 1.
     fn switch_function(&self, t: f64, aux: &Aux<f64>) -> f64 {
-        match &self.cl.controller {
-            Controller::Scheduled(s) => match self.mode.get() {
+        match self.cl.controller.schedule() {
+            Some(s) => match self.mode.get() {
                 GainSchedule::POSITION => aux.f[0] - s.rule.threshold(),
                 _ if t - self.mode_since.get() >= s.rule.min_dwell => {
                     aux.e[0] - s.rule.return_error
                 }
                 _ => 1.0,
             },
-            _ => 1.0,
+            None => 1.0,
         }
     }
 
@@ -488,7 +488,7 @@ impl Ctx<'_> {
 
     /// A mode switch due now, if the schedule asks for one.
     fn due_switch(&self, t: f64, x: &[f64]) -> Option<usize> {
-        let Controller::Scheduled(s) = &self.cl.controller else {
+        let Some(s) = self.cl.controller.schedule() else {
             return None;
         };
         let (_, aux, _) = self.eval(t, x)?;
@@ -537,7 +537,7 @@ where
     }
     let next_stop = |ctx: &Ctx<'_>, now: f64| -> f64 {
         let mut stop = opts.t_end;
-        if let Controller::Scheduled(s) = &ctx.cl.controller {
+        if let Some(s) = ctx.cl.controller.schedule() {
             if ctx.mode.get() == GainSchedule::FORCE {
                 let expiry = ctx.mode_since.get() + s.rule.min_dwell;
                 if expiry > now + 1e-12 && expiry < stop {
@@ -673,7 +673,7 @@ where
 fn switch_mode(ctx: &Ctx<'_>, mode: usize, t: f64, stats: &mut SolverStats) {
     ctx.mode.set(mode);
     ctx.mode_since.set(t);
-    if let Controller::Scheduled(s) = &ctx.cl.controller {
+    if let Some(s) = ctx.cl.controller.schedule() {
         ctx.reset_integrators.set(s.rule.reset_integrators);
     }
     stats.mode_switches += 1;

@@ -11,7 +11,7 @@ use crate::common;
 
 use common::strategies::{joint_angles, joint_rates};
 use deburr::control::{
-    computed_torque, HybridImpedance, Impedance, Measurement, OuterLoop, Reference, SimultaneousPF,
+    computed_torque, HybridImpedance, Impedance, Law, Measurement, Reference, SimultaneousPF,
     INTEGRATORS,
 };
 use deburr::model::robot::{task_space_dynamics, Manipulator, Scara};
@@ -118,7 +118,7 @@ proptest! {
         let r = Reference { x: x + dx, xd: xd + dxd, xdd: Vector2::zeros(), f_d: None };
         let m = Measurement { x, xd, f };
         let law = Impedance { mass: md, damping: b, stiffness: k, desired_force: Vector2::zeros() };
-        let (v, _) = law.command(&r, &m, &[0.0; INTEGRATORS]);
+        let (v, _) = law.command(0, &r, &m, &[0.0; INTEGRATORS]);
         let tau = inner_loop(&arm, &q, &qd, &v, &f);
         let mdi = Matrix2::from_diagonal(&md.map(|x| 1.0 / x));
         let g1 = Matrix2::identity() - td.mt * mdi;
@@ -146,7 +146,7 @@ proptest! {
         let f = ke * (-dx); // F = K_e (X − X_d), ΔX = X_d − X
         let r = Reference { x: x + dx, xd: xd + dxd, xdd: Vector2::zeros(), f_d: None };
         let law = Impedance { mass: md, damping: b, stiffness: k, desired_force: Vector2::zeros() };
-        let (v, _) = law.command(&r, &Measurement { x, xd, f }, &[0.0; INTEGRATORS]);
+        let (v, _) = law.command(0, &r, &Measurement { x, xd, f }, &[0.0; INTEGRATORS]);
         let tau = inner_loop(&arm, &q, &qd, &v, &f);
         let mdi = Matrix2::from_diagonal(&md.map(|x| 1.0 / x));
         let (bm, km) = (Matrix2::from_diagonal(&b), Matrix2::from_diagonal(&k));
@@ -178,7 +178,7 @@ proptest! {
             mass: md, damping: b, stiffness: k, position_controlled: [false, true], desired_force: fd,
         };
         let r = Reference { x: xr, xd: xrd, xdd: xrdd, f_d: None };
-        let (v, _) = law.command(&r, &Measurement { x, xd, f }, &[0.0; INTEGRATORS]);
+        let (v, _) = law.command(0, &r, &Measurement { x, xd, f }, &[0.0; INTEGRATORS]);
         let s = Matrix2::from_diagonal(&Vector2::new(0.0, 1.0));
         let sp = Matrix2::identity() - s;
         let mdi = Matrix2::from_diagonal(&md.map(|x| 1.0 / x));
@@ -206,7 +206,7 @@ proptest! {
         let law = SimultaneousPF { kp, kd, ki, kf, kfi, desired_force: fd };
         let r = Reference { x: xr, xd: xrd, xdd: xrdd, f_d: None };
         let z = [zp[0], zp[1], zf[0], zf[1]];
-        let (v, zdot) = law.command(&r, &Measurement { x, xd, f }, &z);
+        let (v, zdot) = law.command(0, &r, &Measurement { x, xd, f }, &z);
         let (ep, epd, ef) = (xr - x, xrd - xd, fd - f);
         let v_321 = xrdd + kp.component_mul(&ep) + kd.component_mul(&epd) + ki.component_mul(&zp)
             + kf.component_mul(&ef) + kfi.component_mul(&zf);
@@ -267,7 +267,7 @@ fn gain_schedule_switching_dwell_and_return_rules() {
 /// scaling one changes that entry alone.
 #[test]
 fn named_gains_are_the_laws_entries_and_scale_alone() {
-    use deburr::control::{Controller, Gain, GainKind, GainSchedule, ScheduleRule};
+    use deburr::control::{Controller, Gain, GainSchedule, ScheduleRule};
     let names = |c: &Controller, mode: usize| -> Vec<String> {
         c.gains(mode).iter().map(|(g, _)| g.name()).collect()
     };
@@ -300,7 +300,7 @@ fn named_gains_are_the_laws_entries_and_scale_alone() {
         ["kp_n", "kp_t", "kd_n", "kd_t", "ki_t", "kf_n"]
     );
     let kd_t = Gain {
-        kind: GainKind::Kd,
+        kind: SimultaneousPF::KD,
         axis: 1,
     };
     let Controller::Scheduled(scaled) = s.with_gain_scaled(1, kd_t, 3.0) else {
@@ -311,7 +311,7 @@ fn named_gains_are_the_laws_entries_and_scale_alone() {
     let Controller::HybridImpedance(h3) = hc.with_gain_scaled(
         0,
         Gain {
-            kind: GainKind::Stiffness,
+            kind: Impedance::STIFFNESS,
             axis: 0,
         },
         2.0,
@@ -322,5 +322,5 @@ fn named_gains_are_the_laws_entries_and_scale_alone() {
     assert_eq!((h3.mass, h3.damping), (h.mass, h.damping));
     // a gain the law does not have is no change
     assert_eq!(hc.with_gain_scaled(0, kd_t, 5.0), hc);
-    assert_eq!(GainKind::Kfi.unit(), "m/(N·s³)");
+    assert_eq!(SimultaneousPF::KFI.unit(), "m/(N·s³)");
 }

@@ -375,14 +375,14 @@ fn simulation6_critical_force_integral_gain() {
 #[test]
 fn simulation6_lower_critical_normal_damping_gain() {
     use deburr::analysis::stability::rebalanced;
-    use deburr::control::{Gain, GainKind};
+    use deburr::control::{Gain, SimultaneousPF};
     let (_, flat, op) = setup("sim6");
     let Controller::Simultaneous(g) = flat.controller else {
         panic!()
     };
     let branch = Branch::RETRACTING;
     let kd_n = Gain {
-        kind: GainKind::Kd,
+        kind: SimultaneousPF::KD,
         axis: 0,
     };
     let a_of = |f: f64| {

@@ -10,7 +10,7 @@ use super::layout::{NOISE, PLANT_PART, SAMPLED, W_U, W_Z};
 use super::period::sample_output;
 use super::SampledError;
 use crate::analysis::stability::{joint_state, OperatingPoint};
-use crate::control::INTEGRATORS;
+use crate::control::{Controller, INTEGRATORS};
 use crate::model::contour::task_state;
 use crate::model::scalar::Scalar;
 use crate::model::sensor::SensorFilter;
@@ -30,6 +30,25 @@ pub struct SampledParts {
     pub k_w: DMatrix<f64>,
     /// (2 + INTEGRATORS) × NOISE.
     pub k_n: DMatrix<f64>,
+    /// The controller, for its sample rule z' = G z + L ż at any period ([`step_matrix`]).
+    pub controller: Controller,
+}
+
+/// [G, L] of the controller's sample rule z' = G z + L ż over period T (s), from the rule
+/// applied to unit vectors (it is linear in (z, ż)).
+pub fn step_matrix(controller: &Controller, period: f64) -> DMatrix<f64> {
+    let mut m = DMatrix::zeros(INTEGRATORS, 2 * INTEGRATORS);
+    for j in 0..2 * INTEGRATORS {
+        let mut u = [0.0; 2 * INTEGRATORS];
+        u[j] = 1.0;
+        let z: [f64; INTEGRATORS] = std::array::from_fn(|i| u[i]);
+        let zd: [f64; INTEGRATORS] = std::array::from_fn(|i| u[INTEGRATORS + i]);
+        let next = controller.step(&z, &zd, period);
+        for i in 0..INTEGRATORS {
+            m[(i, j)] = next[i];
+        }
+    }
+    m
 }
 
 /// ẋ_p of the plant part x_p = [X, Ẋ, s, δ, δ̇] (m, m/s, N, N/s, m, m/s) under the held torque τ
@@ -110,6 +129,7 @@ pub fn sampled_parts(
         b_p,
         k_w: DMatrix::from_fn(2 + INTEGRATORS, SAMPLED, ke),
         k_n: DMatrix::from_fn(2 + INTEGRATORS, NOISE, |i, j| ke(i, SAMPLED + j)),
+        controller: cl.controller.clone(),
     })
 }
 
@@ -130,7 +150,8 @@ pub fn van_loan(a: &DMatrix<f64>, b: &DMatrix<f64>, period: f64) -> (DMatrix<f64
 /// The closed sampled-data loop over one period T (s): A_d (SAMPLED × SAMPLED) and B_w
 /// (SAMPLED × NOISE) with w_(k+1) = A_d w_k + B_w n_k, from the parts, with a computation
 /// delay of `delay` samples (0 or 1):
-/// x_p' = Φ x_p + Γ τ_applied, z' = z + T ż, τ_prev' = τ_k, τ_applied = τ_k or τ_prev.
+/// x_p' = Φ x_p + Γ τ_applied, z' = G z + L ż (the controller's rule, [`step_matrix`]),
+/// τ_prev' = τ_k, τ_applied = τ_k or τ_prev.
 pub fn discrete_model(
     parts: &SampledParts,
     period: f64,
@@ -158,13 +179,20 @@ pub fn discrete_model(
             }
         }
     }
+    let step = step_matrix(&parts.controller, period);
+    let (g, l) = (
+        step.columns(0, INTEGRATORS),
+        step.columns(INTEGRATORS, INTEGRATORS),
+    );
     for i in 0..INTEGRATORS {
-        a[(W_Z + i, W_Z + i)] += 1.0;
-        for j in 0..SAMPLED {
-            a[(W_Z + i, j)] += period * parts.k_w[(2 + i, j)];
-        }
-        for j in 0..NOISE {
-            b[(W_Z + i, j)] += period * parts.k_n[(2 + i, j)];
+        for m in 0..INTEGRATORS {
+            a[(W_Z + i, W_Z + m)] += g[(i, m)];
+            for j in 0..SAMPLED {
+                a[(W_Z + i, j)] += l[(i, m)] * parts.k_w[(2 + m, j)];
+            }
+            for j in 0..NOISE {
+                b[(W_Z + i, j)] += l[(i, m)] * parts.k_n[(2 + m, j)];
+            }
         }
     }
     for u in 0..2 {

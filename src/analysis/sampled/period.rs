@@ -12,7 +12,7 @@ use crate::analysis::stability::{joint_state, task_point, OperatingPoint};
 use crate::control::INTEGRATORS;
 use crate::model::contour::task_state;
 use crate::model::robot::Scara;
-use crate::model::scalar::{c, Scalar};
+use crate::model::scalar::Scalar;
 use crate::model::sensor::{SensorFilter, SENSOR_STATES};
 use crate::sim::digital::controller::sample_command;
 use crate::sim::digital::integrate::{integrate_measured, StepControl, StepStats};
@@ -177,9 +177,8 @@ pub fn period_map<T: Scalar>(
     next[W_X + 1] = st.x[1];
     next[W_XD] = st.xd[0];
     next[W_XD + 1] = st.xd[1];
-    for i in 0..INTEGRATORS {
-        next[W_Z + i] = w[W_Z + i] + c::<T>(period) * zdot[i];
-    }
+    let z: [T; INTEGRATORS] = std::array::from_fn(|i| w[W_Z + i]);
+    next[W_Z..W_Z + INTEGRATORS].copy_from_slice(&cl.controller.step(&z, &zdot, period));
     next[W_S..W_U].copy_from_slice(&p[PLANT_SENSOR..PLANT_WRIST]);
     next[W_D..].copy_from_slice(&p[PLANT_WRIST..]);
     next[W_U] = tau_k[0];

@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 
 use super::{
     common_lyapunov, linearise, operating_point, spectral_abscissa, verify_common_decay, Common,
-    OperatingPoint, CONTACT_MODES, STATE_NAMES,
+    OperatingPoint, CONTACT_MODES,
 };
 use crate::sim::{ClosedLoop, RhsError, SimError, SolverOptions, STATES};
 
@@ -117,7 +117,7 @@ pub fn frozen_estimates(
     };
     Ok(FrozenFamily {
         points,
-        states: kept.iter().map(|&k| STATE_NAMES[k]).collect(),
+        states: kept.iter().map(|&k| lins[0].names[k]).collect(),
         models,
         common,
         decay_rate,

@@ -7,10 +7,16 @@ use crate::model::edge::Edge;
 use crate::model::grinding::Branch;
 use crate::sim::{simulate, ClosedLoop, SimError, SolverOptions, IMPULSE, STATES};
 
-/// Names of the states of the task-space linearisation (the impulses are outputs only).
-pub const STATE_NAMES: [&str; IMPULSE] = [
-    "n", "t", "n_dot", "t_dot", "int_e_pn", "int_e_pt", "int_e_fn", "int_e_ft",
-];
+/// Names of the states of the task-space linearisation (the impulses are outputs only): X, Ẋ
+/// and the controller's integrator states ([`crate::control::Law::STATES`]).
+pub fn state_names(cl: &ClosedLoop) -> [&'static str; IMPULSE] {
+    let z = cl.controller.states();
+    let mut names = ["n", "t", "n_dot", "t_dot", "", "", "", ""];
+    for (name, s) in names[4..].iter_mut().zip(z) {
+        *name = s.name;
+    }
+    names
+}
 
 /// Where the closed loop is linearised.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -98,6 +104,8 @@ pub struct LinearModel {
     pub kept: Vec<usize>,
     /// A on the kept states.
     pub a: DMatrix<f64>,
+    /// The names of the full model's states ([`state_names`]).
+    pub names: [&'static str; IMPULSE],
 }
 
 /// The closed loop in the controller's task coordinates, ξ = [X, Ẋ, z] ↦ [Ẋ, Ẍ, ż], through
@@ -221,7 +229,12 @@ pub fn linearise(
     });
     let kept = reduce(&full);
     let a = DMatrix::from_fn(kept.len(), kept.len(), |i, j| full[(kept[i], kept[j])]);
-    Ok(LinearModel { full, kept, a })
+    Ok(LinearModel {
+        full,
+        kept,
+        a,
+        names: state_names(flat),
+    })
 }
 
 /// The states that matter: drop, repeatedly, a state that no other kept state depends on and

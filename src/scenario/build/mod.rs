@@ -9,7 +9,6 @@ use nalgebra::Vector2;
 
 use super::schema::*;
 use super::ScenarioError;
-use crate::control::Controller;
 use crate::error::ModelError;
 use crate::model::contour::{
     Contour, Ellipse, EllipseNormalMap, EllipseThesisMap, StraightEdge, TaskMap,
@@ -107,10 +106,6 @@ impl Builder<'_> {
         crate::error::require_positive(field, v).map_err(self.section(""))
     }
 
-    fn non_negative(&self, field: &str, v: f64) -> Result<f64, ScenarioError> {
-        crate::error::require_non_negative(field, v).map_err(self.section(""))
-    }
-
     fn build(&self, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
         let duration = self.positive("duration", f.duration)?;
         let arm = self.robot(&f.robot)?;
@@ -121,7 +116,11 @@ impl Builder<'_> {
         let process = self.process(&f.grinding)?;
         let controller = self.controller(&f.controller, &grinding, &path)?;
         let adaptation = self.adaptation(&f.controller, &path, f.implementation.is_some())?;
-        let options = self.solver(&f.solver, duration)?;
+        let mut options = self.solver(&f.solver, duration)?;
+        // The controller's integrator states get the tolerance scales it gives them.
+        for (scale, state) in options.atol_scale[4..].iter_mut().zip(controller.states()) {
+            *scale = state.scale;
+        }
         let implementation = self.implementation(&f, &arm)?;
         let closed_loop = ClosedLoop {
             arm,
@@ -148,10 +147,10 @@ impl Builder<'_> {
         }
         let force_limit = match f.outputs.force_limit_kgf {
             Some(v) => Some(self.positive("outputs.force_limit_kgf", v)? * KGF),
-            None => match &closed_loop.controller {
-                Controller::Scheduled(s) => Some(s.rule.force_limit),
-                _ => None,
-            },
+            None => closed_loop
+                .controller
+                .schedule()
+                .map(|s| s.rule.force_limit),
         };
         Ok(Scenario {
             origin: self.origin.to_string(),

@@ -11,7 +11,6 @@ use super::integrate::{integrate, Outcome, StepControl, StepFailure, StepStats};
 use super::noise::{quantise, NoiseSource};
 use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use super::Implementation;
-use crate::control::Controller;
 use crate::model::contour::task_state;
 use crate::model::robot::FrictionModel;
 use crate::model::sensor::SensorFilter;
@@ -132,7 +131,7 @@ pub fn simulate_digital(
         let meas = task_state(model, &cl.control_map, &qm, &qdm);
 
         // The gain schedule decides on what it measures, at samples.
-        if let Controller::Scheduled(s) = &cl.controller {
+        if let Some(s) = cl.controller.schedule() {
             let e_n = cl.reference::<f64>(tk).x[0] - meas.x[0];
             if let Some(m) = s.next_mode(mode, tk - mode_since, fm[0], e_n) {
                 mode = m;
@@ -189,10 +188,9 @@ pub fn simulate_digital(
             samples.push(s);
             next_out += 1;
         }
-        // The controller's integrators: rectangular rule over the sample, z += T ż.
-        for (zi, dz) in z.iter_mut().zip(cmd.zdot) {
-            *zi += (t_next - tk) * dz;
-        }
+        // The controller's integrators over the sample: its own rule (the rectangle rule
+        // z += T ż unless it says otherwise, control::Law::step).
+        z = cl.controller.step(&z, &cmd.zdot, t_next - tk);
         if t_next - last_progress >= 0.1 {
             progress(t_next);
             last_progress = t_next;

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::analysis::stability::{critical_scale, linearise, GainScale, OperatingPoint};
-use crate::control::{Controller, Gain};
+use crate::control::Gain;
 use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, STATES};
 
@@ -34,7 +34,8 @@ fn scaled(cl: &ClosedLoop, mode: usize, gain: Gain, factor: f64) -> ClosedLoop {
 
 /// The operating point of the loop with changed gains: the same state, with the integrator
 /// states shifted so that the command v at the operating point is unchanged (per direction, the
-/// force integral ∫e_f absorbs the change if its gain is nonzero, else ∫e_p). With integral
+/// state the controller names, `control::Law::absorber`: for (3.21) the force integral ∫e_f if
+/// its gain is nonzero, else ∫e_p). With integral
 /// action the steady cut (X, F) does not depend on the gains, only the integrators' values do;
 /// without the shift a scaled gain times the old integrator value would drive the torques into
 /// saturation and report the saturation as instability. Directions without an integrator keep
@@ -53,21 +54,13 @@ pub fn rebalanced(
         x[..state.len()].copy_from_slice(state);
         c.rhs(op.t, &x, gain_mode).map(|(_, aux)| aux.v).ok()
     };
-    let gains = match &changed.controller {
-        Controller::Simultaneous(g) => *g,
-        Controller::Scheduled(s) => *s.mode(gain_mode),
-        _ => return op.clone(),
-    };
     let (Some(v0), Some(v1)) = (command(original, &op.state), command(changed, &op.state)) else {
         return op.clone();
     };
     let mut out = op.clone();
     for i in 0..2 {
-        let dv = v1[i] - v0[i];
-        if gains.kfi[i] != 0.0 {
-            out.state[4 + 2 + i] -= dv / gains.kfi[i];
-        } else if gains.ki[i] != 0.0 {
-            out.state[4 + i] -= dv / gains.ki[i];
+        if let Some((k, dv_dz)) = changed.controller.absorber(gain_mode, i) {
+            out.state[4 + k] -= (v1[i] - v0[i]) / dv_dz;
         }
     }
     out

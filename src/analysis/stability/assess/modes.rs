@@ -6,7 +6,7 @@ use super::gains::critical_gains;
 use super::table::Entry;
 use super::{rows, ModeReport};
 use crate::analysis::stability::{
-    eigen_analysis, lyapunov_certificate, Certificate, OperatingPoint, STATE_NAMES,
+    eigen_analysis, lyapunov_certificate, Certificate, OperatingPoint,
 };
 use crate::analysis::AnalysisError;
 use crate::sim::{ClosedLoop, STATES};
@@ -47,7 +47,7 @@ pub(super) fn mode_report(
     let report = ModeReport {
         saturated,
         name: entry.name.clone(),
-        states: lin.kept.iter().map(|&k| STATE_NAMES[k]).collect(),
+        states: lin.kept.iter().map(|&k| lin.names[k]).collect(),
         a_matrix: rows(&lin.a),
         eigenvalues: poles.iter().map(|p| [p.re, p.im]).collect(),
         stable,

@@ -9,7 +9,7 @@ use super::rows;
 use super::table::Entry;
 use crate::analysis::stability::{
     common_lyapunov, dwell_time, lyapunov_certificate, spectral_abscissa, verify_common, Common,
-    LinearModel, STATE_NAMES,
+    LinearModel,
 };
 
 /// The common-Lyapunov result over the contact modes of one gain mode.
@@ -31,7 +31,7 @@ pub(super) fn common_over_contact_modes(entries: &[&Entry], gname: &str) -> Comm
     let mut kept: Vec<usize> = lins.iter().flat_map(|l| l.kept.iter().copied()).collect();
     kept.sort();
     kept.dedup();
-    let states: Vec<&'static str> = kept.iter().map(|&k| STATE_NAMES[k]).collect();
+    let states: Vec<&'static str> = kept.iter().map(|&k| lins[0].names[k]).collect();
     let mats: Vec<DMatrix<f64>> = lins
         .iter()
         .map(|l| DMatrix::from_fn(kept.len(), kept.len(), |i, j| l.full[(kept[i], kept[j])]))

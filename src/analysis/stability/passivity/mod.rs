@@ -26,7 +26,7 @@ pub use sweep::{sweep, Sweep};
 pub(crate) use certificate::rat_rows;
 use serde::Serialize;
 
-use super::{eigen_analysis, OperatingPoint, STATE_NAMES};
+use super::{eigen_analysis, OperatingPoint};
 use crate::analysis::AnalysisError;
 use crate::sim::ClosedLoop;
 
@@ -103,7 +103,7 @@ pub fn passivity(
     Ok((
         Passivity {
             gain_mode: name.to_string(),
-            full_states: STATE_NAMES.to_vec(),
+            full_states: super::state_names(flat).to_vec(),
             minimal_order: m.order(),
             poles: poles.iter().map(|p| [p.re, p.im]).collect(),
             nu_sdp,

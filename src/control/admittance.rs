@@ -1,0 +1,248 @@
+//! Admittance control as ros2_control's `admittance_controller` computes it
+//! (ros-controls/ros2_controllers, `admittance_controller/include/admittance_controller/
+//! admittance_rule_impl.hpp`, `calculate_admittance_rule`), on the thesis' computed-torque
+//! inner loop through a task-space position servo (docs/controllers.md, "Admittance").
+
+use nalgebra::Vector2;
+use serde::Deserialize;
+
+use super::law::{self, Law, Setting, StateInfo};
+use super::{Gain, GainKind, Measurement, Reference, INTEGRATORS};
+use crate::error::{require_non_negative, ModelError};
+use crate::model::scalar::{c, Scalar};
+
+/// Per task axis i ∈ {n, t}, the admittance M ẍ_a + D ẋ_a + K (x − x_r) = s (F_ext − F_ref),
+/// with F_ext = −F the force the environment exerts on the tool (F is the force on the
+/// environment, docs/conventions.md), so that
+///
+/// a_i = [−s_i (F_i − F_d,i) − D_i w_i − K_i (x_i − x_r,i)] / M_i − c_v,i w_i,
+///
+/// D_i = 2 ζ_i √(M_i K_i) (so D = 0 where K = 0, as ros2_control has it), s_i = 1 on a selected
+/// axis and 0 elsewhere, x the measured position, x_r the reference and c_v the velocity
+/// damping (ros2_control's `joint_damping`, applied there in joint space, here on the task
+/// axis). States z = [p_n, p_t, w_n, w_t]: the admittance offset p (m) and its rate w (m/s),
+/// ż = [w, a]. The offset reference x_c = x_r + p, ẋ_c = ẋ_r + w, ẍ_c = ẍ_r + a is tracked by
+/// the position servo v = ẍ_c + k_p (x_c − x) + k_d (ẋ_c − ẋ) on the computed-torque loop (3.5),
+/// which stands for the position-controlled arm ros2_control commands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Admittance {
+    /// M, kg.
+    pub mass: Vector2<f64>,
+    /// ζ, dimensionless.
+    pub damping_ratio: Vector2<f64>,
+    /// K, N/m.
+    pub stiffness: Vector2<f64>,
+    /// c_v, 1/s.
+    pub velocity_damping: Vector2<f64>,
+    /// s: true where the measured force enters.
+    pub selected_axes: [bool; 2],
+    /// F_d, N (the force the tool should exert, the wrench reference's negative).
+    pub desired_force: Vector2<f64>,
+    /// The position servo's k_p (1/s²) and k_d (1/s).
+    pub servo_kp: Vector2<f64>,
+    pub servo_kd: Vector2<f64>,
+}
+
+/// `kind = "admittance"`: ros2_control's admittance parameters on the two task axes (n, t),
+/// with their defaults where ros2_control has one.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdmittanceTable {
+    /// `admittance.mass`, kg (ros2_control's bounds: 1e-4 to 1e6).
+    pub mass: [f64; 2],
+    /// `admittance.damping_ratio` ζ = D / (2 √(M K)).
+    pub damping_ratio: [f64; 2],
+    /// `admittance.stiffness`, N/m.
+    pub stiffness: [f64; 2],
+    /// `admittance.selected_axes`.
+    #[serde(default = "both")]
+    pub selected_axes: [bool; 2],
+    /// `admittance.joint_damping`, here on the task axes, 1/s (ros2_control's default 5).
+    #[serde(default = "joint_damping")]
+    pub velocity_damping: f64,
+    pub desired_force_kgf: Option<[f64; 2]>,
+    pub desired_force: Option<[f64; 2]>,
+    /// The position servo under the admittance, 1/s² and 1/s (default: simulation 5's
+    /// position loop, 400 and 40, critically damped at 20 rad/s).
+    #[serde(default = "servo_kp")]
+    pub servo_kp: [f64; 2],
+    #[serde(default = "servo_kd")]
+    pub servo_kd: [f64; 2],
+}
+
+fn both() -> [bool; 2] {
+    [true, true]
+}
+fn joint_damping() -> f64 {
+    5.0
+}
+fn servo_kp() -> [f64; 2] {
+    [400.0, 400.0]
+}
+fn servo_kd() -> [f64; 2] {
+    [40.0, 40.0]
+}
+
+/// ros2_control's bounds on `admittance.mass`, kg.
+const MASS_BOUNDS: (f64, f64) = (1e-4, 1e6);
+
+impl Admittance {
+    /// M, kg.
+    pub const MASS: GainKind = GainKind::new("mass", "kg");
+    /// ζ.
+    pub const DAMPING_RATIO: GainKind = GainKind::new("damping_ratio", "1");
+    /// K, N/m.
+    pub const STIFFNESS: GainKind = GainKind::new("stiffness", "N/m");
+    /// c_v, 1/s.
+    pub const VELOCITY_DAMPING: GainKind = GainKind::new("velocity_damping", "1/s");
+    /// The servo's k_p, 1/s².
+    pub const SERVO_KP: GainKind = GainKind::new("servo_kp", "1/s²");
+    /// The servo's k_d, 1/s.
+    pub const SERVO_KD: GainKind = GainKind::new("servo_kd", "1/s");
+
+    /// D_i = 2 ζ_i √(M_i K_i), N·s/m.
+    pub fn damping(&self) -> Vector2<f64> {
+        Vector2::from_fn(|i, _| {
+            2.0 * self.damping_ratio[i] * (self.mass[i] * self.stiffness[i]).sqrt()
+        })
+    }
+
+    /// The admittance's acceleration a (m/s²) from the reference, the measurement and the
+    /// states z = [p, w].
+    pub fn acceleration<T: Scalar>(
+        &self,
+        r: &Reference<T>,
+        m: &Measurement<T>,
+        z: &[T; INTEGRATORS],
+    ) -> Vector2<T> {
+        let fd = r.desired_force(&self.desired_force);
+        let d = self.damping();
+        Vector2::from_fn(|i, _| {
+            let w = z[2 + i];
+            let force = if self.selected_axes[i] {
+                -(m.f[i] - fd[i])
+            } else {
+                T::zero()
+            };
+            (force - c::<T>(d[i]) * w - c::<T>(self.stiffness[i]) * (m.x[i] - r.x[i]))
+                / c(self.mass[i])
+                - c::<T>(self.velocity_damping[i]) * w
+        })
+    }
+}
+
+impl Law for Admittance {
+    type Table = AdmittanceTable;
+    const MODES: &'static [&'static str] = &["admittance"];
+    const STATES: [StateInfo; INTEGRATORS] = [
+        StateInfo {
+            name: "p_an",
+            unit: "m",
+            scale: 1e-5,
+        },
+        StateInfo {
+            name: "p_at",
+            unit: "m",
+            scale: 1e-5,
+        },
+        StateInfo {
+            name: "w_an",
+            unit: "m/s",
+            scale: 1e-5,
+        },
+        StateInfo {
+            name: "w_at",
+            unit: "m/s",
+            scale: 1e-5,
+        },
+    ];
+    const GAINS: &'static [GainKind] = &[
+        Self::MASS,
+        Self::DAMPING_RATIO,
+        Self::STIFFNESS,
+        Self::VELOCITY_DAMPING,
+        Self::SERVO_KP,
+        Self::SERVO_KD,
+    ];
+
+    fn from_table(t: &AdmittanceTable, _at: &Setting) -> Result<Self, ModelError> {
+        let mass = law::pair("mass", t.mass, true)?;
+        for (i, m) in mass.iter().enumerate() {
+            if !(MASS_BOUNDS.0..=MASS_BOUNDS.1).contains(m) {
+                return Err(ModelError::invalid(
+                    format!("mass[{i}]"),
+                    m,
+                    "must lie in [1e-4, 1e6] kg (ros2_control's bounds)",
+                ));
+            }
+        }
+        let c_v = require_non_negative("velocity_damping", t.velocity_damping)?;
+        Ok(Admittance {
+            mass,
+            damping_ratio: law::pair("damping_ratio", t.damping_ratio, false)?,
+            stiffness: law::pair("stiffness", t.stiffness, false)?,
+            velocity_damping: Vector2::new(c_v, c_v),
+            selected_axes: t.selected_axes,
+            desired_force: law::force_pair("desired_force", t.desired_force_kgf, t.desired_force)?,
+            servo_kp: law::pair("servo_kp", t.servo_kp, true)?,
+            servo_kd: law::pair("servo_kd", t.servo_kd, true)?,
+        })
+    }
+
+    /// The servo's v on the offset reference, and ż = [w, a].
+    fn command<T: Scalar>(
+        &self,
+        _mode: usize,
+        r: &Reference<T>,
+        m: &Measurement<T>,
+        z: &[T; INTEGRATORS],
+    ) -> (Vector2<T>, [T; INTEGRATORS]) {
+        let a = self.acceleration(r, m, z);
+        let v = Vector2::from_fn(|i, _| {
+            let (p, w) = (z[i], z[2 + i]);
+            r.xdd[i]
+                + a[i]
+                + c::<T>(self.servo_kp[i]) * (r.x[i] + p - m.x[i])
+                + c::<T>(self.servo_kd[i]) * (r.xd[i] + w - m.xd[i])
+        });
+        (v, [z[2], z[3], a[0], a[1]])
+    }
+
+    fn gain_mut(&mut self, _mode: usize, gain: Gain) -> Option<&mut f64> {
+        let m = match gain.kind {
+            Self::MASS => &mut self.mass,
+            Self::DAMPING_RATIO => &mut self.damping_ratio,
+            Self::STIFFNESS => &mut self.stiffness,
+            Self::VELOCITY_DAMPING => &mut self.velocity_damping,
+            Self::SERVO_KP => &mut self.servo_kp,
+            Self::SERVO_KD => &mut self.servo_kd,
+            _ => return None,
+        };
+        law::entry(m, gain.axis)
+    }
+
+    fn with_desired_force(&self, fd: Vector2<f64>) -> Self {
+        Admittance {
+            desired_force: fd,
+            ..*self
+        }
+    }
+
+    /// The offset p absorbs a change of the servo's v: ∂v/∂p = k_p.
+    fn absorber(&self, _mode: usize, axis: usize) -> Option<(usize, f64)> {
+        Some((axis, self.servo_kp[axis]))
+    }
+
+    /// ros2_control's semi-implicit Euler over one period T: w ← w + T a, then p ← p + T w
+    /// with the new w, i.e. p ← p + T ṗ + T² a (ṗ = w at the sample).
+    fn step<T: Scalar>(
+        &self,
+        z: &[T; INTEGRATORS],
+        zdot: &[T; INTEGRATORS],
+        period: f64,
+    ) -> [T; INTEGRATORS] {
+        let h = c::<T>(period);
+        let w = [z[2] + h * zdot[2], z[3] + h * zdot[3]];
+        [z[0] + h * w[0], z[1] + h * w[1], w[0], w[1]]
+    }
+}
