@@ -11,7 +11,9 @@ pub const ANALYSIS_SCHEMA: &str = "deburr.analysis/2";
 
 /// The unit of every numeric field, by its path (`[]` an array's elements). "1": a pure number.
 /// State vectors and matrices over states are in the states' units: n, t in m; n_dot, t_dot in
-/// m/s; int_e_pn, int_e_pt in m·s; int_e_fn, int_e_ft in N·s.
+/// m/s; the controller's integrator states in the units it gives them (`control::Law::STATES`:
+/// int_e_pn, int_e_pt in m·s and int_e_fn, int_e_ft in N·s for the thesis' controllers; p_a in
+/// m and w_a in m/s for the admittance).
 pub const ANALYSIS_UNITS: &[(&str, &str)] = &[
     ("verdict.task_duration_s", "s"),
     ("verdict.modes[].abscissa_per_s", "1/s"),

@@ -69,6 +69,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "sim10-thesis-map",
         include_str!("../../scenarios/sim10-thesis-map.toml"),
     ),
+    (
+        "admittance5",
+        include_str!("../../scenarios/admittance5.toml"),
+    ),
 ];
 
 /// The ten simulations of chapter IV, in order.

@@ -24,7 +24,7 @@ const DURATION: f64 = 2.0;
 const FROM: f64 = 1.0;
 
 /// Mean e_n and max |e_n| (m) and the time-average F_n from the impulse (N) over [FROM, DURATION].
-fn stats(name: &str, friction: FrictionModel, period: Option<f64>) -> [f64; 3] {
+pub(crate) fn stats(name: &str, friction: FrictionModel, period: Option<f64>) -> [f64; 3] {
     let mut sc = scenario::load(name).unwrap();
     sc.closed_loop.friction = friction;
     sc.closed_loop.implementation = period.map(|t| Implementation::sampled(t).unwrap());

@@ -6,6 +6,7 @@ mod common;
 
 mod adaptive;
 mod adaptive_stability;
+mod admittance;
 mod claims_over_seeds;
 mod cli_analyze;
 mod cli_model;

@@ -124,7 +124,7 @@ fn route_difference(cl: &ClosedLoop, imp: &Implementation, op: &OperatingPoint) 
 /// spectral radii within 2e-5 (relative).
 #[test]
 fn simulator_route_matches_exponential_route() {
-    for name in ["sim1", "sim5", "sim6"] {
+    for name in ["sim1", "sim5", "sim6", "admittance5"] {
         let (_, flat, op) = setup(name);
         for branch in [Branch::PLUNGING, Branch::RETRACTING] {
             let cl = forced(&flat, branch);

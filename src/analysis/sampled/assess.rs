@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::certificate::{discrete_certificate, DiscreteCertificate};
 use super::discretise::{discrete_model, sampled_parts};
-use super::layout::SAMPLED_NAMES;
+use super::layout::sampled_names;
 use super::limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, Band,
     Limit,
@@ -243,7 +243,10 @@ fn analyse_mode(
     let (over, under) = model_error_margin(c, imp, op, gm).map_err(singular)?;
     let report = SampledModeReport {
         name,
-        states: kept.iter().map(|&k| SAMPLED_NAMES[k]).collect(),
+        states: kept
+            .iter()
+            .map(|&k| sampled_names(&c.controller)[k])
+            .collect(),
         a_d: (0..a.nrows())
             .map(|i| (0..a.ncols()).map(|j| a[(i, j)]).collect())
             .collect(),

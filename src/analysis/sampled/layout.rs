@@ -41,7 +41,8 @@ pub const PLANT_PART: [usize; 12] = [
     W_D + 3,
 ];
 
-/// Names of the states of w.
+/// Names of the states of w, with the thesis controllers' integrator states; [`sampled_names`]
+/// names a controller's own.
 pub const SAMPLED_NAMES: [&str; SAMPLED] = [
     "n",
     "t",
@@ -62,3 +63,13 @@ pub const SAMPLED_NAMES: [&str; SAMPLED] = [
     "delta_x_dot",
     "delta_y_dot",
 ];
+
+/// Names of the states of w for `controller`: [`SAMPLED_NAMES`] with its integrator states
+/// ([`crate::control::Law::STATES`]).
+pub fn sampled_names(controller: &crate::control::Controller) -> [&'static str; SAMPLED] {
+    let mut names = SAMPLED_NAMES;
+    for (name, s) in names[W_Z..].iter_mut().zip(controller.states()) {
+        *name = s.name;
+    }
+    names
+}

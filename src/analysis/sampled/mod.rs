@@ -32,7 +32,9 @@ pub use certificate::{
 pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
 };
-pub use layout::{NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z};
+pub use layout::{
+    sampled_names, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,
+};
 pub use limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
     sampled_class, stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,

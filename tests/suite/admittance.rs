@@ -1,0 +1,166 @@
+//! ros2_control's admittance rule (control/admittance.rs, docs/controllers.md "Admittance"):
+//! its equation against an independent statement of it, its semi-implicit Euler against the
+//! closed form of that integrator, the force it holds in contact (a physical law of its
+//! integral action), and the digital loop's convergence to the continuous loop as T → 0.
+
+use crate::friction_models::stats;
+use deburr::control::{Admittance, Controller, Law, Measurement, Reference, INTEGRATORS};
+use deburr::model::grinding::KGF;
+use deburr::model::robot::FrictionModel;
+use deburr::scenario;
+use nalgebra::{Matrix2, Vector2};
+use proptest::prelude::*;
+
+/// ros2_control's test parameters on one axis (admittance_controller/test/test_params.yaml:
+/// mass 5.5 kg, damping ratio 2.828427, stiffness 214.1 N/m), joint damping 5 1/s.
+fn ros2_test_law() -> Admittance {
+    Admittance {
+        mass: Vector2::new(5.5, 6.6),
+        damping_ratio: Vector2::new(2.828427, 2.828427),
+        stiffness: Vector2::new(214.1, 214.2),
+        velocity_damping: Vector2::new(5.0, 5.0),
+        selected_axes: [true, false],
+        desired_force: Vector2::new(40.0, 0.0),
+        servo_kp: Vector2::new(400.0, 400.0),
+        servo_kd: Vector2::new(40.0, 40.0),
+    }
+}
+
+proptest! {
+    /// ż = [w, a] with a = (s·(F_d − F) − D w − K (x − x_r))/M − c_v w, D = 2ζ√(MK) written
+    /// out here from ros2_control's calculate_admittance_rule, and the servo's v = ẍ_r + a +
+    /// k_p (x_r + p − x) + k_d (ẋ_r + w − ẋ), at random states, references and forces. Exact
+    /// to round-off (1e-12 relative): the same arithmetic in another order.
+    #[test]
+    fn admittance_rates_are_ros2s_rule(
+        p in prop::array::uniform2(-1e-3..1e-3f64),
+        w in prop::array::uniform2(-1e-2..1e-2f64),
+        x in prop::array::uniform2(0.3..0.5f64),
+        dx in prop::array::uniform2(-1e-3..1e-3f64),
+        xd in prop::array::uniform2(-0.02..0.02f64),
+        f in prop::array::uniform2(-80.0..80.0f64),
+    ) {
+        let law = ros2_test_law();
+        let r = Reference { x: Vector2::from(x), xd: Vector2::new(0.01, 0.0),
+            xdd: Vector2::new(0.1, -0.2), f_d: None };
+        let m = Measurement { x: Vector2::from(x) + Vector2::from(dx), xd: Vector2::from(xd),
+            f: Vector2::from(f) };
+        let z = [p[0], p[1], w[0], w[1]];
+        let (v, zdot) = law.command::<f64>(0, &r, &m, &z);
+        for i in 0..2 {
+            let d = 2.0 * law.damping_ratio[i] * (law.mass[i] * law.stiffness[i]).sqrt();
+            let s = if law.selected_axes[i] { 1.0 } else { 0.0 };
+            let a = (s * (law.desired_force[i] - f[i]) - d * w[i] - law.stiffness[i] * dx[i])
+                / law.mass[i] - law.velocity_damping[i] * w[i];
+            let v_ref = r.xdd[i] + a + law.servo_kp[i] * (p[i] - dx[i])
+                + law.servo_kd[i] * (r.xd[i] + w[i] - xd[i]);
+            prop_assert!((zdot[i] - w[i]).abs() <= 1e-15);
+            prop_assert!((zdot[2 + i] - a).abs() <= 1e-12 * a.abs().max(1.0), "a {} vs {}", zdot[2 + i], a);
+            prop_assert!((v[i] - v_ref).abs() <= 1e-12 * v_ref.abs().max(1.0), "v {} vs {}", v[i], v_ref);
+        }
+    }
+}
+
+/// With the servo ideal (x = x_r + p, ẋ = ẋ_r + w), no force error and ζ = c_v = 0, the rule is
+/// the undamped oscillator p̈ = −ω² p, ω² = K/M. ros2_control's semi-implicit Euler
+/// (w ← w + T a, then p ← p + T w) is then the linear map [p, w] ↦ [[1 − T²ω², T], [−Tω², 1]]
+/// [p, w], of determinant 1: its N-th power (by repeated squaring here) is what N steps of
+/// `Law::step` must give, and the amplitude stays within (1 + ωT) of the start, where the
+/// rectangle rule z += T ż grows it by (1 + ω²T²)^(N/2) (e^5 ≈ 148 for ω = 10 rad/s,
+/// T = 1 ms, N = 10⁵).
+#[test]
+fn semi_implicit_euler_is_ros2s_integrator_and_keeps_an_undamped_oscillation() {
+    let mut law = ros2_test_law();
+    law.damping_ratio = Vector2::zeros();
+    law.velocity_damping = Vector2::zeros();
+    law.mass = Vector2::new(2.0, 2.0);
+    law.stiffness = Vector2::new(200.0, 200.0); // ω = 10 rad/s
+    let (t, n, omega) = (1e-3, 100_000usize, 10.0f64);
+    let r = Reference {
+        x: Vector2::new(0.4, 0.1),
+        xd: Vector2::zeros(),
+        xdd: Vector2::zeros(),
+        f_d: None,
+    };
+    let mut z = [1e-3, 0.0, 0.0, 0.0];
+    let (mut peak, mut peak_rect) = (0.0f64, 0.0f64);
+    let mut z_rect = z;
+    for _ in 0..n {
+        let meas = |z: &[f64; INTEGRATORS]| Measurement {
+            x: r.x + Vector2::new(z[0], z[1]),
+            xd: Vector2::new(z[2], z[3]),
+            f: law.desired_force,
+        };
+        let (_, zdot) = law.command::<f64>(0, &r, &meas(&z), &z);
+        z = law.step(&z, &zdot, t);
+        let (_, zd_rect) = law.command::<f64>(0, &r, &meas(&z_rect), &z_rect);
+        z_rect = std::array::from_fn(|i| z_rect[i] + t * zd_rect[i]);
+        peak = peak.max(z[0].abs());
+        peak_rect = peak_rect.max(z_rect[0].abs());
+    }
+    // The closed form: the step matrix to the N-th power.
+    let step = Matrix2::new(1.0 - t * t * omega * omega, t, -t * omega * omega, 1.0);
+    let (mut pow, mut base, mut k) = (Matrix2::identity(), step, n);
+    while k > 0 {
+        if k & 1 == 1 {
+            pow *= base;
+        }
+        base *= base;
+        k >>= 1;
+    }
+    let expected = pow * Vector2::new(1e-3, 0.0);
+    assert!(
+        (z[0] - expected[0]).abs() <= 1e-9 * 1e-3 && (z[2] - expected[1]).abs() <= 1e-9 * 1e-2,
+        "after {n} steps: p = {:e}, w = {:e}; closed form {:e}, {:e}",
+        z[0],
+        z[2],
+        expected[0],
+        expected[1]
+    );
+    assert!(peak <= 1e-3 * (1.0 + omega * t), "peak {peak:e}");
+    assert!(
+        peak_rect > 100.0 * 1e-3,
+        "the rectangle rule would grow: {peak_rect:e}"
+    );
+}
+
+/// With K_n = 0 the normal axis integrates the force error (ẇ = (F_d − F)/M − c_v w, and
+/// ṗ = w): at rest w = 0 and ẇ = 0, so the time-average F_n over the cut is F_d. On the task of
+/// simulation 5 (`admittance5`, F_d = 5 kgf) the continuous run holds it within 0.5 %, and the
+/// force the sign of the rule makes (a wrong sign runs away from the surface, never cuts).
+#[test]
+fn admittance_holds_the_desired_force_on_simulation_5s_task() {
+    let sc = scenario::load("admittance5").unwrap();
+    let Controller::Admittance(a) = &sc.closed_loop.controller else {
+        panic!("admittance5 is not an admittance")
+    };
+    assert_eq!(a.damping()[0], 0.0, "D = 2ζ√(MK) = 0 where K = 0");
+    let [_, _, f_n] = stats("admittance5", FrictionModel::Thesis, None);
+    assert!(
+        (f_n - 5.0 * KGF).abs() <= 5e-3 * 5.0 * KGF,
+        "mean F_n {f_n} N against F_d {} N",
+        5.0 * KGF
+    );
+}
+
+/// The digital loop tends to the continuous loop as T → 0 for the admittance too, with its own
+/// integrator (semi-implicit Euler): at T = 1e-5 s within 1 µm in mean and max e_n and 0.5 % in
+/// mean F_n over 1–2 s, and no further than at T = 1e-4 s (the tolerances of
+/// tests/suite/friction_models.rs).
+#[test]
+fn admittance_digital_loop_converges_to_the_continuous_loop() {
+    let c = stats("admittance5", FrictionModel::Thesis, None);
+    let d4 = stats("admittance5", FrictionModel::Thesis, Some(1e-4));
+    let d5 = stats("admittance5", FrictionModel::Thesis, Some(1e-5));
+    let tol = [1e-6, 1e-6, 5e-3 * c[2].abs()];
+    for (k, what) in ["mean e_n", "max |e_n|", "mean F_n"].iter().enumerate() {
+        let (e4, e5) = ((d4[k] - c[k]).abs(), (d5[k] - c[k]).abs());
+        assert!(
+            e5 <= tol[k] && e5 <= e4 + 0.1 * tol[k],
+            "{what}: continuous {:e}, T = 1e-4 {:e}, T = 1e-5 {:e}",
+            c[k],
+            d4[k],
+            d5[k]
+        );
+    }
+}
