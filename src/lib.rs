@@ -2,8 +2,9 @@
 //! thesis *Position/force control of manipulators used for deburring and grinding*.
 //!
 //! Layout (docs/architecture.md): [`model`] (robot, contours, grinding force, edges,
-//! trajectories; scalar-generic) → control → simulation → analysis → records. The command-line
-//! interface lives in [`cli`].
+//! trajectories; scalar-generic) → control → simulation → analysis → records, with [`scenario`],
+//! [`sweep`] and [`study`] above them. The `deburr` binary's command-line interface is the
+//! binary's own (`src/cli/`): it parses, calls [`study`] and the layers, and prints.
 //!
 //! The model is written once and runs on `f64` and on dual numbers, so exact derivatives come
 //! from the code that simulates:
@@ -22,7 +23,6 @@
 //! ```
 
 pub mod analysis;
-pub mod cli;
 pub mod control;
 pub mod error;
 pub mod model;

@@ -1,5 +1,8 @@
-//! The `deburr` binary; everything lives in the library's `cli` module.
+//! The `deburr` binary: the command-line interface (`cli/`), which parses arguments, calls the
+//! library's studies and layers, and prints their results.
+
+mod cli;
 
 fn main() -> std::process::ExitCode {
-    deburr::cli::main()
+    cli::main()
 }

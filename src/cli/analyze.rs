@@ -1,18 +1,18 @@
 //! `deburr analyze`: the arguments of a scenario's stability assessment
-//! ([`crate::study::analyze_scenario`]), checked before the work, and its summary, JSON,
-//! certificates and Markdown reports ([`crate::record::stability_files`]) written all or none
+//! ([`deburr::study::analyze_scenario`]), checked before the work, and its summary, JSON,
+//! certificates and Markdown reports ([`deburr::record::stability_files`]) written all or none
 //! after it.
 
 use std::path::PathBuf;
 
 use super::implementation_flags::ImplementationFlags;
 use super::{create_dir, CliError};
-use crate::record::{
+use deburr::record::{
     analysis_json, certificate_files, deployment_row, sampled_files, sampled_summary,
     stability_files, stability_summary, FileError, DEPLOYMENT_HEADER,
 };
-use crate::scenario::{self, Scenario};
-use crate::study::analyze_scenario;
+use deburr::scenario::{self, Scenario};
+use deburr::study::analyze_scenario;
 
 /// Arguments of `deburr analyze`.
 #[derive(Debug, clap::Args)]

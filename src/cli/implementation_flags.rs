@@ -2,8 +2,8 @@
 //! implementation, validated into an [`Implementation`].
 
 use super::CliError;
-use crate::model::sensor::SensorFilter;
-use crate::sim::{Implementation, Noise};
+use deburr::model::sensor::SensorFilter;
+use deburr::sim::{Implementation, Noise};
 
 /// The digital implementation to analyse; each flag overrides the scenario's `[implementation]`.
 #[derive(Debug, Clone, Default, clap::Args)]
@@ -75,7 +75,7 @@ impl ImplementationFlags {
             (Some(r), _) if !(r.is_finite() && r > 0.0) => {
                 return Err(bad("--sample-rate", r, "must be finite and > 0 (Hz)"))
             }
-            (Some(r), _) if 1.0 / r < crate::sim::digital::MIN_SAMPLE_PERIOD => {
+            (Some(r), _) if 1.0 / r < deburr::sim::digital::MIN_SAMPLE_PERIOD => {
                 return Err(bad(
                     "--sample-rate",
                     r,

@@ -55,23 +55,23 @@ enum Command {
 pub enum CliError {
     /// A model-layer error (bad parameter file, bad value).
     #[error(transparent)]
-    Model(#[from] crate::error::ModelError),
+    Model(#[from] deburr::error::ModelError),
     /// A bad scenario.
     #[error(transparent)]
-    Scenario(#[from] crate::scenario::ScenarioError),
+    Scenario(#[from] deburr::scenario::ScenarioError),
     /// A run that failed.
     #[error("{scenario}: {source}")]
     Simulation {
         scenario: String,
         #[source]
-        source: crate::sim::SimError,
+        source: deburr::sim::SimError,
     },
     /// An assessment that could not be made.
     #[error("{scenario}: {source}")]
     Analysis {
         scenario: String,
         #[source]
-        source: crate::analysis::AnalysisError,
+        source: deburr::analysis::AnalysisError,
     },
     /// A scenario a study needs that is missing from, or did not run in, the runs it made.
     #[error("{scenario}: {reason}")]
@@ -81,13 +81,13 @@ pub enum CliError {
     Write { path: String, message: String },
     /// A bad sweep file or point.
     #[error(transparent)]
-    Sweep(#[from] crate::sweep::PointError),
+    Sweep(#[from] deburr::sweep::PointError),
     /// A check the command made that did not pass (`run --convergence`): its report is printed,
     /// then the reason, and the exit status is 1.
     #[error("{message}")]
     CheckFailed { report: String, message: String },
     /// A bad command-line value.
-    #[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
+    #[error("invalid {field} = {}: {rule}", deburr::number::tidy(value))]
     Argument {
         field: String,
         value: String,
@@ -95,11 +95,11 @@ pub enum CliError {
     },
 }
 
-impl From<crate::study::StudyError> for CliError {
+impl From<deburr::study::StudyError> for CliError {
     /// A study's error as the CLI's, keeping its exit status: bad input 2, a failed run or
     /// assessment 1.
-    fn from(e: crate::study::StudyError) -> Self {
-        use crate::study::StudyError as S;
+    fn from(e: deburr::study::StudyError) -> Self {
+        use deburr::study::StudyError as S;
         match e {
             S::Model(e) => CliError::Model(e),
             S::Scenario(e) => CliError::Scenario(e),
@@ -160,14 +160,14 @@ impl CliError {
 /// Writes `bytes` to `path` atomically (record::write_atomic), the error naming the path: one
 /// file on its own (a sweep's files, written as they come so the sweep can resume).
 pub(crate) fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    crate::record::write_atomic(path, bytes).map_err(|e| write_error(path, e))
+    deburr::record::write_atomic(path, bytes).map_err(|e| write_error(path, e))
 }
 
 /// A command's output files, written all or none (record::Batch), each path checked before any
 /// work is done.
 #[derive(Debug, Default)]
 pub(crate) struct Outputs {
-    batch: crate::record::Batch,
+    batch: deburr::record::Batch,
 }
 
 fn write_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
@@ -186,7 +186,7 @@ impl Outputs {
         if !parent.as_os_str().is_empty() && !parent.exists() {
             return Self::check_dir(flag, parent);
         }
-        crate::record::check_target(path)
+        deburr::record::check_target(path)
             .map(|_| ())
             .map_err(|e| CliError::Argument {
                 field: flag.to_string(),
@@ -214,7 +214,7 @@ impl Outputs {
         if !existing.is_dir() {
             return Err(bad(format!("{} is not a directory", existing.display())));
         }
-        crate::record::check_target(&existing.join("probe"))
+        deburr::record::check_target(&existing.join("probe"))
             .map(|_| ())
             .map_err(|e| bad(format!("cannot be written: {e}")))
     }
@@ -285,7 +285,7 @@ pub(crate) fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
 #[cfg(test)]
 mod tests {
     use super::{CliError, EXIT_BAD_INPUT};
-    use crate::study::StudyError;
+    use deburr::study::StudyError;
 
     /// A study missing one of its runs is failed work (exit 1) and says which scenario and why,
     /// not a simulation-setup error; a bad scenario stays bad input (exit 2).
@@ -302,7 +302,7 @@ mod tests {
             "sim7: did not run under law exact_arc: step size too small"
         );
         let bad = CliError::from(StudyError::Scenario(
-            crate::scenario::load("no_such_scenario").unwrap_err(),
+            deburr::scenario::load("no_such_scenario").unwrap_err(),
         ));
         assert_eq!(bad.exit_status(), EXIT_BAD_INPUT);
     }

@@ -6,7 +6,7 @@ use nalgebra::{Matrix2, Vector2};
 use serde::Serialize;
 
 use super::CliError;
-use crate::model::robot::{Manipulator, Scara, ScaraParams};
+use deburr::model::robot::{Manipulator, Scara, ScaraParams};
 
 /// Arguments of `deburr model`.
 #[derive(Debug, clap::Args)]
@@ -100,10 +100,11 @@ pub fn run(args: &ModelArgs) -> Result<String, CliError> {
     let params = match &args.robot {
         None => ScaraParams::berkeley(),
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| crate::error::ModelError::Io {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })?;
+            let text =
+                std::fs::read_to_string(path).map_err(|e| deburr::error::ModelError::Io {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                })?;
             ScaraParams::from_toml_str(&text, &path.display().to_string())?
         }
     };

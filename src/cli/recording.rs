@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::CliError;
-use crate::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
-use crate::record::{figure_title, plot_errors, plot_forces, record_run, RerunSink};
-use crate::scenario::Scenario;
-use crate::sim::{SolverStats, Trace};
+use deburr::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
+use deburr::record::{figure_title, plot_errors, plot_forces, record_run, RerunSink};
+use deburr::scenario::Scenario;
+use deburr::sim::{SolverStats, Trace};
 
 /// The Markdown the viewer's scenario view shows: title, summary, verdicts, the file.
 pub fn scenario_text(sc: &Scenario, summary: &Summary, outcomes: &[Outcome]) -> String {
@@ -50,7 +50,7 @@ pub fn own_outcomes(sc: &Scenario, trace: &Trace, stats: SolverStats) -> Vec<Out
     );
     evaluate_claims(&ClaimSet::thesis(), &runs)
         .into_iter()
-        .filter(|o| o.scenario == sc.name() && o.verdict != crate::analysis::Verdict::NotCheckable)
+        .filter(|o| o.scenario == sc.name() && o.verdict != deburr::analysis::Verdict::NotCheckable)
         .collect()
 }
 

@@ -2,9 +2,9 @@
 //! and the thesis' claims beside what we measure.
 
 use super::CliError;
-use crate::analysis::{ClaimSet, Summary, Verdict};
-use crate::model::grinding::ForceLaw;
-use crate::scenario;
+use deburr::analysis::{ClaimSet, Summary, Verdict};
+use deburr::model::grinding::ForceLaw;
+use deburr::scenario;
 
 /// Arguments of `deburr reproduce`.
 #[derive(Debug, clap::Args)]
@@ -60,20 +60,20 @@ fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError>
     }
     let claims = ClaimSet::thesis();
     let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
-    let facts = crate::study::claim_facts(&claims)?;
+    let facts = deburr::study::claim_facts(&claims)?;
     let seeds: Vec<u64> = (1..=n).collect();
     let bar = super::progress_bar(n * names.len() as u64, "runs (at most)");
     let table =
-        crate::sweep::seeds::claims_over_seeds(&claims, &names, &facts, &seeds, &|| bar.inc(1))?;
+        deburr::sweep::seeds::claims_over_seeds(&claims, &names, &facts, &seeds, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let md = crate::sweep::tables::claims_over_seeds_markdown(&table);
+    let md = deburr::sweep::tables::claims_over_seeds_markdown(&table);
     let mut text = md.clone();
     if let Some(dir) = out {
         let files = [
             ("claims_over_seeds.md", md),
             (
                 "claims_over_seeds.csv",
-                crate::sweep::tables::claims_over_seeds_csv(&table),
+                deburr::sweep::tables::claims_over_seeds_csv(&table),
             ),
         ];
         let mut outputs = super::Outputs::default();
@@ -111,7 +111,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         return over_seeds(n, args.out.as_deref());
     }
     let mut outputs = super::Outputs::default();
-    let crate::study::Reproduction {
+    let deburr::study::Reproduction {
         scenarios,
         runs,
         outcomes,
@@ -121,7 +121,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
             .scenarios(&scenario::THESIS_SCENARIOS)
             .len();
         let bar = super::progress_bar(n as u64, "scenarios run");
-        let r = crate::study::reproduce_with_law(args.law.law(), &|name| {
+        let r = deburr::study::reproduce_with_law(args.law.law(), &|name| {
             bar.set_message(name.to_string());
             bar.inc(1)
         });
@@ -139,9 +139,9 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
                 out += &format!(
                     "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12} µm {:>10} {:>7.1} ms\n",
                     sc.name(),
-                    s.f_n.mean / crate::model::grinding::KGF,
-                    s.f_n.max / crate::model::grinding::KGF,
-                    crate::number::Fixed(s.e_n.max_abs * 1e6, 3),
+                    s.f_n.mean / deburr::model::grinding::KGF,
+                    s.f_n.max / deburr::model::grinding::KGF,
+                    deburr::number::Fixed(s.e_n.max_abs * 1e6, 3),
                     s.solver.steps,
                     s.solver.wall_time_s * 1e3
                 );
@@ -207,7 +207,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         );
     }
     if let Some(dir) = &args.out {
-        let report = crate::record::reproduce_report(&summaries, &figures, &outcomes);
+        let report = deburr::record::reproduce_report(&summaries, &figures, &outcomes);
         let path = dir.join("report.md");
         outputs.add(&path, report.as_bytes())?;
         out += &format!(

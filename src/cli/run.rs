@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::CliError;
-use crate::analysis::{compare_traces, ColumnDifference, Summary};
-use crate::scenario::{self, Scenario, BUILTIN};
-use crate::sim::{Method, SolverStats, Trace};
+use deburr::analysis::Summary;
+use deburr::scenario::{self, Scenario, BUILTIN};
+use deburr::sim::{Method, SolverStats, Trace};
 
 /// Arguments of `deburr run`.
 #[derive(Debug, clap::Args)]
@@ -41,34 +41,18 @@ pub struct RunArgs {
     figures: Option<PathBuf>,
 }
 
-/// The stated convergence tolerance, relative to each output's range, as a multiple of rtol:
-/// an adaptive method's global error is typically 10–1000 times its local tolerance, and the
-/// forces differentiate the state (the plunge term multiplies v_n by 1.5e5 N·s/m).
-pub const CONVERGENCE_FACTOR: f64 = 1000.0;
-
-/// The convergence report: differences to a run at rtol/100, and the stated tolerance.
-#[derive(Debug, Clone, Serialize)]
-pub struct Convergence {
-    pub rtol: f64,
-    pub reference_rtol: f64,
-    /// A column passes when its relative difference is at most this (1000 × rtol).
-    pub tolerance: f64,
-    pub columns: Vec<ColumnDifference>,
-    pub passed: bool,
-}
-
 #[derive(Serialize)]
 struct RunReport<'a> {
     summary: &'a Summary,
     method: &'static str,
     rtol: f64,
-    convergence: Option<&'a Convergence>,
+    convergence: Option<&'a deburr::study::Convergence>,
 }
 
 /// Parses a method name.
 pub fn parse_method(s: &str) -> Result<Method, CliError> {
     s.parse()
-        .map_err(|e: crate::sim::UnknownMethod| CliError::Argument {
+        .map_err(|e: deburr::sim::UnknownMethod| CliError::Argument {
             field: "--method".into(),
             value: s.into(),
             rule: e.to_string(),
@@ -84,7 +68,7 @@ pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), 
     };
     let bar = super::progress_bar(len, "ms simulated");
     bar.set_prefix(format!("{} ", sc.name()));
-    let r = crate::study::run_scenario(sc, &mut |t| bar.set_position((t * 1000.0) as u64));
+    let r = deburr::study::run_scenario(sc, &mut |t| bar.set_position((t * 1000.0) as u64));
     bar.finish_and_clear();
     Ok(r?)
 }
@@ -122,7 +106,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     let r = args.rtol.unwrap_or(sc.options.rtol);
     sc.options.rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;
     if args.convergence {
-        let fine = sc.options.rtol / 100.0;
+        let fine = sc.options.rtol / deburr::study::REFERENCE_FACTOR;
         method.check_rtol(fine).map_err(|_| {
             bad_rtol(
                 sc.options.rtol,
@@ -138,43 +122,15 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
     let mut out = summary.to_text();
     let convergence = if args.convergence {
-        let mut fine = sc.clone();
-        fine.options.rtol = sc.options.rtol / 100.0;
-        let (reference, _) = run_scenario(&fine, false)?;
-        let columns = compare_traces(&trace, &reference);
-        let tolerance = CONVERGENCE_FACTOR * sc.options.rtol;
-        let passed = columns.iter().all(|c| c.passes(tolerance));
-        out += &format!(
-            "convergence: against rtol = {:.1e}; a column passes when max|diff| ≤ {tolerance:.1e} × \
-             max|value|, or is below its absolute floor (1 nm, 1 µN, 1 µN·m: round-off)\n",
-            fine.options.rtol
-        );
-        for c in &columns {
-            out += &format!(
-                "  {:<5} max|diff| = {:.3e}  (scale {:.3e}, relative {:.3e}) {}\n",
-                c.column,
-                c.max_abs,
-                c.scale,
-                c.relative,
-                if c.passes(tolerance) {
-                    "ok"
-                } else {
-                    "ABOVE TOLERANCE"
-                }
-            );
-        }
-        out += if passed {
-            "  all outputs converged within the stated tolerance\n"
-        } else {
-            "  some outputs differ by more than the stated tolerance\n"
-        };
-        Some(Convergence {
-            rtol: sc.options.rtol,
-            reference_rtol: fine.options.rtol,
-            tolerance,
-            columns,
-            passed,
-        })
+        let len = (sc.options.t_end * 1000.0) as u64;
+        let bar = super::progress_bar(len, "ms simulated");
+        bar.set_prefix(format!("{} at rtol/100 ", sc.name()));
+        let c =
+            deburr::study::convergence(&sc, &trace, &mut |t| bar.set_position((t * 1000.0) as u64));
+        bar.finish_and_clear();
+        let c = c?;
+        out += &c.to_text();
+        Some(c)
     } else {
         None
     };
@@ -195,10 +151,10 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         super::create_dir(dir)?;
         let (e, f) = super::recording::write_figures(&mut outputs, dir, &sc, &trace)?;
         let mut names = vec![e, f];
-        if let Some(est) = crate::analysis::estimation::loop_estimates(&sc.closed_loop, &trace) {
+        if let Some(est) = deburr::analysis::estimation::loop_estimates(&sc.closed_loop, &trace) {
             let name = format!("{}_estimates.svg", sc.name());
             let path = dir.join(&name);
-            let svg = crate::record::plot_estimates(
+            let svg = deburr::record::plot_estimates(
                 &format!("{}: the adaptive plan's estimate of Λm", sc.name()),
                 &est,
             )
@@ -257,7 +213,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
                 "{}: not converged: {} of {} outputs differ from the rtol = {:e} run by more than \
                  the stated tolerance",
                 sc.name(),
-                c.columns.iter().filter(|d| !d.passes(c.tolerance)).count(),
+                c.failures(),
                 c.columns.len(),
                 c.reference_rtol
             ),

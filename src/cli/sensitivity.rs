@@ -1,8 +1,8 @@
 //! `deburr sensitivity`: the ten scenarios and the thesis' claims under each force-law variant
-//! beside the thesis' law ([`crate::study::sensitivity`]; docs/model-sensitivity.md).
+//! beside the thesis' law ([`deburr::study::sensitivity`]; docs/model-sensitivity.md).
 
 use super::CliError;
-use crate::study::{sensitivity, LAWS};
+use deburr::study::{sensitivity, LAWS};
 
 /// Arguments of `deburr sensitivity`.
 #[derive(Debug, clap::Args)]

@@ -1,5 +1,5 @@
 //! `deburr sweep SPEC.toml --out DIR [--shard K/N]` and `deburr sweep merge DIR…`
-//! (docs/sweeps.md): parses, hands the work to `crate::sweep`, prints the verdict and the
+//! (docs/sweeps.md): parses, hands the work to `deburr::sweep`, prints the verdict and the
 //! aggregate.
 
 use std::path::{Path, PathBuf};
@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use super::{create_dir, progress_bar, write, CliError};
-use crate::scenario::BUILTIN;
-use crate::sweep::aggregate::{aggregate, claims, statuses, ClaimAggregate, MetricAggregate};
-use crate::sweep::identity::Shard;
-use crate::sweep::run::{collect, run_points, PointResult};
-use crate::sweep::tables::{aggregate_csv, claims_csv, results_csv, results_parquet, timings_csv};
-use crate::sweep::Sweep;
+use deburr::scenario::BUILTIN;
+use deburr::sweep::aggregate::{aggregate, claims, statuses, ClaimAggregate, MetricAggregate};
+use deburr::sweep::identity::Shard;
+use deburr::sweep::run::{collect, run_points, PointResult};
+use deburr::sweep::tables::{aggregate_csv, claims_csv, results_csv, results_parquet, timings_csv};
+use deburr::sweep::Sweep;
 
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -117,14 +117,14 @@ fn report(
         "metric", "unit", "n", "mean", "std", "p05", "p50", "p95"
     );
     for a in agg {
-        let unit = crate::analysis::describe(&a.metric).map_or("", |d| d.0);
+        let unit = deburr::analysis::describe(&a.metric).map_or("", |d| d.0);
         out += &format!(
             "{:<w$} {:>6} {:>5} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}\n",
             a.metric, unit, a.n, a.mean, a.std, a.quantiles[0], a.quantiles[2], a.quantiles[4]
         );
     }
     for a in agg {
-        if let Some((_, what)) = crate::analysis::describe(&a.metric) {
+        if let Some((_, what)) = deburr::analysis::describe(&a.metric) {
             out += &format!("  {}: {what}\n", a.metric);
         }
     }

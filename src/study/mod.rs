@@ -5,12 +5,14 @@
 
 mod assess;
 mod claims;
+mod convergence;
 mod reproduce;
 mod run;
 mod sensitivity;
 
 pub use assess::{analyze_sampled, analyze_scenario, SampledResult, ScenarioAnalysis};
 pub use claims::{claim_assessments, claim_facts, claim_facts_with_law};
+pub use convergence::{convergence, Convergence, CONVERGENCE_FACTOR, REFERENCE_FACTOR};
 pub use reproduce::{reproduce_all, reproduce_with_law, Reproduction};
 pub use run::run_scenario;
 pub use sensitivity::{sensitivity, sensitivity_table, LAWS};

@@ -262,6 +262,42 @@ fn cli_convergence_report_for_sim6() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The convergence study through the library (`study::convergence`): simulation 5 over 2 s
+/// against its run at rtol/100 converges within 1000 × rtol of every output's range; and the
+/// rule refuses a column above it (the same differences judged at a 1000 times tighter rtol,
+/// where the e_n column's relative difference exceeds the tolerance).
+#[test]
+fn convergence_study_through_the_library() {
+    use deburr::study::{convergence, run_scenario, Convergence, CONVERGENCE_FACTOR};
+    let mut sc = scenario::load("sim5").unwrap();
+    sc.options.t_end = 2.0;
+    let (trace, _) = run_scenario(&sc, &mut |_| {}).unwrap();
+    let c = convergence(&sc, &trace, &mut |_| {}).unwrap();
+    assert!(c.passed, "{}", c.to_text());
+    assert_eq!(c.reference_rtol, sc.options.rtol / 100.0);
+    assert_eq!(c.tolerance, CONVERGENCE_FACTOR * sc.options.rtol);
+    assert_eq!(c.failures(), 0);
+    let worst = c
+        .columns
+        .iter()
+        .filter(|d| d.max_abs > d.floor)
+        .map(|d| d.relative)
+        .fold(0.0, f64::max);
+    assert!(worst > 0.0, "the two runs differ somewhere");
+    // Judged at an rtol that puts the tolerance just below the largest relative difference.
+    let strict = Convergence::of(
+        0.5 * worst / CONVERGENCE_FACTOR,
+        c.reference_rtol,
+        c.columns,
+    );
+    assert!(
+        !strict.passed && strict.failures() >= 1,
+        "{}",
+        strict.to_text()
+    );
+    assert!(strict.to_text().contains("ABOVE TOLERANCE"));
+}
+
 /// The choices a scenario file names parse from those names with `FromStr` exactly as serde
 /// reads them from the file: every force law and friction model round-trips, and a name that is
 /// neither is refused by both.
