@@ -82,6 +82,9 @@ pub enum CliError {
     /// A bad sweep file or point.
     #[error(transparent)]
     Sweep(#[from] deburr::sweep::PointError),
+    /// A sweep's output directory that cannot be used or written.
+    #[error(transparent)]
+    Directory(#[from] deburr::sweep::directory::DirectoryError),
     /// A check the command made that did not pass (`run --convergence`): its report is printed,
     /// then the reason, and the exit status is 1.
     #[error("{message}")]
@@ -151,16 +154,11 @@ impl CliError {
             | CliError::Analysis { .. }
             | CliError::Incomplete { .. }
             | CliError::Write { .. }
-            | CliError::CheckFailed { .. } => 1,
+            | CliError::CheckFailed { .. }
+            | CliError::Directory(deburr::sweep::directory::DirectoryError::Write { .. }) => 1,
             _ => EXIT_BAD_INPUT,
         }
     }
-}
-
-/// Writes `bytes` to `path` atomically (record::write_atomic), the error naming the path: one
-/// file on its own (a sweep's files, written as they come so the sweep can resume).
-pub(crate) fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
-    deburr::record::write_atomic(path, bytes).map_err(|e| write_error(path, e))
 }
 
 /// A command's output files, written all or none (record::Batch), each path checked before any

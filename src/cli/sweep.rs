@@ -6,12 +6,11 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 
-use super::{create_dir, progress_bar, write, CliError};
-use deburr::scenario::BUILTIN;
-use deburr::sweep::aggregate::{aggregate, claims, statuses, ClaimAggregate, MetricAggregate};
+use super::{create_dir, progress_bar, CliError};
+use deburr::sweep::aggregate::{stability_counts, statuses};
+use deburr::sweep::directory::{self, Tables};
 use deburr::sweep::identity::Shard;
 use deburr::sweep::run::{collect, run_points, PointResult};
-use deburr::sweep::tables::{aggregate_csv, claims_csv, results_csv, results_parquet, timings_csv};
 use deburr::sweep::Sweep;
 
 #[derive(Debug, Args)]
@@ -45,38 +44,9 @@ enum SweepCommand {
     },
 }
 
-/// The sweep file's copy kept in the output directory, for resuming and merging.
-const SPEC_COPY: &str = "sweep.toml";
-
-/// The sweep file's text with a base given as a path made absolute, so the copy in the output
-/// directory still finds it.
-fn portable_spec(text: &str, sweep: &Sweep, spec: &Path) -> Result<String, CliError> {
-    if BUILTIN.iter().any(|(n, _)| *n == sweep.file.base) {
-        return Ok(text.to_string());
-    }
-    let dir = spec.parent().unwrap_or(Path::new("."));
-    let base =
-        std::fs::canonicalize(dir.join(&sweep.file.base)).map_err(|e| CliError::Argument {
-            field: "base".into(),
-            value: sweep.file.base.clone(),
-            rule: format!("must be a readable scenario file: {e}"),
-        })?;
-    let mut t: toml::Table = toml::from_str(text).expect("parsed once already");
-    t.insert(
-        "base".into(),
-        toml::Value::String(base.display().to_string()),
-    );
-    Ok(toml::to_string(&t).expect("a table serialises"))
-}
-
 /// The verdict line, the statuses and the aggregate, as printed.
-fn report(
-    sweep: &Sweep,
-    results: &[PointResult],
-    agg: &[MetricAggregate],
-    decided: &[ClaimAggregate],
-    dir: &Path,
-) -> String {
+fn report(sweep: &Sweep, results: &[PointResult], tables: &Tables, dir: &Path) -> String {
+    let (agg, decided) = (&tables.metrics, &tables.claims);
     let st = statuses(results);
     let ok = st.iter().find(|(s, _)| s == "ok").map_or(0, |(_, n)| *n);
     let mut out = format!(
@@ -90,21 +60,11 @@ fn report(
             .join(", ")
     );
     // A stability sweep's verdict: where the linearised loop is stable, per contact mode.
-    for (k, m) in sweep.file.metrics.iter().enumerate() {
-        if let Some(mode) = m.strip_prefix("spectral_abscissa_") {
-            let count = |f: &dyn Fn(f64) -> bool| {
-                results
-                    .iter()
-                    .filter(|r| r.metrics[k].is_some_and(f))
-                    .count()
-            };
-            out += &format!(
-                "stable while {mode} at {} of {} points (spectral abscissa < 0), marginal at {}\n",
-                count(&|a| a < 0.0),
-                results.len(),
-                count(&|a| a == 0.0)
-            );
-        }
+    for c in stability_counts(&sweep.file.metrics, results) {
+        out += &format!(
+            "stable while {} at {} of {} points (spectral abscissa < 0), marginal at {}\n",
+            c.mode, c.stable, c.points, c.marginal
+        );
     }
     let w = agg
         .iter()
@@ -145,27 +105,8 @@ fn report(
 }
 
 fn write_tables(sweep: &Sweep, results: &[PointResult], dir: &Path) -> Result<String, CliError> {
-    let agg = aggregate(&sweep.file.metrics, results);
-    let decided = claims(&sweep.file.claims, results);
-    // Everything computed first, then written.
-    let parquet = results_parquet(&sweep.file, results).map_err(|e| CliError::Write {
-        path: dir.join("results.parquet").display().to_string(),
-        message: e.to_string(),
-    })?;
-    let files = [
-        (
-            "results.csv",
-            results_csv(&sweep.file, results).into_bytes(),
-        ),
-        ("results.parquet", parquet),
-        ("timings.csv", timings_csv(results).into_bytes()),
-        ("aggregate.csv", aggregate_csv(&agg).into_bytes()),
-        ("claims.csv", claims_csv(&decided).into_bytes()),
-    ];
-    for (name, bytes) in &files {
-        write(&dir.join(name), bytes)?;
-    }
-    Ok(report(sweep, results, &agg, &decided, dir))
+    let tables = directory::write_tables(sweep, results, dir)?;
+    Ok(report(sweep, results, &tables, dir))
 }
 
 /// `deburr sweep`.
@@ -204,23 +145,9 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     })?;
     let dir = spec.parent().unwrap_or(Path::new("."));
     let sweep = Sweep::from_toml(&text, &spec.display().to_string(), dir)?;
-    let copy = portable_spec(&text, &sweep, spec)?;
+    let copy = directory::portable_spec(&text, &sweep, spec)?;
     create_dir(out)?;
-    let kept = out.join(SPEC_COPY);
-    match std::fs::read_to_string(&kept) {
-        Ok(old) if old != copy => {
-            return Err(CliError::Argument {
-                field: "--out".into(),
-                value: out.display().to_string(),
-                rule: format!(
-                    "holds results of a different sweep file ({} differs): use another directory",
-                    kept.display()
-                ),
-            })
-        }
-        Ok(_) => {}
-        Err(_) => write(&kept, copy.as_bytes())?,
-    }
+    directory::claim(out, &copy)?;
     let mine = sweep.points_in(shard);
     let bar = progress_bar(mine.len() as u64, "points");
     let resumed = run_points(&sweep, &mine, out, &|| bar.inc(1)).map_err(|e| CliError::Write {
@@ -257,12 +184,7 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
 }
 
 fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> {
-    let kept = dirs[0].join(SPEC_COPY);
-    let text = std::fs::read_to_string(&kept).map_err(|e| CliError::Argument {
-        field: "DIR".into(),
-        value: dirs[0].display().to_string(),
-        rule: format!("must hold a sweep's output ({SPEC_COPY}): {e}"),
-    })?;
+    let (text, kept) = directory::kept_spec(&dirs[0])?;
     let sweep = Sweep::from_toml(&text, &kept.display().to_string(), &dirs[0])?;
     let all: Vec<usize> = (0..sweep.points.len()).collect();
     let results = collect(&sweep, &all, dirs).map_err(|e| CliError::Argument {

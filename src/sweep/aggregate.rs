@@ -136,3 +136,41 @@ pub fn claims(ids: &[String], results: &[PointResult]) -> Vec<ClaimAggregate> {
         })
         .collect()
 }
+
+/// A stability sweep's verdict in one contact mode: at how many points the linearised loop is
+/// stable (spectral abscissa < 0) and marginal (= 0) there, of all points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StabilityCount {
+    /// The contact mode (`plunging`, `retracting`).
+    pub mode: &'static str,
+    pub stable: usize,
+    pub marginal: usize,
+    pub points: usize,
+}
+
+/// The verdict per contact mode of a sweep whose metrics (`names`, in the results' order)
+/// include a robustness map's spectral abscissae (analysis::stability::STABILITY_METRICS);
+/// none for another sweep.
+pub fn stability_counts(names: &[String], results: &[PointResult]) -> Vec<StabilityCount> {
+    use crate::analysis::stability::STABILITY_METRICS;
+    const MODES: [&str; 2] = ["plunging", "retracting"];
+    let mut out = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let Some(m) = (0..2).find(|&m| name == STABILITY_METRICS[m]) else {
+            continue;
+        };
+        let count = |f: &dyn Fn(f64) -> bool| {
+            results
+                .iter()
+                .filter(|r| r.metrics[k].is_some_and(f))
+                .count()
+        };
+        out.push(StabilityCount {
+            mode: MODES[m],
+            stable: count(&|a| a < 0.0),
+            marginal: count(&|a| a == 0.0),
+            points: results.len(),
+        });
+    }
+    out
+}

@@ -4,6 +4,7 @@
 
 pub mod aggregate;
 pub mod design;
+pub mod directory;
 pub mod identity;
 pub mod maps;
 pub mod path;

@@ -376,3 +376,73 @@ fn a_point_over_its_budget_is_reported_as_such() {
         assert!(e.to_string().contains("point_budget_s"), "{bad}: {e}");
     }
 }
+
+/// The output directory's protocol through the library (`sweep::directory`): a new directory
+/// takes the sweep file's copy, the same sweep may resume in it, another is refused with both
+/// paths named; a directory without a copy is no sweep's output.
+#[test]
+fn the_output_directory_belongs_to_one_sweep() {
+    use deburr::sweep::directory::{claim, kept_spec, DirectoryError, SPEC_COPY};
+    let dir = scratch("protocol");
+    assert!(matches!(
+        kept_spec(&dir),
+        Err(DirectoryError::NotASweep { .. })
+    ));
+    claim(&dir, "base = \"sim5\"\n").unwrap();
+    assert_eq!(kept_spec(&dir).unwrap().0, "base = \"sim5\"\n");
+    claim(&dir, "base = \"sim5\"\n").unwrap();
+    let e = claim(&dir, "base = \"sim6\"\n").unwrap_err();
+    assert_eq!(
+        e,
+        DirectoryError::OtherSweep {
+            dir: dir.clone(),
+            copy: dir.join(SPEC_COPY)
+        }
+    );
+    assert!(e
+        .to_string()
+        .contains("holds results of a different sweep file"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A stability sweep's verdict per contact mode counts the points by the sign of the spectral
+/// abscissa of that mode's column (< 0 stable, = 0 marginal, missing or > 0 neither), and a
+/// sweep without those columns has none.
+#[test]
+fn stability_counts_read_the_spectral_abscissae() {
+    use deburr::sweep::aggregate::stability_counts;
+    use deburr::sweep::run::PointResult;
+    let point = |a: [Option<f64>; 3]| PointResult {
+        index: 0,
+        id: String::new(),
+        values: vec![],
+        status: "ok".into(),
+        message: String::new(),
+        metrics: a.to_vec(),
+        claims: vec![],
+        wall_time_s: 0.0,
+    };
+    let names: Vec<String> = [
+        "f_n_mean",
+        "spectral_abscissa_retracting",
+        "spectral_abscissa_plunging",
+    ]
+    .map(String::from)
+    .to_vec();
+    let results = [
+        point([Some(1.0), Some(-2.0), Some(0.0)]),
+        point([Some(1.0), Some(3.0), Some(-1.0)]),
+        point([Some(1.0), None, Some(-1e-9)]),
+    ];
+    let c = stability_counts(&names, &results);
+    assert_eq!(c.len(), 2);
+    assert_eq!(
+        (c[0].mode, c[0].stable, c[0].marginal, c[0].points),
+        ("retracting", 1, 0, 3)
+    );
+    assert_eq!(
+        (c[1].mode, c[1].stable, c[1].marginal, c[1].points),
+        ("plunging", 2, 1, 3)
+    );
+    assert!(stability_counts(&names[..1], &results).is_empty());
+}
