@@ -34,3 +34,11 @@ pub mod study;
 pub mod sweep;
 
 pub use error::ModelError;
+
+// The surface most programs need, from the few modules that own it (examples/ uses these).
+pub use analysis::stability::{assess, Analysis};
+pub use analysis::{ClaimSet, Outcome, Summary, Tally, Verdict};
+pub use control::{Controller, Law};
+pub use scenario::{load, Scenario, ScenarioError};
+pub use sim::{simulate, ClosedLoop, Implementation, SimError, SolverOptions, Trace};
+pub use study::{analyze_scenario, reproduce_all, run_scenario, StudyError};

@@ -144,6 +144,38 @@ pub struct Outcome {
     pub measured: String,
 }
 
+/// The verdicts over a set of outcomes, and how many differ from the verdicts we stand behind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Tally {
+    pub claims: usize,
+    pub confirmed: usize,
+    pub contradicted: usize,
+    pub not_checkable: usize,
+    /// Outcomes whose verdict is not the expected one (reference-data/thesis_claims.toml).
+    pub unexpected: usize,
+}
+
+impl Tally {
+    /// Counts `outcomes`.
+    pub fn of(outcomes: &[Outcome]) -> Self {
+        let mut t = Tally {
+            claims: outcomes.len(),
+            ..Tally::default()
+        };
+        for o in outcomes {
+            match o.verdict {
+                Verdict::Confirmed => t.confirmed += 1,
+                Verdict::Contradicted => t.contradicted += 1,
+                Verdict::NotCheckable => t.not_checkable += 1,
+            }
+            if o.verdict != o.expected {
+                t.unexpected += 1;
+            }
+        }
+        t
+    }
+}
+
 /// Decides every claim from the runs by scenario name (facts of the stability analysis: none).
 pub fn evaluate_claims(set: &ClaimSet, runs: &BTreeMap<String, RunResult>) -> Vec<Outcome> {
     evaluate_claims_with_facts(set, runs, &BTreeMap::new())

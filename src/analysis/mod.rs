@@ -10,7 +10,7 @@ pub mod stability;
 mod summary;
 
 pub use claims::{
-    evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, Outcome, Verdict,
+    evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, Outcome, Tally, Verdict,
     CLAIMS_TOML,
 };
 pub use convergence::{compare_traces, ColumnDifference};

@@ -1,57 +1,25 @@
 //! Writing Rerun recordings, figures and the scenario text shown in the viewer.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::CliError;
-use deburr::analysis::{evaluate_claims, ClaimSet, Outcome, Summary};
-use deburr::record::{figure_title, plot_errors, plot_forces, record_run, RerunSink};
+use deburr::analysis::{Outcome, Summary};
+use deburr::record::{
+    figure_title, plot_errors, plot_forces, record_run, scenario_markdown, RerunSink,
+};
 use deburr::scenario::Scenario;
-use deburr::sim::{SolverStats, Trace};
+use deburr::sim::Trace;
 
-/// The Markdown the viewer's scenario view shows: title, summary, verdicts, the file.
+/// The Markdown the viewer's scenario view shows (record::scenario_markdown).
 pub fn scenario_text(sc: &Scenario, summary: &Summary, outcomes: &[Outcome]) -> String {
-    let mut s = format!(
-        "# {} — {}\n\nFrom `{}`.\n\n## Summary\n\n```\n{}```\n",
+    scenario_markdown(
         sc.name(),
-        sc.file.title,
-        sc.origin,
-        summary.to_text()
-    );
-    let mine: Vec<&Outcome> = outcomes
-        .iter()
-        .filter(|o| o.scenario == sc.name())
-        .collect();
-    if !mine.is_empty() {
-        s += "\n## Claims of the thesis\n\n";
-        for o in mine {
-            s += &format!(
-                "- **{}** `{}`: {}\n  - measured: {}\n",
-                o.verdict.label(),
-                o.id,
-                o.text,
-                o.measured
-            );
-        }
-    }
-    s += &format!(
-        "\n## Scenario file\n\n```toml\n{}\n```\n",
-        sc.source_text.trim_end()
-    );
-    s
-}
-
-/// The claims about this one scenario that its run alone decides.
-pub fn own_outcomes(sc: &Scenario, trace: &Trace, stats: SolverStats) -> Vec<Outcome> {
-    let mut runs = BTreeMap::new();
-    runs.insert(
-        sc.name().to_string(),
-        Ok((trace.clone(), stats, sc.force_limit)),
-    );
-    evaluate_claims(&ClaimSet::thesis(), &runs)
-        .into_iter()
-        .filter(|o| o.scenario == sc.name() && o.verdict != deburr::analysis::Verdict::NotCheckable)
-        .collect()
+        &sc.file.title,
+        &sc.origin,
+        &sc.source_text,
+        summary,
+        outcomes,
+    )
 }
 
 /// Records a run to a `.rrd` file (staged in `outputs`, renamed into place with the command's

@@ -2,7 +2,7 @@
 //! and the thesis' claims beside what we measure.
 
 use super::CliError;
-use deburr::analysis::{ClaimSet, Summary, Verdict};
+use deburr::analysis::ClaimSet;
 use deburr::model::grinding::ForceLaw;
 use deburr::scenario;
 
@@ -111,12 +111,7 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         return over_seeds(n, args.out.as_deref());
     }
     let mut outputs = super::Outputs::default();
-    let deburr::study::Reproduction {
-        scenarios,
-        runs,
-        outcomes,
-        ..
-    } = {
+    let reproduction = {
         let n = ClaimSet::thesis()
             .scenarios(&scenario::THESIS_SCENARIOS)
             .len();
@@ -128,38 +123,36 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         bar.finish_and_clear();
         r?
     };
+    let summaries = reproduction.summaries();
+    let tally = reproduction.tally();
+    let deburr::study::Reproduction {
+        scenarios,
+        runs,
+        outcomes,
+        ..
+    } = reproduction;
     let mut out = String::from(
         "scenario          F_n mean   F_n max   max|e_n| (after 1 s)   steps   wall\n",
     );
-    let mut summaries = Vec::new();
     for sc in &scenarios {
-        match &runs[sc.name()] {
-            Ok((trace, stats, limit)) => {
-                let s = Summary::of(sc.name(), trace, sc.transient, *limit, *stats);
-                out += &format!(
-                    "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12} µm {:>10} {:>7.1} ms\n",
-                    sc.name(),
-                    s.f_n.mean / deburr::model::grinding::KGF,
-                    s.f_n.max / deburr::model::grinding::KGF,
-                    deburr::number::Fixed(s.e_n.max_abs * 1e6, 3),
-                    s.solver.steps,
-                    s.solver.wall_time_s * 1e3
-                );
-                summaries.push(s);
-            }
-            Err(e) => out += &format!("{:<16} FAILED: {e}\n", sc.name()),
+        if let Err(e) = &runs[sc.name()] {
+            out += &format!("{:<16} FAILED: {e}\n", sc.name());
+        }
+        if let Some(s) = summaries.iter().find(|m| m.scenario == sc.name()) {
+            out += &format!(
+                "{:<16} {:>7.3} kgf {:>7.3} kgf {:>12} µm {:>10} {:>7.1} ms\n",
+                sc.name(),
+                s.f_n.mean / deburr::model::grinding::KGF,
+                s.f_n.max / deburr::model::grinding::KGF,
+                deburr::number::Fixed(s.e_n.max_abs * 1e6, 3),
+                s.solver.steps,
+                s.solver.wall_time_s * 1e3
+            );
         }
     }
     out += "\nclaims of the thesis: what it says, what we measure\n";
-    let (mut conf, mut contra, mut nc, mut unexpected) = (0, 0, 0, 0);
     for o in &outcomes {
-        match o.verdict {
-            Verdict::Confirmed => conf += 1,
-            Verdict::Contradicted => contra += 1,
-            Verdict::NotCheckable => nc += 1,
-        }
         let flag = if o.verdict != o.expected {
-            unexpected += 1;
             format!("  [expected {}]", o.expected.label())
         } else {
             String::new()
@@ -175,8 +168,8 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
         );
     }
     out += &format!(
-        "\n{} claims: {conf} confirmed, {contra} contradicted, {nc} not checkable; {unexpected} differ from the verdicts we stand behind\n",
-        outcomes.len()
+        "\n{} claims: {} confirmed, {} contradicted, {} not checkable; {} differ from the verdicts we stand behind\n",
+        tally.claims, tally.confirmed, tally.contradicted, tally.not_checkable, tally.unexpected
     );
     for dir in [&args.rerun, &args.out].into_iter().flatten() {
         super::create_dir(dir)?;

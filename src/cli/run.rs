@@ -171,7 +171,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         let text = super::recording::scenario_text(
             &sc,
             &summary,
-            &super::recording::own_outcomes(&sc, &trace, stats),
+            &deburr::study::own_outcomes(&sc, &trace, stats),
         );
         super::recording::write_recording(
             &mut outputs,

@@ -17,7 +17,7 @@ pub use chart::{figure_title, thesis_figure};
 pub use files::{check_target, write_atomic, Batch};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
 pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};
-pub use report::reproduce_report;
+pub use report::{reproduce_report, scenario_markdown};
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
 pub use sampled::{
     deployment_row, sampled_report, sampled_summary, sampled_verdict, z_pole_map_svg,

@@ -48,3 +48,37 @@ pub fn reproduce_report(
     }
     s
 }
+
+/// The Markdown a recording's scenario view shows: the title, the run's summary, the verdicts
+/// of the claims about the scenario `name` among `outcomes`, and the scenario file's text.
+pub fn scenario_markdown(
+    name: &str,
+    title: &str,
+    origin: &str,
+    source: &str,
+    summary: &Summary,
+    outcomes: &[Outcome],
+) -> String {
+    let mut s = format!(
+        "# {name} — {title}\n\nFrom `{origin}`.\n\n## Summary\n\n```\n{}```\n",
+        summary.to_text()
+    );
+    let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == name).collect();
+    if !mine.is_empty() {
+        s += "\n## Claims of the thesis\n\n";
+        for o in mine {
+            s += &format!(
+                "- **{}** `{}`: {}\n  - measured: {}\n",
+                o.verdict.label(),
+                o.id,
+                o.text,
+                o.measured
+            );
+        }
+    }
+    s += &format!(
+        "\n## Scenario file\n\n```toml\n{}\n```\n",
+        source.trim_end()
+    );
+    s
+}

@@ -117,3 +117,21 @@ fn sampled_facts(
         );
     }
 }
+
+/// The claims about scenario `sc` that its run alone decides (reference-data/thesis_claims.toml;
+/// a claim that needs another run or the stability analysis is left out).
+pub fn own_outcomes(
+    sc: &crate::scenario::Scenario,
+    trace: &crate::sim::Trace,
+    stats: crate::sim::SolverStats,
+) -> Vec<crate::analysis::Outcome> {
+    let mut runs = std::collections::BTreeMap::new();
+    runs.insert(
+        sc.name().to_string(),
+        Ok((trace.clone(), stats, sc.force_limit)),
+    );
+    crate::analysis::evaluate_claims(&crate::analysis::ClaimSet::thesis(), &runs)
+        .into_iter()
+        .filter(|o| o.scenario == sc.name() && o.verdict != crate::analysis::Verdict::NotCheckable)
+        .collect()
+}

@@ -20,6 +20,30 @@ pub struct Reproduction {
     pub assessments: BTreeMap<String, super::ScenarioAnalysis>,
 }
 
+impl Reproduction {
+    /// The summary of every scenario whose run ended, in the scenarios' order.
+    pub fn summaries(&self) -> Vec<crate::analysis::Summary> {
+        self.scenarios
+            .iter()
+            .filter_map(|sc| match &self.runs[sc.name()] {
+                Ok((trace, stats, limit)) => Some(crate::analysis::Summary::of(
+                    sc.name(),
+                    trace,
+                    sc.transient,
+                    *limit,
+                    *stats,
+                )),
+                Err(_) => None,
+            })
+            .collect()
+    }
+
+    /// The claims' verdicts counted.
+    pub fn tally(&self) -> crate::analysis::Tally {
+        crate::analysis::Tally::of(&self.outcomes)
+    }
+}
+
 /// Runs the ten simulations and every scenario a claim names (on up to four threads, each run
 /// deterministic), and decides the claims; `done` is called with each scenario's name as its run
 /// ends.

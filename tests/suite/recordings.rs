@@ -283,3 +283,35 @@ fn adaptive_recording_shows_the_estimate_beside_the_truth() {
     assert_eq!(d.scalars["estimates/mu_true"].len(), est.len());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The claims a run decides on its own, and the Markdown the viewer shows for it: for
+/// simulation 5, every outcome is about sim5 and decided (no "not checkable"), and the text holds
+/// the title, each outcome's id and verdict, and the scenario file.
+#[test]
+fn a_runs_own_claims_and_its_scenario_text() {
+    use deburr::analysis::{Summary, Verdict};
+    let sc = deburr::scenario::load("sim5").unwrap();
+    let (trace, stats) = deburr::study::run_scenario(&sc, &mut |_| {}).unwrap();
+    let own = deburr::study::own_outcomes(&sc, &trace, stats);
+    assert!(!own.is_empty());
+    assert!(own
+        .iter()
+        .all(|o| o.scenario == "sim5" && o.verdict != Verdict::NotCheckable));
+    let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
+    let md = deburr::record::scenario_markdown(
+        sc.name(),
+        &sc.file.title,
+        &sc.origin,
+        &sc.source_text,
+        &summary,
+        &own,
+    );
+    assert!(md.starts_with(&format!("# sim5 — {}", sc.file.title)));
+    for o in &own {
+        assert!(
+            md.contains(&format!("**{}** `{}`", o.verdict.label(), o.id)),
+            "{md}"
+        );
+    }
+    assert!(md.contains("## Scenario file") && md.contains(sc.source_text.trim_end()));
+}

@@ -41,6 +41,31 @@ fn claims_verdicts_hold() {
         );
     }
     assert!(outcomes.iter().any(|o| o.verdict == Verdict::Contradicted));
+    // The tally `deburr reproduce` prints counts the same outcomes.
+    let tally = deburr::analysis::Tally::of(&outcomes);
+    let count = |v: Verdict| outcomes.iter().filter(|o| o.verdict == v).count();
+    assert_eq!(
+        (
+            tally.claims,
+            tally.confirmed,
+            tally.contradicted,
+            tally.not_checkable,
+            tally.unexpected
+        ),
+        (
+            outcomes.len(),
+            count(Verdict::Confirmed),
+            count(Verdict::Contradicted),
+            count(Verdict::NotCheckable),
+            0
+        )
+    );
+    let mut flipped = outcomes.clone();
+    flipped[0].verdict = match flipped[0].expected {
+        Verdict::Confirmed => Verdict::Contradicted,
+        _ => Verdict::Confirmed,
+    };
+    assert_eq!(deburr::analysis::Tally::of(&flipped).unexpected, 1);
     // every thesis simulation has at least one claim
     for s in scenario::THESIS_SCENARIOS {
         assert!(
