@@ -6,6 +6,7 @@ mod closed_loop;
 pub mod digital;
 pub(crate) mod dopri5;
 mod method;
+mod run_context;
 mod solver;
 pub(crate) mod stiction;
 mod trace;

@@ -8,14 +8,14 @@ use diffsol::{
     NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
     OdeSolverStopReason, Vector,
 };
-use num_dual::Dual64;
 
-use super::adaptive::{Adaptive, Rates, ESTIMATOR_ATOL_SCALE};
-use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
+use super::adaptive::{Adaptive, ESTIMATOR_ATOL_SCALE};
+use super::closed_loop::{ClosedLoop, IMPULSE, STATES};
 use super::dopri5::dopri5_tableau;
-use super::stiction::{near_limit, Probe, Rule, Stiction};
-use super::trace::{Sample, Trace};
-use crate::control::{window_estimates, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
+use super::run_context::Ctx;
+use super::stiction::{Rule, Stiction};
+use super::trace::Trace;
+use crate::control::{GainSchedule, ESTIMATOR_STATES};
 use crate::model::edge::Edge;
 use crate::model::robot::FrictionModel;
 
@@ -110,14 +110,7 @@ pub enum SimError {
 }
 
 /// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.
-const BASE_ROOTS: usize = 4;
-
-/// Hysteresis bands of the force law's surfaces d = 0 (m), v_n = 0 and v_t = 0 (m/s): a
-/// crossing is an event once the variable is this far beyond the surface, so a motion that
-/// stays on a surface (v_n ≈ 0 while the plunge damping holds the tool) does not restart the
-/// solver at every step. Across v_n = 0 and v_t = 0 the force is continuous (a kink), and within
-/// the band it changes by at most 1.5e5 N·s/m × 1e-9 m/s = 1.5e-4 N.
-const BAND: [f64; 3] = [1e-12, 1e-9, 1e-9];
+pub(super) const BASE_ROOTS: usize = 4;
 
 /// Integrates the closed loop from `x0` at t = 0 and samples it every output interval: the
 /// continuous loop of the thesis, or, when the closed loop has an implementation, the digital
@@ -161,24 +154,26 @@ pub fn simulate(
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
         adaptive,
-        stiction: Some({
+        stiction: {
             let th = cl.arm.params().friction;
             let rule = match cl.friction {
                 FrictionModel::StickSlip => Rule::Threshold,
                 FrictionModel::Thesis => Rule::Filippov,
             };
             Stiction::new(rule, [th.th1, th.th2], &x0)
-        }),
+        },
     };
-    let nroots = ctx.stick_roots() + if ctx.stiction.is_some() { 2 } else { 0 };
+    let nroots = ctx.stick_roots() + 2;
     // The joints stiction holds at the start, and those it cannot, started, before the solver
     // first evaluates the roots.
     let mut x0 = x0;
-    if let Some(st) = &ctx.stiction {
+    {
         let mut full = x0.to_vec();
         full.resize(n, 0.0);
-        let y = st.settle(&full, &|y, stuck| ctx.probe(0.0, y, stuck));
-        st.clear();
+        let y = ctx
+            .stiction
+            .settle(&full, &|y, stuck| ctx.probe(0.0, y, stuck));
+        ctx.stiction.clear();
         x0.copy_from_slice(&y[..STATES]);
     }
     let atol: Vec<f64> = opts
@@ -207,9 +202,7 @@ pub fn simulate(
             if ctx.reset_integrators.get() {
                 y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
             }
-            if let Some(st) = &ctx.stiction {
-                st.apply(&mut y[..]);
-            }
+            ctx.stiction.apply(&mut y[..]);
         })
         .build();
     let mut problem = build.map_err(|e| SimError::Setup {
@@ -260,245 +253,6 @@ pub fn simulate(
     stats.jacobian_vector_products = ctx.jvp_evals.get();
     stats.wall_time_s = started.elapsed().as_secs_f64();
     Ok((trace, stats))
-}
-
-/// The shared, interior-mutable context of the closures: the discrete state and counters.
-struct Ctx<'a> {
-    cl: &'a ClosedLoop,
-    mode: Cell<usize>,
-    mode_since: Cell<f64>,
-    reset_integrators: Cell<bool>,
-    rhs_evals: Cell<usize>,
-    jvp_evals: Cell<usize>,
-    singular_at: Cell<Option<f64>>,
-    breaks: Vec<f64>,
-    /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
-    side: Cell<[bool; 3]>,
-    adaptive: Option<Adaptive>,
-    /// Under [`FrictionModel::StickSlip`], the joints' stick–slip phases; `None` under the
-    /// thesis' friction.
-    stiction: Option<Stiction>,
-}
-
-impl Ctx<'_> {
-    /// Index of the first stick–slip root (the two come last).
-    fn stick_roots(&self) -> usize {
-        BASE_ROOTS + self.breaks.len() + usize::from(self.adaptive.is_some())
-    }
-
-    /// The joints stiction holds now.
-    fn stuck(&self) -> [bool; 2] {
-        self.stiction.as_ref().map_or([false; 2], |s| s.stuck())
-    }
-
-    /// The stick–slip rule's [`Probe`] at the full state `x` with the joints in `stuck` held.
-    fn probe(&self, t: f64, x: &[f64], stuck: [bool; 2]) -> Option<Probe> {
-        self.rhs_held(t, x, stuck).ok().map(|(dx, aux, _)| Probe {
-            friction: aux.friction,
-            qdd: nalgebra::Vector2::new(dx[2], dx[3]),
-            near_limit: self.near_limit(&aux.tau_cmd),
-        })
-    }
-
-    /// [`near_limit`] of the commanded torque (N·m) with this arm's limits and friction.
-    fn near_limit(&self, tau_cmd: &nalgebra::Vector2<f64>) -> [bool; 2] {
-        let arm = &self.cl.arm;
-        let th = arm.params().friction;
-        let lim = crate::model::robot::Manipulator::torque_limits(arm);
-        near_limit(tau_cmd, [lim[0], lim[1]], [th.th1, th.th2])
-    }
-
-    /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
-    /// states, then the estimator's with an adaptive plan), the joints in `stuck` held: with an
-    /// adaptive plan that has its estimate, F_d is planned from it (eq. (4) of
-    /// proofs/adaptive_estimation.md).
-    fn rhs_held<T: crate::model::Scalar>(
-        &self,
-        t: f64,
-        x: &[T],
-        stuck: [bool; 2],
-    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
-        let s: [T; STATES] = std::array::from_fn(|i| x[i]);
-        let Some(a) = &self.adaptive else {
-            let at = super::closed_loop::Eval {
-                stuck,
-                ..super::closed_loop::Eval::mode(self.mode.get())
-            };
-            let (dx, aux) = self.cl.rhs_at(t, &s, &at)?;
-            return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
-        };
-        a.rates(self.cl, t, x, self.mode.get(), stuck)
-    }
-
-    /// [`Ctx::rhs_held`] with the joints stiction holds now.
-    fn closed_loop_rhs<T: crate::model::Scalar>(
-        &self,
-        t: f64,
-        x: &[T],
-    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
-        self.rhs_held(t, x, self.stuck())
-    }
-
-    fn eval(&self, t: f64, x: &[f64]) -> Option<Rates<f64>> {
-        match self.closed_loop_rhs(t, x) {
-            Ok(r) => Some(r),
-            Err(_) => {
-                if self.singular_at.get().is_none() {
-                    self.singular_at.set(Some(t));
-                }
-                None
-            }
-        }
-    }
-
-    fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
-        self.rhs_evals.set(self.rhs_evals.get() + 1);
-        match self.eval(t, x) {
-            Some((dx, _, de)) => {
-                y[..STATES].copy_from_slice(&dx);
-                let k = y.len() - STATES;
-                y[STATES..].copy_from_slice(&de[..k]);
-            }
-            None => y.iter_mut().for_each(|v| *v = f64::NAN),
-        }
-    }
-
-    /// J·v as the directional derivative of the right-hand side with a dual number. With an
-    /// adaptive plan the Jacobian is block lower-triangular: the loop's rates are
-    /// differentiated in the loop's states only, and F_d's dependence on the estimator's
-    /// states is left out (docs/adaptive.md, "The adaptive plan"). That block only speeds up
-    /// Newton's convergence, not the solution, which the error control sets
-    /// (`adaptive::the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5`); leaving it out makes
-    /// the estimator's columns free, −v_e/T_f, instead of a dual evaluation each.
-    fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
-        self.jvp_evals.set(self.jvp_evals.get() + 1);
-        let decay = self
-            .adaptive
-            .as_ref()
-            .map_or(0.0, |a| -1.0 / a.plan.forgetting);
-        for i in STATES..y.len() {
-            y[i] = decay * v[i];
-        }
-        if v[..STATES].iter().all(|vi| *vi == 0.0) {
-            y[..STATES].iter_mut().for_each(|yi| *yi = 0.0);
-            return;
-        }
-        let mut s = [Dual64::from(0.0); STATES + ESTIMATOR_STATES];
-        for (i, si) in s.iter_mut().enumerate().take(x.len()) {
-            *si = Dual64::new(x[i], if i < STATES { v[i] } else { 0.0 });
-        }
-        match self.closed_loop_rhs(t, &s[..x.len()]) {
-            Ok((dx, _, de)) => {
-                for i in 0..STATES {
-                    y[i] = dx[i].eps;
-                }
-                for i in STATES..y.len() {
-                    y[i] += de[i - STATES].eps;
-                }
-            }
-            Err(_) => y.iter_mut().for_each(|v| *v = f64::NAN),
-        }
-    }
-
-    /// Root functions: d, v_n, v_t, the schedule's switching function, s − s_k at the edge's
-    /// discontinuities.
-    fn roots(&self, t: f64, x: &[f64], g: &mut [f64]) {
-        let Some((_, aux, _)) = self.eval(t, x) else {
-            g.iter_mut().for_each(|v| *v = 1.0);
-            return;
-        };
-        let side = self.side.get();
-        let vals = [aux.depth, aux.v_n, aux.v_t];
-        for i in 0..3 {
-            // Hysteresis: a crossing counts once the variable is BAND[i] beyond the surface.
-            g[i] = if side[i] {
-                vals[i] + BAND[i]
-            } else {
-                vals[i] - BAND[i]
-            };
-        }
-        g[3] = self.switch_function(t, &aux);
-        for (k, b) in self.breaks.iter().enumerate() {
-            g[BASE_ROOTS + k] = aux.s - b;
-        }
-        if let Some(a) = &self.adaptive {
-            g[BASE_ROOTS + self.breaks.len()] = if a.ready.get() {
-                1.0
-            } else {
-                x[STATES + 1] - MIN_IMPULSE
-            };
-        }
-        if let Some(st) = &self.stiction {
-            let k = self.stick_roots();
-            let now = Probe {
-                friction: aux.friction,
-                qdd: nalgebra::Vector2::new(f64::NAN, f64::NAN),
-                near_limit: self.near_limit(&aux.tau_cmd),
-            };
-            g[k..k + 2].copy_from_slice(&st.roots(x, &now, &|y, stuck| self.probe(t, y, stuck)));
-        }
-    }
-
-    /// Position mode: F_n − threshold; force mode after the dwell: e_n − return_error; else 1.
-    fn switch_function(&self, t: f64, aux: &Aux<f64>) -> f64 {
-        match self.cl.controller.schedule() {
-            Some(s) => match self.mode.get() {
-                GainSchedule::POSITION => aux.f[0] - s.rule.threshold(),
-                _ if t - self.mode_since.get() >= s.rule.min_dwell => {
-                    aux.e[0] - s.rule.return_error
-                }
-                _ => 1.0,
-            },
-            None => 1.0,
-        }
-    }
-
-    fn sample(&self, t: f64, x: &[f64]) -> Option<Sample> {
-        let (_, aux, _) = self.eval(t, x)?;
-        let estimates = match &self.adaptive {
-            Some(a) if a.ready.get() => {
-                Some(window_estimates(&std::array::from_fn(|i| x[STATES + i])))
-            }
-            _ => None,
-        };
-        let tau = [aux.tau[0], aux.tau[1]];
-        Some(Sample {
-            t,
-            x: aux.y[0],
-            y: aux.y[1],
-            e_n: aux.e[0],
-            e_t: aux.e[1],
-            f_n: aux.f[0],
-            f_t: aux.f[1],
-            tau1: tau[0],
-            tau2: tau[1],
-            mode: self.mode.get(),
-            depth: aux.depth,
-            v_n: aux.v_n,
-            v_t: aux.v_t,
-            saturated: aux.saturated(),
-            q: [x[0], x[1]],
-            qd: [x[2], x[3]],
-            impulse: [x[IMPULSE], x[IMPULSE + 1]],
-            z: [x[4], x[5], x[6], x[7]],
-            f_sensor: [aux.f[0], aux.f[1]],
-            estimates,
-        })
-    }
-
-    /// A mode switch due now, if the schedule asks for one.
-    fn due_switch(&self, t: f64, x: &[f64]) -> Option<usize> {
-        let Some(s) = self.cl.controller.schedule() else {
-            return None;
-        };
-        let (_, aux, _) = self.eval(t, x)?;
-        s.next_mode(
-            self.mode.get(),
-            t - self.mode_since.get(),
-            aux.f[0],
-            aux.e[0],
-        )
-    }
 }
 
 /// The event loop around one diffsol solver.
@@ -612,9 +366,9 @@ where
                 } else {
                     BASE_ROOTS + 2
                 }] += 1;
-                if let (Some(st), true) = (&ctx.stiction, idx >= stick_roots) {
+                if idx >= stick_roots {
                     let y: Vec<f64> = solver.state().y.batch_as_slice(0).to_vec();
-                    st.event(&y, idx - stick_roots, &|y, stuck| {
+                    ctx.stiction.event(&y, idx - stick_roots, &|y, stuck| {
                         ctx.probe(t_now, y, stuck)
                     });
                 }
@@ -642,18 +396,17 @@ where
             }
             // Any joint the event or the switch leaves at or past its stick–slip surface, at
             // the state the reset makes.
-            if let Some(st) = &ctx.stiction {
+            {
                 let mut y = y;
                 if ctx.reset_integrators.get() {
                     y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
                 }
-                st.settle(&y, &|y, stuck| ctx.probe(t_now, y, stuck));
+                ctx.stiction
+                    .settle(&y, &|y, stuck| ctx.probe(t_now, y, stuck));
             }
             solver.apply_reset().map_err(|e| fail(t_now, e))?;
             ctx.reset_integrators.set(false);
-            if let Some(st) = &ctx.stiction {
-                st.clear();
-            }
+            ctx.stiction.clear();
             stop = next_stop(ctx, t_now);
             if stop > t_now {
                 solver.set_stop_time(stop).map_err(|e| fail(t_now, e))?;

@@ -49,6 +49,24 @@ pub struct Probe {
     pub near_limit: [bool; 2],
 }
 
+/// What the root functions read of the evaluation at the current state: the friction torques
+/// F_s (N·m) and which joints' commanded torques are near their limit ([`near_limit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Now {
+    pub friction: Vector2<f64>,
+    pub near_limit: [bool; 2],
+}
+
+impl Probe {
+    /// The part of the probe the root functions read.
+    pub fn now(&self) -> Now {
+        Now {
+            friction: self.friction,
+            near_limit: self.near_limit,
+        }
+    }
+}
+
 /// Whether each joint's commanded torque `tau_cmd` (N·m, before saturation) is within 2 th_i of
 /// its limit, so that the flip of its compensation at q̇_i = 0 can meet the limit on one side:
 /// the only place the thesis' friction can hold a joint (see [`Rule::Filippov`]).
@@ -132,7 +150,7 @@ impl Stiction {
     /// 0); under the Filippov rule that only while its torque is near its limit and q̈_i would
     /// point back at rest from both sides, else 1, so that a joint crossing q̇_i = 0 is no event at all
     /// (nor a restart of the solver).
-    pub fn roots(&self, x: &[f64], now: &Probe, probe: ProbeAt<'_>) -> [f64; 2] {
+    pub fn roots(&self, x: &[f64], now: &Now, probe: ProbeAt<'_>) -> [f64; 2] {
         let p = self.phases.get();
         std::array::from_fn(|i| match (p[i], self.rule) {
             (JointPhase::Stuck, Rule::Threshold) => self.th[i] - now.friction[i].abs(),
@@ -219,7 +237,7 @@ impl Stiction {
             let Some(now) = probe(&y, self.stuck()) else {
                 break;
             };
-            let g = self.roots(&y, &now, probe);
+            let g = self.roots(&y, &now.now(), probe);
             let Some(i) = (0..2).find(|&i| g[i] <= 0.0) else {
                 break;
             };

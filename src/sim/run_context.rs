@@ -1,0 +1,264 @@
+//! The context of one continuous run (`super::solver::simulate`): the closed loop, its
+//! discrete state (controller mode, contact sides, stuck joints) and counters, shared by the
+//! solver's closures through interior mutability, and what they evaluate from it: the
+//! right-hand side with an adaptive plan's estimator, the root functions of the events (contact
+//! surfaces, mode switches, edge discontinuities, stick–slip), the output samples, the schedule's
+//! switches.
+
+use std::cell::Cell;
+
+use num_dual::Dual64;
+
+use super::adaptive::{Adaptive, Rates};
+use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
+use super::solver::BASE_ROOTS;
+use super::stiction::{near_limit, Now, Probe, Stiction};
+use super::trace::Sample;
+use crate::control::{window_estimates, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
+
+/// Hysteresis bands of the force law's surfaces d = 0 (m), v_n = 0 and v_t = 0 (m/s): a
+/// crossing is an event once the variable is this far beyond the surface, so a motion that
+/// stays on a surface (v_n ≈ 0 while the plunge damping holds the tool) does not restart the
+/// solver at every step. Across v_n = 0 and v_t = 0 the force is continuous (a kink), and within
+/// the band it changes by at most 1.5e5 N·s/m × 1e-9 m/s = 1.5e-4 N.
+const BAND: [f64; 3] = [1e-12, 1e-9, 1e-9];
+
+/// The shared, interior-mutable context of the closures: the discrete state and counters.
+pub(super) struct Ctx<'a> {
+    pub(super) cl: &'a ClosedLoop,
+    pub(super) mode: Cell<usize>,
+    pub(super) mode_since: Cell<f64>,
+    pub(super) reset_integrators: Cell<bool>,
+    pub(super) rhs_evals: Cell<usize>,
+    pub(super) jvp_evals: Cell<usize>,
+    pub(super) singular_at: Cell<Option<f64>>,
+    pub(super) breaks: Vec<f64>,
+    /// For d, v_n, v_t: whether the variable is on the positive side of its surface.
+    pub(super) side: Cell<[bool; 3]>,
+    pub(super) adaptive: Option<Adaptive>,
+    /// The joints held at rest: by stiction under `stick_slip`, sliding at rest while saturated
+    /// under the thesis' friction (the rule of `super::stiction`).
+    pub(super) stiction: Stiction,
+}
+
+impl Ctx<'_> {
+    /// Index of the first stick–slip root (the two come last).
+    pub(super) fn stick_roots(&self) -> usize {
+        BASE_ROOTS + self.breaks.len() + usize::from(self.adaptive.is_some())
+    }
+
+    /// The joints stiction holds now.
+    pub(super) fn stuck(&self) -> [bool; 2] {
+        self.stiction.stuck()
+    }
+
+    /// The stick–slip rule's [`Probe`] at the full state `x` with the joints in `stuck` held.
+    pub(super) fn probe(&self, t: f64, x: &[f64], stuck: [bool; 2]) -> Option<Probe> {
+        self.rhs_held(t, x, stuck).ok().map(|(dx, aux, _)| Probe {
+            friction: aux.friction,
+            qdd: nalgebra::Vector2::new(dx[2], dx[3]),
+            near_limit: self.near_limit(&aux.tau_cmd),
+        })
+    }
+
+    /// [`near_limit`] of the commanded torque (N·m) with this arm's limits and friction.
+    pub(super) fn near_limit(&self, tau_cmd: &nalgebra::Vector2<f64>) -> [bool; 2] {
+        let arm = &self.cl.arm;
+        let th = arm.params().friction;
+        let lim = crate::model::robot::Manipulator::torque_limits(arm);
+        near_limit(tau_cmd, [lim[0], lim[1]], [th.th1, th.th2])
+    }
+
+    /// The closed loop's right-hand side in the current mode at the full state `x` (the loop's
+    /// states, then the estimator's with an adaptive plan), the joints in `stuck` held: with an
+    /// adaptive plan that has its estimate, F_d is planned from it (eq. (4) of
+    /// proofs/adaptive_estimation.md).
+    pub(super) fn rhs_held<T: crate::model::Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        stuck: [bool; 2],
+    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
+        let s: [T; STATES] = std::array::from_fn(|i| x[i]);
+        let Some(a) = &self.adaptive else {
+            let at = super::closed_loop::Eval {
+                stuck,
+                ..super::closed_loop::Eval::mode(self.mode.get())
+            };
+            let (dx, aux) = self.cl.rhs_at(t, &s, &at)?;
+            return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
+        };
+        a.rates(self.cl, t, x, self.mode.get(), stuck)
+    }
+
+    /// [`Ctx::rhs_held`] with the joints stiction holds now.
+    pub(super) fn closed_loop_rhs<T: crate::model::Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+    ) -> Result<Rates<T>, super::closed_loop::RhsError> {
+        self.rhs_held(t, x, self.stuck())
+    }
+
+    pub(super) fn eval(&self, t: f64, x: &[f64]) -> Option<Rates<f64>> {
+        match self.closed_loop_rhs(t, x) {
+            Ok(r) => Some(r),
+            Err(_) => {
+                if self.singular_at.get().is_none() {
+                    self.singular_at.set(Some(t));
+                }
+                None
+            }
+        }
+    }
+
+    pub(super) fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
+        self.rhs_evals.set(self.rhs_evals.get() + 1);
+        match self.eval(t, x) {
+            Some((dx, _, de)) => {
+                y[..STATES].copy_from_slice(&dx);
+                let k = y.len() - STATES;
+                y[STATES..].copy_from_slice(&de[..k]);
+            }
+            None => y.iter_mut().for_each(|v| *v = f64::NAN),
+        }
+    }
+
+    /// J·v as the directional derivative of the right-hand side with a dual number. With an
+    /// adaptive plan the Jacobian is block lower-triangular: the loop's rates are
+    /// differentiated in the loop's states only, and F_d's dependence on the estimator's
+    /// states is left out (docs/adaptive.md, "The adaptive plan"). That block only speeds up
+    /// Newton's convergence, not the solution, which the error control sets
+    /// (`adaptive::the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5`); leaving it out makes
+    /// the estimator's columns free, −v_e/T_f, instead of a dual evaluation each.
+    pub(super) fn jvp(&self, t: f64, x: &[f64], v: &[f64], y: &mut [f64]) {
+        self.jvp_evals.set(self.jvp_evals.get() + 1);
+        let decay = self
+            .adaptive
+            .as_ref()
+            .map_or(0.0, |a| -1.0 / a.plan.forgetting);
+        for i in STATES..y.len() {
+            y[i] = decay * v[i];
+        }
+        if v[..STATES].iter().all(|vi| *vi == 0.0) {
+            y[..STATES].iter_mut().for_each(|yi| *yi = 0.0);
+            return;
+        }
+        let mut s = [Dual64::from(0.0); STATES + ESTIMATOR_STATES];
+        for (i, si) in s.iter_mut().enumerate().take(x.len()) {
+            *si = Dual64::new(x[i], if i < STATES { v[i] } else { 0.0 });
+        }
+        match self.closed_loop_rhs(t, &s[..x.len()]) {
+            Ok((dx, _, de)) => {
+                for i in 0..STATES {
+                    y[i] = dx[i].eps;
+                }
+                for i in STATES..y.len() {
+                    y[i] += de[i - STATES].eps;
+                }
+            }
+            Err(_) => y.iter_mut().for_each(|v| *v = f64::NAN),
+        }
+    }
+
+    /// Root functions: d, v_n, v_t, the schedule's switching function, s − s_k at the edge's
+    /// discontinuities.
+    pub(super) fn roots(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        let Some((_, aux, _)) = self.eval(t, x) else {
+            g.iter_mut().for_each(|v| *v = 1.0);
+            return;
+        };
+        let side = self.side.get();
+        let vals = [aux.depth, aux.v_n, aux.v_t];
+        for i in 0..3 {
+            // Hysteresis: a crossing counts once the variable is BAND[i] beyond the surface.
+            g[i] = if side[i] {
+                vals[i] + BAND[i]
+            } else {
+                vals[i] - BAND[i]
+            };
+        }
+        g[3] = self.switch_function(t, &aux);
+        for (k, b) in self.breaks.iter().enumerate() {
+            g[BASE_ROOTS + k] = aux.s - b;
+        }
+        if let Some(a) = &self.adaptive {
+            g[BASE_ROOTS + self.breaks.len()] = if a.ready.get() {
+                1.0
+            } else {
+                x[STATES + 1] - MIN_IMPULSE
+            };
+        }
+        let k = self.stick_roots();
+        let now = Now {
+            friction: aux.friction,
+            near_limit: self.near_limit(&aux.tau_cmd),
+        };
+        g[k..k + 2].copy_from_slice(
+            &self
+                .stiction
+                .roots(x, &now, &|y, stuck| self.probe(t, y, stuck)),
+        );
+    }
+
+    /// Position mode: F_n − threshold; force mode after the dwell: e_n − return_error; else 1.
+    pub(super) fn switch_function(&self, t: f64, aux: &Aux<f64>) -> f64 {
+        match self.cl.controller.schedule() {
+            Some(s) => match self.mode.get() {
+                GainSchedule::POSITION => aux.f[0] - s.rule.threshold(),
+                _ if t - self.mode_since.get() >= s.rule.min_dwell => {
+                    aux.e[0] - s.rule.return_error
+                }
+                _ => 1.0,
+            },
+            None => 1.0,
+        }
+    }
+
+    pub(super) fn sample(&self, t: f64, x: &[f64]) -> Option<Sample> {
+        let (_, aux, _) = self.eval(t, x)?;
+        let estimates = match &self.adaptive {
+            Some(a) if a.ready.get() => {
+                Some(window_estimates(&std::array::from_fn(|i| x[STATES + i])))
+            }
+            _ => None,
+        };
+        let tau = [aux.tau[0], aux.tau[1]];
+        Some(Sample {
+            t,
+            x: aux.y[0],
+            y: aux.y[1],
+            e_n: aux.e[0],
+            e_t: aux.e[1],
+            f_n: aux.f[0],
+            f_t: aux.f[1],
+            tau1: tau[0],
+            tau2: tau[1],
+            mode: self.mode.get(),
+            depth: aux.depth,
+            v_n: aux.v_n,
+            v_t: aux.v_t,
+            saturated: aux.saturated(),
+            q: [x[0], x[1]],
+            qd: [x[2], x[3]],
+            impulse: [x[IMPULSE], x[IMPULSE + 1]],
+            z: [x[4], x[5], x[6], x[7]],
+            f_sensor: [aux.f[0], aux.f[1]],
+            estimates,
+        })
+    }
+
+    /// A mode switch due now, if the schedule asks for one.
+    pub(super) fn due_switch(&self, t: f64, x: &[f64]) -> Option<usize> {
+        let Some(s) = self.cl.controller.schedule() else {
+            return None;
+        };
+        let (_, aux, _) = self.eval(t, x)?;
+        s.next_mode(
+            self.mode.get(),
+            t - self.mode_since.get(),
+            aux.f[0],
+            aux.e[0],
+        )
+    }
+}
