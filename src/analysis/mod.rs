@@ -4,6 +4,7 @@ pub mod claims;
 mod convergence;
 mod error;
 pub mod estimation;
+pub mod exact;
 mod metrics;
 pub mod sampled;
 pub mod stability;

@@ -5,7 +5,6 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::certificate::{discrete_certificate, DiscreteCertificate};
 use super::discretise::{discrete_model, sampled_parts};
 use super::layout::sampled_names;
 use super::limits::{
@@ -16,6 +15,7 @@ use super::noise::{noise_gain, output_rows, NoiseGain};
 use super::period::sampled_point;
 use super::poles::{z_poles, ZPole};
 use super::robust::{box_operating_points, robust_box_at, RobustBox};
+use crate::analysis::exact::{discrete_certificate, DiscreteCertificate};
 use crate::analysis::stability::{
     operating_point, OperatingPoint, OperatingPointSpec, CONTACT_MODES,
 };

@@ -11,7 +11,6 @@
 //! which the limits' bisections use because it is cheap.
 
 mod assess;
-mod certificate;
 mod discretise;
 mod layout;
 mod limits;
@@ -22,12 +21,12 @@ mod period;
 mod poles;
 mod robust;
 
+pub use crate::analysis::exact::{
+    discrete_certificate, verify_discrete, DiscreteCertificate, DiscreteCertificateError,
+};
 pub use assess::{
     assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport, BOX_LAMBDA_FACTOR,
     BOX_MODEL_ERROR,
-};
-pub use certificate::{
-    discrete_certificate, verify_discrete, DiscreteCertificate, DiscreteCertificateError,
 };
 pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,

@@ -7,13 +7,13 @@ use nalgebra::DMatrix;
 use num_rational::BigRational;
 use serde::Serialize;
 
-use super::certificate::{decreases, DiscreteCertificate};
 use super::discretise::{discrete_model, sampled_parts};
 use super::limits::{is_stable, kept_matrix};
 use super::noise::discrete_lyapunov;
 use super::period::sampled_point;
 use super::poles::spectral_radius;
-use crate::analysis::stability::exact::{rat, rat_rows, round_bits};
+use crate::analysis::exact::{decreases, DiscreteCertificate};
+use crate::analysis::exact::{rat, rat_rows, round_bits};
 use crate::analysis::stability::{
     common_discrete_lyapunov, grid_operating_point, Common, OperatingPoint, OperatingPointSpec,
 };

@@ -114,7 +114,7 @@ pub fn verify_common_decay(p: &DMatrix<f64>, modes: &[DMatrix<f64>], alpha: f64)
         return false;
     };
     modes.iter().all(|a| {
-        let Some(a) = super::passivity::rat_rows(a) else {
+        let Some(a) = crate::analysis::exact::rat_rows(a) else {
             return false;
         };
         let c = Certificate {

@@ -5,7 +5,6 @@
 
 mod assess;
 mod blas;
-mod certificate;
 mod common;
 mod critical;
 mod eigen;
@@ -16,20 +15,13 @@ mod robustness;
 mod sdp;
 mod verdict;
 
-/// Exact rational arithmetic shared with the sampled-data certificates.
-pub(crate) mod exact {
-    pub(crate) use super::certificate::{
-        common_denominator, first_nonpositive_minor, rat, rational_from_json, rationals_from_json,
-        rationals_to_json, round_bits,
-    };
-    pub(crate) use super::passivity::rat_rows;
-}
-
+pub use crate::analysis::exact::{
+    lyapunov_certificate, verify_certificate, Certificate, CertificateError,
+};
 pub use assess::{
     assess, rebalanced, Analysis, Certificates, CommonReport, CriticalGain, ModeReport,
     CONTACT_MODES,
 };
-pub use certificate::{lyapunov_certificate, verify_certificate, Certificate, CertificateError};
 pub use common::{
     common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, verify_common_decay,
     Common,

@@ -6,12 +6,12 @@ use clarabel::solver::SupportedConeT;
 use nalgebra::DMatrix;
 use num_traits::ToPrimitive;
 
-use super::super::certificate::{rat, round_bits};
 use super::super::eigen_analysis;
 use super::super::sdp::{
     csc_from_columns, solve_sdp, svec, svec_index, symmetric_from, SdpOutcome,
 };
 use super::*;
+use crate::analysis::exact::{rat, rat_rows, round_bits};
 
 /// The port model scaled for the SDP: time by ω0 and gain by σ, both powers of four, so that
 /// Y_s(s) = Y(ω0 s)/σ exactly in floating point: A_s = A/ω0, B_s = B/√(ω0 σ), C_s = C/√(ω0 σ),

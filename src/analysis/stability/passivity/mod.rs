@@ -11,19 +11,17 @@
 //! and a rational P for which the matrix above is negative definite, verified exactly: it proves
 //! Y(jω) + Y(jω)ᴴ ⪰ 2ν_c I at every frequency.
 
-mod certificate;
 mod environment;
 mod kyp;
 mod port;
 mod sweep;
 
-pub use certificate::{verify_passivity, PassivityCertificate};
+pub use crate::analysis::exact::{verify_passivity, PassivityCertificate};
 pub use environment::{environment_passivity, impedance_floor, EnvironmentPassivity};
 pub use kyp::kyp;
 pub use port::{port_force_at, port_model, PortModel};
 pub use sweep::{sweep, Sweep};
 
-pub(crate) use certificate::rat_rows;
 use serde::Serialize;
 
 use super::{eigen_analysis, OperatingPoint};

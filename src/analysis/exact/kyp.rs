@@ -1,13 +1,13 @@
-//! Passivity certificates: rational P and ν_c, verified by exact LDLᵀ, and their JSON form.
+//! Passivity certificates (the KYP lemma): rational P and ν_c, verified by exact LDLᵀ, and their
+//! JSON form. The SDP that finds them is `analysis::stability::passivity::kyp`.
 
-use nalgebra::DMatrix;
 use num_rational::BigRational;
 use num_traits::{ToPrimitive, Zero};
 
-use super::super::certificate::{
-    first_nonpositive_pivot, rat, rational_from_json, rationals_from_json, rationals_to_json,
+use super::rational::{
+    first_nonpositive_pivot, rational_from_json, rationals_from_json, rationals_to_json,
 };
-use super::super::CertificateError;
+use super::CertificateError;
 
 /// A passivity certificate: the (scaled, rational) realisation, P and ν_c, such that
 /// P ≻ 0 and [AᵀP + PA, PB − Cᵀ; BᵀP − C, 2ν_c I − (D + Dᵀ)] ≺ 0. With the scales ω0 (rad/s)
@@ -22,13 +22,6 @@ pub struct PassivityCertificate {
     pub nu: BigRational,
     pub omega0: f64,
     pub sigma: f64,
-}
-
-/// A matrix's f64 entries as exact rationals, by rows; None if one is not finite.
-pub(crate) fn rat_rows(m: &DMatrix<f64>) -> Option<Vec<Vec<BigRational>>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| rat(m[(i, j)])).collect())
-        .collect()
 }
 
 /// Verifies a passivity certificate exactly (LDLᵀ pivots of P and of −M).
