@@ -37,7 +37,7 @@ pub use error::ModelError;
 
 // The surface most programs need, from the few modules that own it (examples/ uses these).
 pub use analysis::stability::{assess, Analysis};
-pub use analysis::{ClaimSet, Outcome, Summary, Tally, Verdict};
+pub use analysis::{ClaimSet, ClaimVerdict, Outcome, Summary, Tally};
 pub use control::{Controller, Law};
 pub use scenario::{load, Scenario, ScenarioError};
 pub use sim::{simulate, ClosedLoop, Implementation, SimError, SolverOptions, Trace};

@@ -58,7 +58,7 @@ pub struct Claim {
     /// What the thesis says.
     pub text: String,
     /// The verdict we stand behind (tests assert it).
-    pub expected: Verdict,
+    pub expected: ClaimVerdict,
     pub check: Check,
 }
 
@@ -113,19 +113,19 @@ pub enum Relation {
 /// A claim's verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Verdict {
+pub enum ClaimVerdict {
     Confirmed,
     Contradicted,
     NotCheckable,
 }
 
-impl Verdict {
+impl ClaimVerdict {
     /// As printed in the claims table.
     pub fn label(&self) -> &'static str {
         match self {
-            Verdict::Confirmed => "confirmed",
-            Verdict::Contradicted => "contradicted",
-            Verdict::NotCheckable => "not checkable",
+            ClaimVerdict::Confirmed => "confirmed",
+            ClaimVerdict::Contradicted => "contradicted",
+            ClaimVerdict::NotCheckable => "not checkable",
         }
     }
 }
@@ -139,8 +139,8 @@ pub struct Outcome {
     pub id: String,
     pub scenario: String,
     pub text: String,
-    pub verdict: Verdict,
-    pub expected: Verdict,
+    pub verdict: ClaimVerdict,
+    pub expected: ClaimVerdict,
     pub measured: String,
 }
 
@@ -164,9 +164,9 @@ impl Tally {
         };
         for o in outcomes {
             match o.verdict {
-                Verdict::Confirmed => t.confirmed += 1,
-                Verdict::Contradicted => t.contradicted += 1,
-                Verdict::NotCheckable => t.not_checkable += 1,
+                ClaimVerdict::Confirmed => t.confirmed += 1,
+                ClaimVerdict::Contradicted => t.contradicted += 1,
+                ClaimVerdict::NotCheckable => t.not_checkable += 1,
             }
             if o.verdict != o.expected {
                 t.unexpected += 1;
@@ -217,7 +217,7 @@ fn decide(
     c: &Claim,
     runs: &BTreeMap<String, RunResult>,
     facts: &BTreeMap<String, f64>,
-) -> (Verdict, String) {
+) -> (ClaimVerdict, String) {
     let get = |name: &str| -> Result<&(Trace, SolverStats, Option<f64>), String> {
         match runs.get(name) {
             Some(Ok(r)) => Ok(r),
@@ -231,13 +231,13 @@ fn decide(
     };
     let yes = |b: bool| {
         if b {
-            Verdict::Confirmed
+            ClaimVerdict::Confirmed
         } else {
-            Verdict::Contradicted
+            ClaimVerdict::Contradicted
         }
     };
     match &c.check {
-        Check::NotCheckable { reason } => (Verdict::NotCheckable, reason.clone()),
+        Check::NotCheckable { reason } => (ClaimVerdict::NotCheckable, reason.clone()),
         Check::Fact { key, min, max } => match facts.get(key) {
             Some(v) => {
                 let ok = min.is_none_or(|lo| *v >= lo) && max.is_none_or(|hi| *v <= hi);
@@ -247,20 +247,23 @@ fn decide(
                 )
             }
             None if key.contains("/critical:") => (
-                Verdict::Contradicted,
+                ClaimVerdict::Contradicted,
                 format!("{key}: no critical value (stable however large the gain, up to 1e6×)"),
             ),
-            None => (Verdict::NotCheckable, format!("{key} was not analysed")),
+            None => (
+                ClaimVerdict::NotCheckable,
+                format!("{key} was not analysed"),
+            ),
         },
         Check::NoResult => match get(&c.scenario) {
             Ok((_, stats, _)) => (
-                Verdict::Contradicted,
+                ClaimVerdict::Contradicted,
                 format!(
                     "completes: {} steps in {:.3} s wall time",
                     stats.steps, stats.wall_time_s
                 ),
             ),
-            Err(e) => (Verdict::Confirmed, e),
+            Err(e) => (ClaimVerdict::Confirmed, e),
         },
         Check::Range {
             metric: m,
@@ -280,7 +283,7 @@ fn decide(
                     ),
                 )
             }
-            Err(e) => (Verdict::NotCheckable, e),
+            Err(e) => (ClaimVerdict::NotCheckable, e),
         },
         Check::Compare {
             metric: m,
@@ -314,7 +317,7 @@ fn decide(
                         ),
                     )
                 }
-                (Err(e), _) | (_, Err(e)) => (Verdict::NotCheckable, e),
+                (Err(e), _) | (_, Err(e)) => (ClaimVerdict::NotCheckable, e),
             }
         }
     }

@@ -11,8 +11,8 @@ pub mod stability;
 mod summary;
 
 pub use claims::{
-    evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, Outcome, Tally, Verdict,
-    CLAIMS_TOML,
+    evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, ClaimVerdict, Outcome,
+    Tally, CLAIMS_TOML,
 };
 pub use convergence::{compare_traces, ColumnDifference};
 pub use error::AnalysisError;

@@ -132,6 +132,8 @@ pub fn own_outcomes(
     );
     crate::analysis::evaluate_claims(&crate::analysis::ClaimSet::thesis(), &runs)
         .into_iter()
-        .filter(|o| o.scenario == sc.name() && o.verdict != crate::analysis::Verdict::NotCheckable)
+        .filter(|o| {
+            o.scenario == sc.name() && o.verdict != crate::analysis::ClaimVerdict::NotCheckable
+        })
         .collect()
 }

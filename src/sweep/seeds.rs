@@ -8,7 +8,7 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use crate::analysis::claims::RunResult;
-use crate::analysis::{evaluate_claims_with_facts, ClaimSet, Verdict};
+use crate::analysis::{evaluate_claims_with_facts, ClaimSet, ClaimVerdict};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::simulate;
 
@@ -41,7 +41,7 @@ pub struct ClaimsOverSeeds {
     /// The scenario each claim is about.
     pub scenarios: Vec<String>,
     /// verdicts[claim][seed index].
-    pub verdicts: Vec<Vec<Verdict>>,
+    pub verdicts: Vec<Vec<ClaimVerdict>>,
     /// The claims decided on runs of scenarios with random burrs: the others (no random burrs,
     /// or a fact of the stability analysis, which works on a flat edge) do not depend on the
     /// edge.
@@ -52,11 +52,11 @@ impl ClaimsOverSeeds {
     /// (confirmed, contradicted, not checkable) of claim k over the seeds.
     pub fn counts(&self, k: usize) -> (usize, usize, usize) {
         let v = &self.verdicts[k];
-        let n = |w: Verdict| v.iter().filter(|&&x| x == w).count();
+        let n = |w: ClaimVerdict| v.iter().filter(|&&x| x == w).count();
         (
-            n(Verdict::Confirmed),
-            n(Verdict::Contradicted),
-            n(Verdict::NotCheckable),
+            n(ClaimVerdict::Confirmed),
+            n(ClaimVerdict::Contradicted),
+            n(ClaimVerdict::NotCheckable),
         )
     }
 }

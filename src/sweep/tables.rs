@@ -163,11 +163,11 @@ pub fn results_parquet(
     Ok(bytes)
 }
 
-fn code(v: crate::analysis::Verdict) -> &'static str {
+fn code(v: crate::analysis::ClaimVerdict) -> &'static str {
     match v {
-        crate::analysis::Verdict::Confirmed => "confirmed",
-        crate::analysis::Verdict::Contradicted => "contradicted",
-        crate::analysis::Verdict::NotCheckable => "not_checkable",
+        crate::analysis::ClaimVerdict::Confirmed => "confirmed",
+        crate::analysis::ClaimVerdict::Contradicted => "contradicted",
+        crate::analysis::ClaimVerdict::NotCheckable => "not_checkable",
     }
 }
 
@@ -189,7 +189,7 @@ pub fn claims_over_seeds_csv(t: &super::seeds::ClaimsOverSeeds) -> String {
 /// how many edges confirm it; a claim that seed 1 confirms and most edges do not is flagged, and
 /// the reverse.
 pub fn claims_over_seeds_markdown(t: &super::seeds::ClaimsOverSeeds) -> String {
-    use crate::analysis::Verdict;
+    use crate::analysis::ClaimVerdict;
     let n = t.seeds.len();
     let first = t.seeds.iter().position(|&s| s == 1);
     let (mut every, mut never, mut unchecked, mut fixed) = (0, 0, 0, 0);
@@ -213,10 +213,10 @@ pub fn claims_over_seeds_markdown(t: &super::seeds::ClaimsOverSeeds) -> String {
         } else {
             mixed.push(t.claims[k].clone());
             match seed1 {
-                Some(Verdict::Confirmed) if 2 * c < n => {
+                Some(ClaimVerdict::Confirmed) if 2 * c < n => {
                     "**holds for seed 1, not for most edges**".to_string()
                 }
-                Some(Verdict::Contradicted) if 2 * c > n => {
+                Some(ClaimVerdict::Contradicted) if 2 * c > n => {
                     "**fails for seed 1, holds for most edges**".to_string()
                 }
                 _ => "depends on the edge".to_string(),

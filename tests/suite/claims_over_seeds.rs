@@ -3,18 +3,18 @@
 //! committed verdicts; seed 1 gives the verdicts we stand behind; the seed really changes the
 //! edge.
 
-use deburr::analysis::{metric, ClaimSet, Verdict};
+use deburr::analysis::{metric, ClaimSet, ClaimVerdict};
 use deburr::scenario::{self, Scenario, THESIS_SCENARIOS};
 use deburr::sim::simulate;
 use deburr::study::claim_facts;
 use deburr::sweep::seeds::{claims_over_seeds, with_burr_seed};
 use deburr::sweep::tables::claims_over_seeds_csv;
 
-fn label(v: Verdict) -> &'static str {
+fn label(v: ClaimVerdict) -> &'static str {
     match v {
-        Verdict::Confirmed => "confirmed",
-        Verdict::Contradicted => "contradicted",
-        Verdict::NotCheckable => "not_checkable",
+        ClaimVerdict::Confirmed => "confirmed",
+        ClaimVerdict::Contradicted => "contradicted",
+        ClaimVerdict::NotCheckable => "not_checkable",
     }
 }
 

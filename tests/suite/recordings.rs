@@ -289,14 +289,14 @@ fn adaptive_recording_shows_the_estimate_beside_the_truth() {
 /// the title, each outcome's id and verdict, and the scenario file.
 #[test]
 fn a_runs_own_claims_and_its_scenario_text() {
-    use deburr::analysis::{Summary, Verdict};
+    use deburr::analysis::{ClaimVerdict, Summary};
     let sc = deburr::scenario::load("sim5").unwrap();
     let (trace, stats) = deburr::study::run_scenario(&sc, &mut |_| {}).unwrap();
     let own = deburr::study::own_outcomes(&sc, &trace, stats);
     assert!(!own.is_empty());
     assert!(own
         .iter()
-        .all(|o| o.scenario == "sim5" && o.verdict != Verdict::NotCheckable));
+        .all(|o| o.scenario == "sim5" && o.verdict != ClaimVerdict::NotCheckable));
     let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
     let md = deburr::record::scenario_markdown(
         sc.name(),

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use deburr::analysis::{evaluate_claims_with_facts, Check, ClaimSet, Verdict};
+use deburr::analysis::{evaluate_claims_with_facts, Check, ClaimSet, ClaimVerdict};
 use deburr::scenario;
 use deburr::sim::simulate;
 
@@ -40,10 +40,12 @@ fn claims_verdicts_hold() {
             o.id, o.text, o.measured
         );
     }
-    assert!(outcomes.iter().any(|o| o.verdict == Verdict::Contradicted));
+    assert!(outcomes
+        .iter()
+        .any(|o| o.verdict == ClaimVerdict::Contradicted));
     // The tally `deburr reproduce` prints counts the same outcomes.
     let tally = deburr::analysis::Tally::of(&outcomes);
-    let count = |v: Verdict| outcomes.iter().filter(|o| o.verdict == v).count();
+    let count = |v: ClaimVerdict| outcomes.iter().filter(|o| o.verdict == v).count();
     assert_eq!(
         (
             tally.claims,
@@ -54,16 +56,16 @@ fn claims_verdicts_hold() {
         ),
         (
             outcomes.len(),
-            count(Verdict::Confirmed),
-            count(Verdict::Contradicted),
-            count(Verdict::NotCheckable),
+            count(ClaimVerdict::Confirmed),
+            count(ClaimVerdict::Contradicted),
+            count(ClaimVerdict::NotCheckable),
             0
         )
     );
     let mut flipped = outcomes.clone();
     flipped[0].verdict = match flipped[0].expected {
-        Verdict::Confirmed => Verdict::Contradicted,
-        _ => Verdict::Confirmed,
+        ClaimVerdict::Confirmed => ClaimVerdict::Contradicted,
+        _ => ClaimVerdict::Confirmed,
     };
     assert_eq!(deburr::analysis::Tally::of(&flipped).unexpected, 1);
     // every thesis simulation has at least one claim

@@ -2,7 +2,7 @@
 //! stable (docs/stability.md, "Verdict"; proofs/sampled_data.md).
 
 use super::{Limit, SampledAnalysis};
-use crate::analysis::stability::{Class, SamplingMargin, Verdict};
+use crate::analysis::stability::{Class, SamplingMargin, StabilityVerdict};
 use crate::sim::{Implementation, Noise};
 
 /// The implementation a scenario without one is assessed at, for the verdict's sampling margin
@@ -24,7 +24,7 @@ pub fn reference_implementation() -> Implementation {
 /// the modes `verdict` finds stable (or slow) in continuous time: the smallest of their limits
 /// and the mode that sets it. None if no mode is stable. A mode unstable at every period scanned
 /// gives T = 0.
-pub fn sampling_margin(a: &SampledAnalysis, verdict: &Verdict) -> Option<SamplingMargin> {
+pub fn sampling_margin(a: &SampledAnalysis, verdict: &StabilityVerdict) -> Option<SamplingMargin> {
     let delay = a.implementation.delay_samples;
     let stable = |name: &str| {
         verdict

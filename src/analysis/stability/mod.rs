@@ -38,12 +38,14 @@ pub use linearise::{
 };
 pub use passivity::{
     environment_passivity, impedance_floor, kyp, passivity, port_force_at, port_model, sweep,
-    verify_passivity, EnvironmentPassivity, Passivity, PassivityCertificate, PortModel, Sweep,
+    verify_passivity, EnvironmentPassivity, FrequencySweep, Passivity, PassivityCertificate,
+    PortModel,
 };
 pub use robustness::{
     grid_attempts, grid_operating_point, map_abscissa, stability_point, OperatingPointSpec,
     RobustnessMap, LAMBDA_RANGE, MARGINAL, STABILITY_METRICS,
 };
 pub use verdict::{
-    classify, overall, Class, GainMargin, Margins, ModeVerdict, PortMargin, SamplingMargin, Verdict,
+    classify, overall, Class, GainMargin, Margins, ModeVerdict, PortMargin, SamplingMargin,
+    StabilityVerdict,
 };

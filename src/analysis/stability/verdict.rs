@@ -51,7 +51,7 @@ pub struct ModeVerdict {
 
 /// The verdict over all modes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Verdict {
+pub struct StabilityVerdict {
     pub class: Class,
     /// The task's duration the time constants are held against, s.
     pub task_duration_s: f64,
@@ -255,7 +255,7 @@ pub fn classify(mode: &str, poles: &[Pole], duration: f64) -> ModeVerdict {
 }
 
 /// The worst of the modes' verdicts.
-pub fn overall(modes: Vec<ModeVerdict>, duration: f64) -> Verdict {
+pub fn overall(modes: Vec<ModeVerdict>, duration: f64) -> StabilityVerdict {
     let class = modes.iter().map(|m| m.class).max().unwrap_or(Class::Stable);
     let setting: Vec<&str> = modes
         .iter()
@@ -269,7 +269,7 @@ pub fn overall(modes: Vec<ModeVerdict>, duration: f64) -> Verdict {
     } else {
         format!("{} in {}", class.label(), setting.join(", "))
     };
-    Verdict {
+    StabilityVerdict {
         class,
         task_duration_s: duration,
         modes,

@@ -26,7 +26,7 @@ pub struct StepControl {
 
 /// How a call of [`integrate`] ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Outcome {
+pub enum StepOutcome {
     /// At t1.
     Reached,
     /// At a located crossing at time t < t1, within `locate` after it.
@@ -62,7 +62,7 @@ pub struct StepStats {
 /// exactly. `crossed(old, new)` tells whether an accepted step crossed a surface the caller
 /// must act on (a joint's velocity through zero, a stuck joint's holding torque through its
 /// limit); such a step is bisected down to `locate` and the call returns just after the
-/// crossing with [`Outcome::Crossed`].
+/// crossing with [`StepOutcome::Crossed`].
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<T: Scalar, const N: usize>(
     f: &mut impl FnMut(f64, &[T; N]) -> [T; N],
@@ -74,7 +74,7 @@ pub fn integrate<T: Scalar, const N: usize>(
     ctl: &StepControl,
     stats: &mut StepStats,
     crossed: &mut impl FnMut(&[T; N], &[T; N]) -> bool,
-) -> Result<Outcome, StepFailure> {
+) -> Result<StepOutcome, StepFailure> {
     integrate_measured(f, t0, t1, x, h, scale, ctl, stats, crossed, &|v: &T| {
         re(*v).abs()
     })
@@ -98,11 +98,11 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
     stats: &mut StepStats,
     crossed: &mut impl FnMut(&[T; N], &[T; N]) -> bool,
     magnitude: &impl Fn(&T) -> f64,
-) -> Result<Outcome, StepFailure> {
+) -> Result<StepOutcome, StepFailure> {
     let mut t = t0;
     let span = t1 - t0;
     if span <= 0.0 {
-        return Ok(Outcome::Reached);
+        return Ok(StepOutcome::Reached);
     }
     // While locating a crossing: the end of the step that crossed. A crossing that the shorter
     // steps do not reproduce by then was the long step's error, and step growth resumes.
@@ -113,7 +113,7 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
     loop {
         let remaining = t1 - t;
         if remaining <= 1e-15 * t1.abs().max(span) {
-            return Ok(Outcome::Reached);
+            return Ok(StepOutcome::Reached);
         }
         let last = *h >= remaining * (1.0 - 1e-12);
         let step = if last { remaining } else { *h };
@@ -185,7 +185,7 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
             *x = x_new;
             stats.steps += 1;
             *h = step;
-            return Ok(Outcome::Crossed {
+            return Ok(StepOutcome::Crossed {
                 t: if last { t1 } else { t + step },
             });
         }

@@ -7,7 +7,7 @@ use std::time::Instant;
 use nalgebra::Vector2;
 
 use super::controller::sample_command_at;
-use super::integrate::{integrate, Outcome, StepControl, StepFailure, StepStats};
+use super::integrate::{integrate, StepControl, StepFailure, StepOutcome, StepStats};
 use super::noise::{quantise, NoiseSource};
 use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use super::Implementation;
@@ -340,8 +340,8 @@ fn advance(
         };
         let res = integrate(&mut f, t, target, p, h, &PLANT_SCALE, ctl, st, &mut crossed);
         match res.map_err(Err)? {
-            Outcome::Reached => return Ok(()),
-            Outcome::Crossed { t: tc } => {
+            StepOutcome::Reached => return Ok(()),
+            StepOutcome::Crossed { t: tc } => {
                 t = tc;
                 stats.events += 1;
                 if stats.events > opts.max_events {

@@ -57,7 +57,7 @@ pub struct ModeReport {
 pub struct Analysis {
     pub scenario: String,
     /// The answer first: per mode and overall, against the task's duration.
-    pub verdict: super::Verdict,
+    pub verdict: super::StabilityVerdict,
     pub operating_point: OperatingPoint,
     pub modes: Vec<ModeReport>,
     pub common_lyapunov_p: Option<Vec<Vec<f64>>>,

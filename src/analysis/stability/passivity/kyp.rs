@@ -151,7 +151,7 @@ pub(super) fn solve(m: &PortModel, nu_fixed: Option<f64>) -> Result<(DMatrix<f64
 }
 
 /// The SDP's ν and a certificate, on a minimal realisation `m` with sweep `sw`.
-pub fn kyp(m: &PortModel, sw: &Sweep) -> (Option<f64>, Option<PassivityCertificate>) {
+pub fn kyp(m: &PortModel, sw: &FrequencySweep) -> (Option<f64>, Option<PassivityCertificate>) {
     if m.order() == 0 {
         return (None, None);
     }

@@ -20,7 +20,7 @@ pub use crate::analysis::exact::{verify_passivity, PassivityCertificate};
 pub use environment::{environment_passivity, impedance_floor, EnvironmentPassivity};
 pub use kyp::kyp;
 pub use port::{port_force_at, port_model, PortModel};
-pub use sweep::{sweep, Sweep};
+pub use sweep::{sweep, FrequencySweep};
 
 use serde::Serialize;
 
@@ -38,7 +38,7 @@ pub struct Passivity {
     /// Eigenvalues of the minimal realisation, [re, im] (1/s).
     pub poles: Vec<[f64; 2]>,
     /// The sweep: ν(ω) and its minimum.
-    pub sweep: Sweep,
+    pub sweep: FrequencySweep,
     /// ν from the KYP SDP, (m/s)/N; None if the SDP did not solve.
     pub nu_sdp: Option<f64>,
     /// The exactly verified bound: Y(jω) + Y(jω)ᴴ ⪰ 2ν_c I, (m/s)/N.

@@ -6,7 +6,7 @@ use super::*;
 /// The frequency sweep: ν(ω) = ½ λ_min(Y(jω) + Y(jω)ᴴ) on a log grid, and its minimum refined by
 /// golden-section search on log ω.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Sweep {
+pub struct FrequencySweep {
     /// rad/s.
     pub omega: Vec<f64>,
     /// ½λ_min and ½λ_max of Y + Yᴴ at each ω, (m/s)/N.
@@ -37,7 +37,7 @@ pub(super) fn sweep_range(m: &PortModel) -> (f64, f64) {
 }
 
 /// Sweeps ν(ω) with `per_decade` points per decade.
-pub fn sweep(m: &PortModel, per_decade: usize) -> Sweep {
+pub fn sweep(m: &PortModel, per_decade: usize) -> FrequencySweep {
     let (lo, hi) = sweep_range(m);
     let decades = (hi / lo).log10();
     let n = (decades * per_decade as f64).ceil() as usize + 1;
@@ -71,7 +71,7 @@ pub fn sweep(m: &PortModel, per_decade: usize) -> Sweep {
     } else {
         (floor[k], omega[k])
     };
-    Sweep {
+    FrequencySweep {
         peak_gain: m.peak_gain(&omega),
         omega,
         floor,
