@@ -3,6 +3,7 @@
 //! certificates and Markdown reports ([`deburr::record::stability_files`]) written all or none
 //! after it.
 
+use deburr::error::Invalid;
 use std::path::PathBuf;
 
 use super::implementation_flags::ImplementationFlags;
@@ -47,18 +48,18 @@ pub struct AnalyzeArgs {
 /// `deburr analyze`.
 pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
     if !(args.time.is_finite() && args.time > 0.0) {
-        return Err(CliError::Argument {
-            field: "--time".into(),
-            value: args.time.to_string(),
-            rule: "must be > 0".into(),
-        });
+        return Err(CliError::Argument(Invalid::new(
+            "--time",
+            args.time.to_string(),
+            "must be > 0",
+        )));
     }
     if args.grid == 1 || args.grid > 64 {
-        return Err(CliError::Argument {
-            field: "--grid".into(),
-            value: args.grid.to_string(),
-            rule: "must be 0 (no maps) or 2 … 64".into(),
-        });
+        return Err(CliError::Argument(Invalid::new(
+            "--grid",
+            args.grid.to_string(),
+            "must be 0 (no maps) or 2 … 64",
+        )));
     }
     let all = args.scenario == "all";
     // Every output is checked before the work, and written all or none after it.
@@ -82,15 +83,15 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .map(|n| scenario::load(n))
         .collect::<Result<_, _>>()?;
     if let Some(sc) = scenarios.iter().find(|sc| args.time > sc.file.duration) {
-        return Err(CliError::Argument {
-            field: "--time".into(),
-            value: args.time.to_string(),
-            rule: format!(
+        return Err(CliError::Argument(Invalid::new(
+            "--time",
+            args.time.to_string(),
+            format!(
                 "must not exceed {}'s duration, {} s (the operating point is a time on its run)",
                 sc.name(),
                 sc.file.duration
             ),
-        });
+        )));
     }
     // Everything is computed before anything is written.
     let grid = if args.maps { args.grid } else { 0 };

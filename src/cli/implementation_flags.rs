@@ -2,6 +2,7 @@
 //! implementation, validated into an [`Implementation`].
 
 use super::CliError;
+use deburr::error::Invalid;
 use deburr::model::sensor::SensorFilter;
 use deburr::sim::{Implementation, Noise};
 
@@ -35,11 +36,7 @@ pub struct ImplementationFlags {
 }
 
 fn bad(field: &str, value: impl ToString, rule: &str) -> CliError {
-    CliError::Argument {
-        field: field.into(),
-        value: value.to_string(),
-        rule: rule.into(),
-    }
+    CliError::Argument(Invalid::new(field, value.to_string(), rule))
 }
 
 fn non_negative(field: &str, v: Option<f64>) -> Result<Option<f64>, CliError> {

@@ -59,23 +59,9 @@ pub enum CliError {
     /// A bad scenario.
     #[error(transparent)]
     Scenario(#[from] deburr::scenario::ScenarioError),
-    /// A run that failed.
-    #[error("{scenario}: {source}")]
-    Simulation {
-        scenario: String,
-        #[source]
-        source: deburr::sim::SimError,
-    },
-    /// An assessment that could not be made.
-    #[error("{scenario}: {source}")]
-    Analysis {
-        scenario: String,
-        #[source]
-        source: deburr::analysis::AnalysisError,
-    },
-    /// A scenario a study needs that is missing from, or did not run in, the runs it made.
-    #[error("{scenario}: {reason}")]
-    Incomplete { scenario: String, reason: String },
+    /// A study that failed or was given bad input (its own error, wrapped).
+    #[error(transparent)]
+    Study(#[from] deburr::study::StudyError),
     /// An output file that cannot be written.
     #[error("cannot write {path}: {message}")]
     Write { path: String, message: String },
@@ -89,33 +75,9 @@ pub enum CliError {
     /// then the reason, and the exit status is 1.
     #[error("{message}")]
     CheckFailed { report: String, message: String },
-    /// A bad command-line value.
-    #[error("invalid {field} = {}: {rule}", deburr::number::tidy(value))]
-    Argument {
-        field: String,
-        value: String,
-        rule: String,
-    },
-}
-
-impl From<deburr::study::StudyError> for CliError {
-    /// A study's error as the CLI's, keeping its exit status: bad input 2, a failed run or
-    /// assessment 1.
-    fn from(e: deburr::study::StudyError) -> Self {
-        use deburr::study::StudyError as S;
-        match e {
-            S::Model(e) => CliError::Model(e),
-            S::Scenario(e) => CliError::Scenario(e),
-            S::Sweep(e) => CliError::Sweep(e),
-            S::Simulation { scenario, source } => CliError::Simulation { scenario, source },
-            S::Analysis { scenario, source } => CliError::Analysis { scenario, source },
-            S::Figure { figure, message } => CliError::Write {
-                path: figure,
-                message,
-            },
-            S::Missing { scenario, reason } => CliError::Incomplete { scenario, reason },
-        }
-    }
+    /// A bad command-line value (`field` the flag or argument).
+    #[error(transparent)]
+    Argument(deburr::error::Invalid),
 }
 
 /// Runs the CLI with the process' arguments.
@@ -149,10 +111,10 @@ impl CliError {
     /// The process' exit status for this error: 1 for work that failed (a run, an assessment,
     /// a study missing a run, a write, a check), [`EXIT_BAD_INPUT`] for bad input.
     fn exit_status(&self) -> u8 {
+        use deburr::study::StudyError as S;
         match self {
-            CliError::Simulation { .. }
-            | CliError::Analysis { .. }
-            | CliError::Incomplete { .. }
+            CliError::Study(S::Simulation { .. } | S::Analysis { .. } | S::Missing { .. })
+            | CliError::Study(S::Figure { .. })
             | CliError::Write { .. }
             | CliError::CheckFailed { .. }
             | CliError::Directory(deburr::sweep::directory::DirectoryError::Write { .. }) => 1,
@@ -184,13 +146,13 @@ impl Outputs {
         if !parent.as_os_str().is_empty() && !parent.exists() {
             return Self::check_dir(flag, parent);
         }
-        deburr::record::check_target(path)
-            .map(|_| ())
-            .map_err(|e| CliError::Argument {
-                field: flag.to_string(),
-                value: path.display().to_string(),
-                rule: format!("cannot be written: {e}"),
-            })
+        deburr::record::check_target(path).map(|_| ()).map_err(|e| {
+            CliError::Argument(deburr::error::Invalid::new(
+                flag.to_string(),
+                path.display().to_string(),
+                format!("cannot be written: {e}"),
+            ))
+        })
     }
 
     /// That `dir`, given as `flag`, is, or can be created as, a directory to write in.
@@ -204,10 +166,12 @@ impl Outputs {
         } else {
             existing
         };
-        let bad = |rule: String| CliError::Argument {
-            field: flag.to_string(),
-            value: dir.display().to_string(),
-            rule,
+        let bad = |rule: String| {
+            CliError::Argument(deburr::error::Invalid::new(
+                flag.to_string(),
+                dir.display().to_string(),
+                rule,
+            ))
         };
         if !existing.is_dir() {
             return Err(bad(format!("{} is not a directory", existing.display())));
@@ -293,7 +257,10 @@ mod tests {
             scenario: "sim7".into(),
             reason: "did not run under law exact_arc: step size too small".into(),
         });
-        assert!(matches!(e, CliError::Incomplete { .. }), "{e:?}");
+        assert!(
+            matches!(e, CliError::Study(StudyError::Missing { .. })),
+            "{e:?}"
+        );
         assert_eq!(e.exit_status(), 1);
         assert_eq!(
             e.to_string(),

@@ -1,5 +1,6 @@
 //! `deburr model`: the arm's kinematic and dynamic terms at one state.
 
+use deburr::error::Invalid;
 use std::path::PathBuf;
 
 use nalgebra::{Matrix2, Vector2};
@@ -77,18 +78,18 @@ fn mat2(m: &Matrix2<f64>) -> [[f64; 2]; 2] {
 
 fn pair(field: &str, v: &[f64]) -> Result<Vector2<f64>, CliError> {
     if v.len() != 2 {
-        return Err(CliError::Argument {
-            field: field.to_string(),
-            value: format!("{v:?}"),
-            rule: "expects exactly two comma-separated numbers".to_string(),
-        });
+        return Err(CliError::Argument(Invalid::new(
+            field.to_string(),
+            format!("{v:?}"),
+            "expects exactly two comma-separated numbers".to_string(),
+        )));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(CliError::Argument {
-            field: field.to_string(),
-            value: x.to_string(),
-            rule: "must be finite".to_string(),
-        });
+        return Err(CliError::Argument(Invalid::new(
+            field.to_string(),
+            x.to_string(),
+            "must be finite".to_string(),
+        )));
     }
     Ok(Vector2::new(v[0], v[1]))
 }

@@ -3,6 +3,7 @@
 
 use super::CliError;
 use deburr::analysis::ClaimSet;
+use deburr::error::Invalid;
 use deburr::model::grinding::ForceLaw;
 use deburr::scenario;
 
@@ -52,11 +53,11 @@ impl LawArg {
 /// `deburr reproduce --seeds N`.
 fn over_seeds(n: u64, out: Option<&std::path::Path>) -> Result<String, CliError> {
     if n == 0 {
-        return Err(CliError::Argument {
-            field: "--seeds".into(),
-            value: "0".into(),
-            rule: "at least one seed".into(),
-        });
+        return Err(CliError::Argument(Invalid::new(
+            "--seeds",
+            "0",
+            "at least one seed",
+        )));
     }
     let claims = ClaimSet::thesis();
     let names = claims.scenarios(&scenario::THESIS_SCENARIOS);
@@ -102,11 +103,11 @@ pub fn run(args: &ReproduceArgs) -> Result<String, CliError> {
     }
     if let Some(n) = args.seeds {
         if args.law != LawArg::Thesis {
-            return Err(CliError::Argument {
-                field: "--law".into(),
-                value: args.law.law().name().into(),
-                rule: "is not combined with --seeds".into(),
-            });
+            return Err(CliError::Argument(Invalid::new(
+                "--law",
+                args.law.law().name(),
+                "is not combined with --seeds",
+            )));
         }
         return over_seeds(n, args.out.as_deref());
     }

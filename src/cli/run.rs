@@ -1,5 +1,6 @@
 //! `deburr run` and `deburr list`.
 
+use deburr::error::Invalid;
 use std::path::PathBuf;
 
 use serde::Serialize;
@@ -51,12 +52,9 @@ struct RunReport<'a> {
 
 /// Parses a method name.
 pub fn parse_method(s: &str) -> Result<Method, CliError> {
-    s.parse()
-        .map_err(|e: deburr::sim::UnknownMethod| CliError::Argument {
-            field: "--method".into(),
-            value: s.into(),
-            rule: e.to_string(),
-        })
+    s.parse().map_err(|e: deburr::sim::UnknownMethod| {
+        CliError::Argument(Invalid::new("--method", s, e.to_string()))
+    })
 }
 
 /// Runs a scenario with a progress bar on stderr.
@@ -97,11 +95,8 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         sc.options.method = parse_method(m)?;
     }
     let method = sc.options.method;
-    let bad_rtol = |r: f64, rule: String| CliError::Argument {
-        field: "--rtol".into(),
-        value: r.to_string(),
-        rule,
-    };
+    let bad_rtol =
+        |r: f64, rule: String| CliError::Argument(Invalid::new("--rtol", r.to_string(), rule));
     // The scenario's own rtol is checked again too: `--method` may change the range.
     let r = args.rtol.unwrap_or(sc.options.rtol);
     sc.options.rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;

@@ -2,6 +2,7 @@
 //! (docs/sweeps.md): parses, hands the work to `deburr::sweep`, prints the verdict and the
 //! aggregate.
 
+use deburr::error::Invalid;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
@@ -114,34 +115,39 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     if let Some(SweepCommand::Merge { dirs, out }) = &args.command {
         return merge(dirs, out.as_deref());
     }
-    let spec = args.spec.as_ref().ok_or_else(|| CliError::Argument {
-        field: "SPEC".into(),
-        value: "missing".into(),
-        rule: "give a sweep file, or `deburr sweep merge DIR…`".into(),
+    let spec = args.spec.as_ref().ok_or_else(|| {
+        CliError::Argument(Invalid::new(
+            "SPEC",
+            "missing",
+            "give a sweep file, or `deburr sweep merge DIR…`",
+        ))
     })?;
-    let out = args.out.as_ref().ok_or_else(|| CliError::Argument {
-        field: "--out".into(),
-        value: "missing".into(),
-        rule: "a sweep writes one result per point under DIR/points: give --out DIR".into(),
+    let out = args.out.as_ref().ok_or_else(|| {
+        CliError::Argument(Invalid::new(
+            "--out",
+            "missing",
+            "a sweep writes one result per point under DIR/points: give --out DIR",
+        ))
     })?;
     let shard = match &args.shard {
-        Some(s) => Shard::parse(s).map_err(|rule| CliError::Argument {
-            field: "--shard".into(),
-            value: s.clone(),
-            rule,
-        })?,
+        Some(s) => Shard::parse(s)
+            .map_err(|rule| CliError::Argument(Invalid::new("--shard", s.clone(), rule)))?,
         None => Shard::from_slurm(|v| std::env::var(v).ok())
-            .map_err(|rule| CliError::Argument {
-                field: "SLURM_ARRAY_TASK_*".into(),
-                value: "from the environment".into(),
-                rule,
+            .map_err(|rule| {
+                CliError::Argument(Invalid::new(
+                    "SLURM_ARRAY_TASK_*",
+                    "from the environment",
+                    rule,
+                ))
             })?
             .unwrap_or(Shard::ALL),
     };
-    let text = std::fs::read_to_string(spec).map_err(|e| CliError::Argument {
-        field: "SPEC".into(),
-        value: spec.display().to_string(),
-        rule: format!("must be a readable sweep file: {e}"),
+    let text = std::fs::read_to_string(spec).map_err(|e| {
+        CliError::Argument(Invalid::new(
+            "SPEC",
+            spec.display().to_string(),
+            format!("must be a readable sweep file: {e}"),
+        ))
     })?;
     let dir = spec.parent().unwrap_or(Path::new("."));
     let sweep = Sweep::from_toml(&text, &spec.display().to_string(), dir)?;
@@ -155,10 +161,12 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
         message: e.to_string(),
     })?;
     bar.finish_and_clear();
-    let results = collect(&sweep, &mine, &[out.clone()]).map_err(|e| CliError::Argument {
-        field: "--out".into(),
-        value: out.display().to_string(),
-        rule: e.to_string(),
+    let results = collect(&sweep, &mine, &[out.clone()]).map_err(|e| {
+        CliError::Argument(Invalid::new(
+            "--out",
+            out.display().to_string(),
+            e.to_string(),
+        ))
     })?;
     let resumed = if resumed > 0 {
         format!(" ({resumed} already done, resumed)")
@@ -187,14 +195,15 @@ fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> {
     let (text, kept) = directory::kept_spec(&dirs[0])?;
     let sweep = Sweep::from_toml(&text, &kept.display().to_string(), &dirs[0])?;
     let all: Vec<usize> = (0..sweep.points.len()).collect();
-    let results = collect(&sweep, &all, dirs).map_err(|e| CliError::Argument {
-        field: "DIR".into(),
-        value: dirs
-            .iter()
-            .map(|d| d.display().to_string())
-            .collect::<Vec<_>>()
-            .join(" "),
-        rule: e.to_string(),
+    let results = collect(&sweep, &all, dirs).map_err(|e| {
+        CliError::Argument(Invalid::new(
+            "DIR",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(" "),
+            e.to_string(),
+        ))
     })?;
     write_tables(&sweep, &results, out.unwrap_or(&dirs[0]))
 }

@@ -4,6 +4,40 @@ use std::fmt::Display;
 
 pub mod located;
 
+/// A value that breaks a rule: the field it is in (a dotted path in a file, a flag on the
+/// command line), the value as given, and the rule. The one such error of every layer:
+/// [`ModelError::Invalid`], `scenario::ScenarioError::Invalid` (with the file), and the CLI's
+/// bad arguments wrap it.
+#[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
+#[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
+pub struct Invalid {
+    pub field: String,
+    pub value: String,
+    pub rule: String,
+}
+
+impl Invalid {
+    /// The field's name, its value and the rule it breaks.
+    pub fn new(field: impl Into<String>, value: impl Display, rule: impl Into<String>) -> Self {
+        Invalid {
+            field: field.into(),
+            value: value.to_string(),
+            rule: rule.into(),
+        }
+    }
+
+    /// The same error with its field named within `part` (`part.field`; `part` empty: as is).
+    pub fn within(self, part: &str) -> Self {
+        if part.is_empty() {
+            return self;
+        }
+        Invalid {
+            field: format!("{part}.{}", self.field),
+            ..self
+        }
+    }
+}
+
 /// An error building a model from parameters or data.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum ModelError {
@@ -11,12 +45,8 @@ pub enum ModelError {
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },
     /// A value that breaks a rule.
-    #[error("invalid {field} = {}: {rule}", crate::number::tidy(value))]
-    Invalid {
-        field: String,
-        value: String,
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(Invalid),
     /// A data file with a bad row.
     #[error("{origin}, line {line}: {message}")]
     BadRow {
@@ -32,22 +62,14 @@ pub enum ModelError {
 impl ModelError {
     /// An [`ModelError::Invalid`] with the field's name, its value and the rule it breaks.
     pub fn invalid(field: impl Into<String>, value: impl Display, rule: impl Into<String>) -> Self {
-        ModelError::Invalid {
-            field: field.into(),
-            value: value.to_string(),
-            rule: rule.into(),
-        }
+        ModelError::Invalid(Invalid::new(field, value, rule))
     }
 
     /// The same error with an [`ModelError::Invalid`] field named within `part` (`part.field`),
     /// for a value that belongs to one part of a larger whole.
     pub fn within(self, part: &str) -> Self {
         match self {
-            ModelError::Invalid { field, value, rule } => ModelError::Invalid {
-                field: format!("{part}.{field}"),
-                value,
-                rule,
-            },
+            ModelError::Invalid(e) => ModelError::Invalid(e.within(part)),
             other => other,
         }
     }

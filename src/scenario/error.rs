@@ -1,6 +1,6 @@
 //! Errors in a scenario file: each names the file, the field, the value and the rule.
 
-use crate::error::ModelError;
+use crate::error::{Invalid, ModelError};
 
 /// A scenario that cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -9,13 +9,8 @@ pub enum ScenarioError {
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },
     /// A value that breaks a rule.
-    #[error("{origin}: invalid {field} = {}: {rule}", crate::number::tidy(value))]
-    Invalid {
-        origin: String,
-        field: String,
-        value: String,
-        rule: String,
-    },
+    #[error("{origin}: {invalid}")]
+    Invalid { origin: String, invalid: Invalid },
     /// A file that cannot be read, or a name that is no built-in scenario.
     #[error("{message}")]
     NotFound { message: String },
@@ -29,18 +24,25 @@ pub enum ScenarioError {
 }
 
 impl ScenarioError {
+    /// An [`ScenarioError::Invalid`] in file `origin`.
+    pub fn invalid(
+        origin: impl Into<String>,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        rule: impl Into<String>,
+    ) -> Self {
+        ScenarioError::Invalid {
+            origin: origin.into(),
+            invalid: Invalid::new(field, value, rule),
+        }
+    }
+
     /// A model error re-labelled with the scenario's section, e.g. `edge.burrs[0].frequency`.
     pub fn in_section(origin: &str, section: &str, e: ModelError) -> Self {
         match e {
-            ModelError::Invalid { field, value, rule } => ScenarioError::Invalid {
+            ModelError::Invalid(e) => ScenarioError::Invalid {
                 origin: origin.to_string(),
-                field: if section.is_empty() {
-                    field
-                } else {
-                    format!("{section}.{field}")
-                },
-                value,
-                rule,
+                invalid: e.within(section),
             },
             other => ScenarioError::Model {
                 origin: origin.to_string(),

@@ -39,11 +39,13 @@ fn selected_claims(file: &SweepFile, origin: &str) -> Result<ClaimSet, SweepErro
     let all = ClaimSet::thesis();
     let mut claim = Vec::new();
     for (k, id) in file.claims.iter().enumerate() {
-        let invalid = |rule: String| SweepError::Invalid {
-            origin: origin.to_string(),
-            field: format!("claims[{k}]"),
-            value: format!("{id:?}"),
-            rule,
+        let invalid = |rule: String| {
+            SweepError::invalid(
+                origin.to_string(),
+                format!("claims[{k}]"),
+                format!("{id:?}"),
+                rule,
+            )
         };
         let c =
             all.claim.iter().find(|c| &c.id == id).ok_or_else(|| {

@@ -193,11 +193,8 @@ impl SweepFile {
     /// A stability sweep's metrics, operating time and (absent) claims; a run sweep without an
     /// operating time.
     fn check_evaluation(&self, origin: &str) -> Result<(), SweepError> {
-        let invalid = |field: String, value: String, rule: &str| SweepError::Invalid {
-            origin: origin.to_string(),
-            field,
-            value,
-            rule: rule.to_string(),
+        let invalid = |field: String, value: String, rule: &str| {
+            SweepError::invalid(origin.to_string(), field, value, rule.to_string())
         };
         if let Some(b) = self.point_budget_s {
             if !(b.is_finite() && b > 0.0) {
@@ -254,11 +251,8 @@ impl SweepFile {
 
     /// Each axis' values, checked against its rules and the design's.
     pub fn values(&self, origin: &str) -> Result<Vec<Values>, SweepError> {
-        let invalid = |field: String, value: String, rule: &str| SweepError::Invalid {
-            origin: origin.to_string(),
-            field,
-            value,
-            rule: rule.to_string(),
+        let invalid = |field: String, value: String, rule: &str| {
+            SweepError::invalid(origin.to_string(), field, value, rule.to_string())
         };
         if self.axes.is_empty() {
             return Err(invalid(
@@ -390,11 +384,8 @@ impl SweepFile {
     }
 
     fn check_design(&self, values: &[Values], origin: &str) -> Result<(), SweepError> {
-        let invalid = |field: &str, value: String, rule: String| SweepError::Invalid {
-            origin: origin.to_string(),
-            field: field.to_string(),
-            value,
-            rule,
+        let invalid = |field: &str, value: String, rule: String| {
+            SweepError::invalid(origin.to_string(), field.to_string(), value, rule)
         };
         match self.design {
             Design::Grid | Design::Zip => {

@@ -49,9 +49,11 @@ impl Builder<'_> {
                             ..RobotSpec::default()
                         })
                         .map_err(|e| match e {
-                            ScenarioError::Invalid { value, rule, .. } => {
-                                self.invalid("implementation.model_error.parameters", value, &rule)
-                            }
+                            ScenarioError::Invalid { invalid, .. } => self.invalid(
+                                "implementation.model_error.parameters",
+                                invalid.value,
+                                &invalid.rule,
+                            ),
                             other => other,
                         })?,
                 };

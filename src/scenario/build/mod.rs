@@ -89,12 +89,12 @@ struct Builder<'a> {
 
 impl Builder<'_> {
     fn invalid(&self, field: &str, value: impl std::fmt::Display, rule: &str) -> ScenarioError {
-        ScenarioError::Invalid {
-            origin: self.origin.to_string(),
-            field: field.to_string(),
-            value: value.to_string(),
-            rule: rule.to_string(),
-        }
+        ScenarioError::invalid(
+            self.origin.to_string(),
+            field.to_string(),
+            value.to_string(),
+            rule.to_string(),
+        )
     }
 
     fn section(&self, section: &str) -> impl Fn(ModelError) -> ScenarioError + '_ {
