@@ -15,11 +15,40 @@ use crate::model::robot::{stick_slip, FrictionModel, Manipulator, Scara};
 use crate::model::scalar::{c, sign, Scalar};
 use crate::model::trajectory::{Path, Trajectory};
 
+/// Index of the joint angles q1, q2 (rad) in the state.
+pub const Q: usize = 0;
+/// Index of the joint rates q̇1, q̇2 (rad/s).
+pub const QD: usize = 2;
+/// Index of the controller's integrator states z (control::Law::STATES).
+pub const Z: usize = 4;
 /// Index of the impulse states ∫F_n dt, ∫F_t dt (N·s), which make time-averaged forces exact
 /// however short the force's spikes.
-pub const IMPULSE: usize = 4 + INTEGRATORS;
+pub const IMPULSE: usize = Z + INTEGRATORS;
 /// Number of continuous states: q (2), q̇ (2), controller integrators, impulses (2).
 pub const STATES: usize = IMPULSE + 2;
+
+/// A typed view of a continuous state x = [q, q̇, z, ∫F] (or of its rates).
+#[derive(Debug, Clone, Copy)]
+pub struct StateView<'a, T>(pub &'a [T]);
+
+impl<T: Scalar> StateView<'_, T> {
+    /// q, rad.
+    pub fn q(&self) -> Vector2<T> {
+        Vector2::new(self.0[Q], self.0[Q + 1])
+    }
+    /// q̇, rad/s.
+    pub fn qd(&self) -> Vector2<T> {
+        Vector2::new(self.0[QD], self.0[QD + 1])
+    }
+    /// The controller's integrator states z.
+    pub fn z(&self) -> [T; INTEGRATORS] {
+        std::array::from_fn(|i| self.0[Z + i])
+    }
+    /// [∫F_n dt, ∫F_t dt], N·s.
+    pub fn impulse(&self) -> Vector2<T> {
+        Vector2::new(self.0[IMPULSE], self.0[IMPULSE + 1])
+    }
+}
 
 /// Everything that defines one closed-loop simulation (constants only).
 #[derive(Debug, Clone, PartialEq)]
@@ -269,13 +298,20 @@ impl ClosedLoop {
         at: &Eval<T>,
     ) -> Result<([T; STATES], Aux<T>), RhsError> {
         let (mode, f_env, f_d) = (at.mode, &at.f_env, at.f_d);
-        let q = Vector2::new(state[0], state[1]);
+        let view = StateView(&state[..]);
+        let q = view.q();
         // A joint stiction holds is at rest exactly: the solver's round-off in its q̇_i (an
         // implicit method leaves 1e-40-sized values) must not reach sign(q̇_i) in the
         // compensation.
-        let held = |i: usize| if at.stuck[i] { T::zero() } else { state[2 + i] };
+        let held = |i: usize| {
+            if at.stuck[i] {
+                T::zero()
+            } else {
+                state[QD + i]
+            }
+        };
         let qd = Vector2::new(held(0), held(1));
-        let z: [T; INTEGRATORS] = std::array::from_fn(|i| state[4 + i]);
+        let z = view.z();
         let arm = &self.arm;
         let k = self.contact(t, &q, &qd, f_env);
         let m = arm.mass_matrix(&q);
@@ -297,11 +333,11 @@ impl ClosedLoop {
         let (qdd, friction) = self.plant(&qd, &m, &cor, &tau, &k.torque, at.stuck);
 
         let mut dx = [T::zero(); STATES];
-        dx[0] = qd[0];
-        dx[1] = qd[1];
-        dx[2] = qdd[0];
-        dx[3] = qdd[1];
-        dx[4..IMPULSE].copy_from_slice(&zdot);
+        dx[Q] = qd[0];
+        dx[Q + 1] = qd[1];
+        dx[QD] = qdd[0];
+        dx[QD + 1] = qdd[1];
+        dx[Z..IMPULSE].copy_from_slice(&zdot);
         dx[IMPULSE] = k.f[0];
         dx[IMPULSE + 1] = k.f[1];
         Ok((

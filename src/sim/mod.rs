@@ -12,7 +12,9 @@ pub(crate) mod stiction;
 mod trace;
 
 pub(crate) use closed_loop::Command;
-pub use closed_loop::{Aux, ClosedLoop, Drive, Eval, PlantResponse, RhsError, IMPULSE, STATES};
+pub use closed_loop::{
+    Aux, ClosedLoop, Drive, Eval, PlantResponse, RhsError, StateView, IMPULSE, Q, QD, STATES, Z,
+};
 pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use method::UnknownMethod;

@@ -11,9 +11,10 @@ use num_dual::Dual64;
 
 use super::adaptive::{Adaptive, Rates};
 use super::closed_loop::{Aux, ClosedLoop, IMPULSE, STATES};
+use super::closed_loop::{StateView, Q, QD};
 use super::solver::BASE_ROOTS;
 use super::stiction::{near_limit, Now, Probe, Stiction};
-use super::trace::Sample;
+use super::trace::{Outputs, Sample};
 use crate::control::{window_estimates, GainSchedule, ESTIMATOR_STATES, MIN_IMPULSE};
 
 /// Hysteresis bands of the force law's surfaces d = 0 (m), v_n = 0 and v_t = 0 (m/s): a
@@ -223,29 +224,18 @@ impl Ctx<'_> {
             }
             _ => None,
         };
-        let tau = [aux.tau[0], aux.tau[1]];
-        Some(Sample {
+        let v = StateView(x);
+        Some(Sample::new(
             t,
-            x: aux.y[0],
-            y: aux.y[1],
-            e_n: aux.e[0],
-            e_t: aux.e[1],
-            f_n: aux.f[0],
-            f_t: aux.f[1],
-            tau1: tau[0],
-            tau2: tau[1],
-            mode: self.mode.get(),
-            depth: aux.depth,
-            v_n: aux.v_n,
-            v_t: aux.v_t,
-            saturated: aux.saturated(),
-            q: [x[0], x[1]],
-            qd: [x[2], x[3]],
-            impulse: [x[IMPULSE], x[IMPULSE + 1]],
-            z: [x[4], x[5], x[6], x[7]],
-            f_sensor: [aux.f[0], aux.f[1]],
+            self.mode.get(),
+            &Outputs::from(&aux),
+            [x[Q], x[Q + 1]],
+            [x[QD], x[QD + 1]],
+            [x[IMPULSE], x[IMPULSE + 1]],
+            v.z(),
+            [aux.f[0], aux.f[1]],
             estimates,
-        })
+        ))
     }
 
     /// A mode switch due now, if the schedule asks for one.

@@ -10,7 +10,7 @@ use diffsol::{
 };
 
 use super::adaptive::{Adaptive, ESTIMATOR_ATOL_SCALE};
-use super::closed_loop::{ClosedLoop, IMPULSE, STATES};
+use super::closed_loop::{ClosedLoop, IMPULSE, STATES, Z};
 use super::dopri5::dopri5_tableau;
 use super::run_context::Ctx;
 use super::stiction::{Rule, Stiction};
@@ -200,7 +200,7 @@ pub fn simulate(
         .reset(|x, _p, _t, y| {
             y.copy_from_slice(x);
             if ctx.reset_integrators.get() {
-                y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
+                y[Z..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
             }
             ctx.stiction.apply(&mut y[..]);
         })
@@ -399,7 +399,7 @@ where
             {
                 let mut y = y;
                 if ctx.reset_integrators.get() {
-                    y[4..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
+                    y[Z..IMPULSE].iter_mut().for_each(|z| *z = 0.0);
                 }
                 ctx.stiction
                     .settle(&y, &|y, stuck| ctx.probe(t_now, y, stuck));

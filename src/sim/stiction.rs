@@ -18,6 +18,8 @@ use std::cell::Cell;
 
 use nalgebra::Vector2;
 
+use super::closed_loop::QD;
+
 /// A slipping joint whose speed falls to this (rad/s) has come to rest (as in the digital loop,
 /// where a sliding motion approaches q̇ = 0 without crossing it): stiction then holds it, or it
 /// leaves rest the other way.
@@ -120,7 +122,7 @@ impl Stiction {
             rule,
             th,
             phases: Cell::new(std::array::from_fn(|i| {
-                JointPhase::Slipping(if x[2 + i] < 0.0 { -1.0 } else { 1.0 })
+                JointPhase::Slipping(if x[QD + i] < 0.0 { -1.0 } else { 1.0 })
             })),
             set_velocity: Cell::new([None; 2]),
         }
@@ -138,7 +140,7 @@ impl Stiction {
         stuck[i] = false;
         let mut y = x.to_vec();
         let mut side = |v: f64| {
-            y[2 + i] = v;
+            y[QD + i] = v;
             probe(&y, stuck).map(|p| p.qdd[i])
         };
         Some((side(STILL)?, side(-STILL)?))
@@ -163,12 +165,12 @@ impl Stiction {
                         .sides(x, i, probe)
                         .is_some_and(|(up, down)| filippov_way(up, down, None).is_none());
                 if slides {
-                    x[2 + i].abs() - STILL
+                    x[QD + i].abs() - STILL
                 } else {
                     1.0
                 }
             }
-            (JointPhase::Slipping(dir), Rule::Threshold) => dir * x[2 + i] - STILL,
+            (JointPhase::Slipping(dir), Rule::Threshold) => dir * x[QD + i] - STILL,
         })
     }
 
@@ -180,11 +182,11 @@ impl Stiction {
     /// it; a stuck joint leaves the way one side's q̈_i points away.
     pub fn event(&self, x: &[f64], i: usize, probe: ProbeAt<'_>) {
         let mut p = self.phases.get();
-        if matches!(p[i], JointPhase::Slipping(_)) && x[2 + i].abs() > STILL * (1.0 + 1e-6) {
+        if matches!(p[i], JointPhase::Slipping(_)) && x[QD + i].abs() > STILL * (1.0 + 1e-6) {
             // Not at rest: the root fired because the watched direction was stale (under the
             // Filippov rule a joint is watched only from the moment a torque saturates). The
             // direction is refreshed; the state is left alone.
-            p[i] = JointPhase::Slipping(x[2 + i].signum());
+            p[i] = JointPhase::Slipping(x[QD + i].signum());
             self.phases.set(p);
             return;
         }
@@ -197,12 +199,12 @@ impl Stiction {
                 leave(sign(probe(&y, stuck).map_or(0.0, |q| q.friction[i])))
             }
             (JointPhase::Slipping(_), Rule::Threshold) => {
-                y[2 + i] = 0.0;
+                y[QD + i] = 0.0;
                 stuck[i] = true;
                 match probe(&y, stuck) {
                     Some(q) if q.friction[i].abs() <= self.th[i] => (JointPhase::Stuck, 0.0),
                     Some(q) => leave(sign(q.friction[i])),
-                    None => (p[i], x[2 + i]),
+                    None => (p[i], x[QD + i]),
                 }
             }
             (phase, Rule::Filippov) => match self.sides(x, i, probe) {
@@ -216,7 +218,7 @@ impl Stiction {
                         None => (JointPhase::Stuck, 0.0),
                     }
                 }
-                None => (p[i], x[2 + i]),
+                None => (p[i], x[QD + i]),
             },
         };
         p[i] = phase;
@@ -251,7 +253,7 @@ impl Stiction {
     pub fn apply(&self, y: &mut [f64]) {
         for (i, v) in self.set_velocity.get().into_iter().enumerate() {
             if let Some(v) = v {
-                y[2 + i] = v;
+                y[QD + i] = v;
             }
         }
     }

@@ -42,6 +42,77 @@ pub struct Sample {
     pub estimates: Option<[f64; 2]>,
 }
 
+/// What a sample records of the loop's outputs at its instant (from [`super::Aux`] in the
+/// continuous loop, from the plant's response in the digital one): tool point Y (m), errors e
+/// (m), grinding force F (N), commanded and applied τ (N·m), depth of cut (m), speeds (m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs {
+    pub y: [f64; 2],
+    pub e: [f64; 2],
+    pub f: [f64; 2],
+    pub tau_cmd: [f64; 2],
+    pub tau: [f64; 2],
+    pub depth: f64,
+    pub v_n: f64,
+    pub v_t: f64,
+}
+
+impl From<&super::Aux<f64>> for Outputs {
+    fn from(a: &super::Aux<f64>) -> Self {
+        Outputs {
+            y: [a.y[0], a.y[1]],
+            e: [a.e[0], a.e[1]],
+            f: [a.f[0], a.f[1]],
+            tau_cmd: [a.tau_cmd[0], a.tau_cmd[1]],
+            tau: [a.tau[0], a.tau[1]],
+            depth: a.depth,
+            v_n: a.v_n,
+            v_t: a.v_t,
+        }
+    }
+}
+
+impl Sample {
+    /// The one constructor of a sample: at time t (s) in controller mode `mode`, with the
+    /// loop's outputs, the joint state q (rad), q̇ (rad/s), the impulses (N·s), the controller's
+    /// integrator states z, the force sensor's output (N) and an adaptive loop's estimates.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        t: f64,
+        mode: usize,
+        out: &Outputs,
+        q: [f64; 2],
+        qd: [f64; 2],
+        impulse: [f64; 2],
+        z: [f64; 4],
+        f_sensor: [f64; 2],
+        estimates: Option<[f64; 2]>,
+    ) -> Self {
+        Sample {
+            t,
+            x: out.y[0],
+            y: out.y[1],
+            e_n: out.e[0],
+            e_t: out.e[1],
+            f_n: out.f[0],
+            f_t: out.f[1],
+            tau1: out.tau[0],
+            tau2: out.tau[1],
+            mode,
+            depth: out.depth,
+            v_n: out.v_n,
+            v_t: out.v_t,
+            saturated: out.tau_cmd != out.tau,
+            q,
+            qd,
+            impulse,
+            z,
+            f_sensor,
+            estimates,
+        }
+    }
+}
+
 /// The samples of one run and the names of its controller's modes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {

@@ -5,14 +5,14 @@ use num_dual::DualSVec64;
 
 use crate::model::edge::Edge;
 use crate::model::grinding::Branch;
-use crate::sim::{simulate, ClosedLoop, SimError, SolverOptions, IMPULSE, STATES};
+use crate::sim::{simulate, ClosedLoop, SimError, SolverOptions, IMPULSE, Q, QD, STATES, Z};
 
 /// Names of the states of the task-space linearisation (the impulses are outputs only): X, Ẋ
 /// and the controller's integrator states ([`crate::control::Law::STATES`]).
 pub fn state_names(cl: &ClosedLoop) -> [&'static str; IMPULSE] {
     let z = cl.controller.states();
     let mut names = ["n", "t", "n_dot", "t_dot", "", "", "", ""];
-    for (name, s) in names[4..].iter_mut().zip(z) {
+    for (name, s) in names[Z..].iter_mut().zip(z) {
         *name = s.name;
     }
     names
@@ -72,9 +72,9 @@ pub fn operating_point(
         message: format!("the run to the operating point at t = {t} s output no sample"),
     })?;
     let mut state = vec![0.0; IMPULSE];
-    state[..2].copy_from_slice(&last.q);
-    state[2..4].copy_from_slice(&last.qd);
-    state[4..].copy_from_slice(&last.z);
+    state[Q..QD].copy_from_slice(&last.q);
+    state[QD..Z].copy_from_slice(&last.qd);
+    state[Z..].copy_from_slice(&last.z);
     let op = OperatingPoint {
         t: last.t,
         state,
@@ -142,7 +142,7 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     state[1] = q[1];
     state[2] = qd[0];
     state[3] = qd[1];
-    state[4..IMPULSE].copy_from_slice(&xi[4..IMPULSE]);
+    state[Z..IMPULSE].copy_from_slice(&xi[Z..IMPULSE]);
     let at = crate::sim::Eval {
         f_env: *u,
         ..crate::sim::Eval::mode(mode)
@@ -155,7 +155,7 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     f[1] = xd[1];
     f[2] = xdd[0];
     f[3] = xdd[1];
-    f[4..IMPULSE].copy_from_slice(&dx[4..IMPULSE]);
+    f[Z..IMPULSE].copy_from_slice(&dx[Z..IMPULSE]);
     let (n_hat, t_hat) = cl.control_map.frame(&st.y);
     Ok((f, [n_hat.dot(&st.yd), t_hat.dot(&st.yd)]))
 }
@@ -204,7 +204,7 @@ pub fn task_point(cl: &ClosedLoop, op: &OperatingPoint) -> [f64; IMPULSE] {
     xi[1] = st.x[1];
     xi[2] = st.xd[0];
     xi[3] = st.xd[1];
-    xi[4..].copy_from_slice(&op.state[4..IMPULSE]);
+    xi[Z..].copy_from_slice(&op.state[Z..IMPULSE]);
     xi
 }
 

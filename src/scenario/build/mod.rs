@@ -118,7 +118,10 @@ impl Builder<'_> {
         let adaptation = self.adaptation(&f.controller, &path, f.implementation.is_some())?;
         let mut options = self.solver(&f.solver, duration)?;
         // The controller's integrator states get the tolerance scales it gives them.
-        for (scale, state) in options.atol_scale[4..].iter_mut().zip(controller.states()) {
+        for (scale, state) in options.atol_scale[crate::sim::Z..crate::sim::IMPULSE]
+            .iter_mut()
+            .zip(controller.states())
+        {
             *scale = state.scale;
         }
         let implementation = self.implementation(&f, &arm)?;

@@ -16,8 +16,10 @@ use crate::model::robot::FrictionModel;
 use crate::model::sensor::SensorFilter;
 use crate::model::wrist::Wrist;
 use crate::sim::stiction::{filippov_way, near_limit, KICK, STILL};
-use crate::sim::trace::{Sample, Trace};
-use crate::sim::{ClosedLoop, Drive, SimError, SolverOptions, SolverStats, IMPULSE, STATES};
+use crate::sim::trace::{Outputs, Sample, Trace};
+use crate::sim::{
+    ClosedLoop, Drive, SimError, SolverOptions, SolverStats, StateView, IMPULSE, QD, STATES,
+};
 
 /// A sampled run whose tracking error exceeds this (m) in n or t has left the edge for good: it
 /// is reported as diverged ([`SimError::Unstable`]), not integrated further.
@@ -66,7 +68,7 @@ pub fn simulate_digital(
     let mut p = [0.0; PLANT];
     p[..4].copy_from_slice(&x0[..4]);
     p[PLANT_IMPULSE..PLANT_IMPULSE + 2].copy_from_slice(&x0[IMPULSE..]);
-    let mut z: [f64; 4] = std::array::from_fn(|i| x0[4 + i]);
+    let mut z = StateView(&x0[..]).z();
     // Under stick–slip a joint at rest starts held (it breaks away at the first step if the
     // friction cannot hold it); under the thesis' friction (2.31)'s case at q̇ = 0 holds it.
     let mut stuck = match cl.friction {
@@ -286,7 +288,7 @@ fn advance(
         let sides = |tt: f64, x: &[f64; PLANT], i: usize| {
             let side = |v: f64| {
                 let mut y = *x;
-                y[2 + i] = v;
+                y[QD + i] = v;
                 let mut free = s;
                 free[i] = false;
                 plant_rates(cl, tt, sensor, wrist, &y, drive, free)[2 + i]
@@ -385,7 +387,7 @@ fn advance(
                         let mut trial = *stuck;
                         trial[i] = true;
                         let mut x = *p;
-                        x[2 + i] = 0.0;
+                        x[QD + i] = 0.0;
                         if holding(cl, t, wrist, &x, drive, trial)[i].abs() <= th[i] {
                             stuck[i] = true;
                         }
@@ -433,26 +435,25 @@ fn sample(
         Some(_) => SensorFilter::output(&sensor_states(p)),
         None => r.measured,
     };
-    Sample {
-        t,
-        x: r.y[0],
-        y: r.y[1],
-        e_n: e[0],
-        e_t: e[1],
-        f_n: r.f[0],
-        f_t: r.f[1],
-        tau1: tau[0],
-        tau2: tau[1],
-        mode,
+    let out = Outputs {
+        y: [r.y[0], r.y[1]],
+        e: [e[0], e[1]],
+        f: [r.f[0], r.f[1]],
+        tau_cmd: [tau_cmd[0], tau_cmd[1]],
+        tau: [tau[0], tau[1]],
         depth: r.depth,
         v_n: r.v_n,
         v_t: r.v_t,
-        saturated: tau_cmd != tau,
-        q: [p[0], p[1]],
-        qd: [p[2], p[3]],
-        impulse: [p[PLANT_IMPULSE], p[PLANT_IMPULSE + 1]],
-        z: *z,
-        f_sensor: [f_sensor[0], f_sensor[1]],
-        estimates: None,
-    }
+    };
+    Sample::new(
+        t,
+        mode,
+        &out,
+        [p[0], p[1]],
+        [p[2], p[3]],
+        [p[PLANT_IMPULSE], p[PLANT_IMPULSE + 1]],
+        *z,
+        [f_sensor[0], f_sensor[1]],
+        None,
+    )
 }

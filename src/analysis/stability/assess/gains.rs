@@ -60,7 +60,7 @@ pub fn rebalanced(
     let mut out = op.clone();
     for i in 0..2 {
         if let Some((k, dv_dz)) = changed.controller.absorber(gain_mode, i) {
-            out.state[4 + k] -= (v1[i] - v0[i]) / dv_dz;
+            out.state[crate::sim::Z + k] -= (v1[i] - v0[i]) / dv_dz;
         }
     }
     out
