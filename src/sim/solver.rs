@@ -44,6 +44,63 @@ pub struct SolverOptions {
     pub max_wall_time_s: Option<f64>,
 }
 
+/// The most output samples a run may hold (about 200 bytes each): bounded before a run asks
+/// for memory it cannot have.
+pub const MAX_OUTPUT_SAMPLES: usize = 1_000_000;
+
+impl SolverOptions {
+    /// Options with `method` at relative tolerance `rtol` (in the method's range,
+    /// [`Method::check_rtol`]) to `t_end` (s, finite and > 0), output every `output_interval`
+    /// (s, > 0, at most `t_end`, at most [`MAX_OUTPUT_SAMPLES`] samples), the rest the defaults.
+    /// An error names the field (`rtol`, `duration`, `output_interval`), its value and the rule.
+    pub fn new(
+        method: Method,
+        rtol: f64,
+        t_end: f64,
+        output_interval: f64,
+    ) -> Result<Self, crate::error::Invalid> {
+        use crate::error::Invalid;
+        let rtol = method
+            .check_rtol(rtol)
+            .map_err(|rule| Invalid::new("rtol", rtol, rule))?;
+        if !(t_end.is_finite() && t_end > 0.0) {
+            return Err(Invalid::new("duration", t_end, "must be finite and > 0"));
+        }
+        if !(output_interval.is_finite() && output_interval > 0.0) {
+            return Err(Invalid::new(
+                "output_interval",
+                output_interval,
+                "must be finite and > 0",
+            ));
+        }
+        if output_interval > t_end {
+            return Err(Invalid::new(
+                "output_interval",
+                output_interval,
+                "must not exceed duration",
+            ));
+        }
+        let samples = t_end / output_interval;
+        if !(samples <= MAX_OUTPUT_SAMPLES as f64) {
+            return Err(Invalid::new(
+                "output_interval",
+                output_interval,
+                format!(
+                    "duration / output_interval = {samples:.3e} output samples, at most \
+                     {MAX_OUTPUT_SAMPLES}: raise output_interval or shorten duration"
+                ),
+            ));
+        }
+        Ok(SolverOptions {
+            method,
+            rtol,
+            t_end,
+            output_interval,
+            ..SolverOptions::default()
+        })
+    }
+}
+
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {

@@ -326,3 +326,48 @@ fn named_choices_parse_as_the_scenario_file_reads_them() {
     assert!("karnopp".parse::<FrictionModel>().is_err());
     assert!(serde_of::<FrictionModel>("karnopp").is_none());
 }
+
+/// `SolverOptions::new` validates what the scenario's `[solver]` table checks, each error naming
+/// its field: an rtol outside the method's range, a duration ≤ 0, an output interval ≤ 0, longer
+/// than the run or giving more than a million samples; valid options keep the defaults.
+#[test]
+fn solver_options_validate_at_construction() {
+    use deburr::sim::{Method, SolverOptions, MAX_OUTPUT_SAMPLES};
+    let field = |r: Result<SolverOptions, deburr::error::Invalid>| r.unwrap_err().field;
+    assert_eq!(
+        field(SolverOptions::new(Method::Dopri5, 1.0, 10.0, 1e-3)),
+        "rtol"
+    );
+    assert_eq!(
+        field(SolverOptions::new(Method::Bdf, 1e-12, 10.0, 1e-3)),
+        "rtol"
+    );
+    assert_eq!(
+        field(SolverOptions::new(Method::Dopri5, 1e-6, 0.0, 1e-3)),
+        "duration"
+    );
+    assert_eq!(
+        field(SolverOptions::new(Method::Dopri5, 1e-6, f64::NAN, 1e-3)),
+        "duration"
+    );
+    assert_eq!(
+        field(SolverOptions::new(Method::Dopri5, 1e-6, 10.0, -1e-3)),
+        "output_interval"
+    );
+    assert_eq!(
+        field(SolverOptions::new(Method::Dopri5, 1e-6, 1.0, 2.0)),
+        "output_interval"
+    );
+    let many = 10.0 / (MAX_OUTPUT_SAMPLES as f64 * 2.0);
+    let e = SolverOptions::new(Method::Dopri5, 1e-6, 10.0, many).unwrap_err();
+    assert!(
+        e.to_string().contains("output samples, at most 1000000"),
+        "{e}"
+    );
+    let o = SolverOptions::new(Method::Tsit45, 1e-7, 3.0, 1e-2).unwrap();
+    assert_eq!(
+        (o.method, o.rtol, o.t_end, o.output_interval),
+        (Method::Tsit45, 1e-7, 3.0, 1e-2)
+    );
+    assert_eq!(o.max_steps, SolverOptions::default().max_steps);
+}

@@ -47,9 +47,6 @@ pub struct Scenario {
     pub force_limit: Option<f64>,
 }
 
-/// The most output samples a run may keep (about 200 MB of trace).
-pub const MAX_OUTPUT_SAMPLES: usize = 1_000_000;
-
 /// |sin q2| below this counts as a singular configuration (det J_c = l1 l2 sin q2).
 const MIN_SIN_Q2: f64 = 0.05;
 
@@ -457,32 +454,12 @@ impl Builder<'_> {
     }
 
     fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {
-        s.method
-            .check_rtol(s.rtol)
-            .map_err(|rule| self.invalid("solver.rtol", s.rtol, &rule))?;
-        let dt = self.positive("solver.output_interval", s.output_interval)?;
-        if dt > duration {
-            return Err(self.invalid("solver.output_interval", dt, "must not exceed duration"));
-        }
-        // The trace holds every output sample (about 200 bytes each): bound them before a run
-        // asks for memory it cannot have.
-        let samples = duration / dt;
-        if !(samples <= MAX_OUTPUT_SAMPLES as f64) {
-            return Err(self.invalid(
-                "solver.output_interval",
-                dt,
-                &format!(
-                    "duration / output_interval = {samples:.3e} output samples, at most \
-                     {MAX_OUTPUT_SAMPLES}: raise output_interval or shorten duration"
-                ),
-            ));
-        }
-        Ok(SolverOptions {
-            method: s.method,
-            rtol: s.rtol,
-            t_end: duration,
-            output_interval: dt,
-            ..SolverOptions::default()
+        SolverOptions::new(s.method, s.rtol, duration, s.output_interval).map_err(|e| {
+            let section = if e.field == "duration" { "" } else { "solver" };
+            ScenarioError::Invalid {
+                origin: self.origin.to_string(),
+                invalid: e.within(section),
+            }
         })
     }
 
