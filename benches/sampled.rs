@@ -36,7 +36,9 @@ fn analysis(c: &mut Criterion) {
         let sc = scenario::load(name).unwrap();
         let imp = deployed();
         g.bench_function(name, |b| {
-            b.iter(|| assess_sampled(name, &sc.closed_loop, &imp, &sc.options, sc.x0, 5.0).unwrap())
+            b.iter(|| {
+                assess_sampled(name, sc.closed_loop(), &imp, sc.options(), sc.x0(), 5.0).unwrap()
+            })
         });
     }
     g.finish();
@@ -48,9 +50,9 @@ fn noisy_run(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_millis(500));
     let mut sc = scenario::load("sim5").unwrap();
-    sc.closed_loop.implementation = Some(deployed());
+    sc = sc.with_implementation(Some(deployed())).unwrap();
     g.bench_function("sim5 noisy at 1 kHz", |b| {
-        b.iter(|| simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap())
+        b.iter(|| simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap())
     });
     g.finish();
 }

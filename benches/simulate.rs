@@ -12,12 +12,12 @@ fn rhs(c: &mut Criterion) {
     let mut g = c.benchmark_group("rhs");
     for name in ["sim1", "sim7", "sim10"] {
         let sc = scenario::load(name).unwrap();
-        let mut x = sc.x0;
+        let mut x = sc.x0();
         x[2] = 0.1;
         x[3] = -0.2;
         g.bench_function(name, |b| {
             b.iter(|| {
-                sc.closed_loop
+                sc.closed_loop()
                     .rhs(black_box(1.234), black_box(&x), 0)
                     .unwrap()
             })
@@ -34,7 +34,7 @@ fn scenarios(c: &mut Criterion) {
     for (name, _) in BUILTIN {
         let sc = scenario::load(name).unwrap();
         g.bench_function(*name, |b| {
-            b.iter(|| simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap())
+            b.iter(|| simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap())
         });
     }
     g.finish();
@@ -60,13 +60,13 @@ fn stability(c: &mut Criterion) {
     for name in ["sim4", "sim6", "sim8"] {
         let sc = scenario::load(name).unwrap();
         g.bench_function(format!("assess {name} (no maps)"), |b| {
-            b.iter(|| assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap())
+            b.iter(|| assess(name, sc.closed_loop(), sc.options(), sc.x0(), 5.0).unwrap())
         });
     }
     let sc = scenario::load("sim6").unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
-        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
     g.bench_function(
         "passivity sim6 (port model, sweep, KYP SDP, certificate)",
         |b| b.iter(|| passivity(&flat, &op, 0, "position_force").unwrap()),
@@ -105,17 +105,17 @@ fn adaptive_overhead(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(8))
         .warm_up_time(Duration::from_secs(1));
     let fixed = scenario::load("sim2").unwrap();
-    let mut adaptive = fixed.clone();
-    adaptive.closed_loop.adaptation = scenario::load("sim2-unknown-wheel-adaptive")
+    let mut adaptive = fixed.closed_loop().clone();
+    adaptive.adaptation = scenario::load("sim2-unknown-wheel-adaptive")
         .unwrap()
-        .closed_loop
+        .closed_loop()
         .adaptation;
-    for (name, sc) in [
-        ("sim2", &fixed),
+    for (name, cl) in [
+        ("sim2", fixed.closed_loop()),
         ("sim2 + estimator and adaptive plan", &adaptive),
     ] {
         g.bench_function(name, |b| {
-            b.iter(|| simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap())
+            b.iter(|| simulate(cl, fixed.options(), fixed.x0(), &mut |_| {}).unwrap())
         });
     }
     g.finish();

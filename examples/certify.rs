@@ -12,9 +12,9 @@ use deburr::scenario;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "sim1".into());
     let sc = scenario::load(&name)?;
-    let (cl, opts) = (&sc.closed_loop, &sc.options);
-    let spec = OperatingPointSpec::of_run(cl, opts, sc.x0, 5.0);
-    let (flat, op) = operating_point(cl, opts, sc.x0, spec.t, spec.s_range)?;
+    let (cl, opts) = (sc.closed_loop(), sc.options());
+    let spec = OperatingPointSpec::of_run(cl, opts, sc.x0(), 5.0);
+    let (flat, op) = operating_point(cl, opts, sc.x0(), spec.t, spec.s_range)?;
     let lin = linearise(&flat, &op, Branch::RETRACTING, 0).map_err(|e| e.to_string())?;
     let Some(cert) = lyapunov_certificate(&lin.a) else {
         println!("{name} retracting: no certificate (the mode is not asymptotically stable)");

@@ -30,11 +30,13 @@ fn run(
     t0: f64,
 ) -> Result<[f64; 3], String> {
     let mut sc = scenario::load(name).map_err(|e| e.to_string())?;
-    sc.closed_loop.friction = friction;
-    sc.closed_loop.implementation = period.map(|t| Implementation::sampled(t).unwrap());
-    sc.options.t_end = duration;
-    let (tr, _) =
-        simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).map_err(|e| e.to_string())?;
+    sc = sc.with_friction(friction).unwrap();
+    sc = sc
+        .with_implementation(period.map(|t| Implementation::sampled(t).unwrap()))
+        .unwrap();
+    sc = sc.with_options(|o| o.t_end = duration).unwrap();
+    let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
+        .map_err(|e| e.to_string())?;
     let after: Vec<&Sample> = tr.samples.iter().filter(|s| s.t >= t0).collect();
     let (first, last) = (after[0], after[after.len() - 1]);
     Ok([

@@ -11,11 +11,11 @@ use deburr::study::analyze_scenario;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "sim6".into());
     let sc = scenario::load(&name)?;
-    let (cl, opts) = (&sc.closed_loop, &sc.options);
+    let (cl, opts) = (sc.closed_loop(), sc.options());
 
     // By hand: the state 5 s into the run on a flat edge, the loop linearised while plunging.
-    let spec = OperatingPointSpec::of_run(cl, opts, sc.x0, 5.0);
-    let (flat, op) = operating_point(cl, opts, sc.x0, spec.t, spec.s_range)?;
+    let spec = OperatingPointSpec::of_run(cl, opts, sc.x0(), 5.0);
+    let (flat, op) = operating_point(cl, opts, sc.x0(), spec.t, spec.s_range)?;
     let lin = linearise(&flat, &op, Branch::PLUNGING, 0).map_err(|e| e.to_string())?;
     println!(
         "{name} plunging at t = {} s: A is {}×{}",

@@ -82,14 +82,14 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .iter()
         .map(|n| scenario::load(n))
         .collect::<Result<_, _>>()?;
-    if let Some(sc) = scenarios.iter().find(|sc| args.time > sc.file.duration) {
+    if let Some(sc) = scenarios.iter().find(|sc| args.time > sc.file().duration) {
         return Err(CliError::Argument(Invalid::new(
             "--time",
             args.time.to_string(),
             format!(
                 "must not exceed {}'s duration, {} s (the operating point is a time on its run)",
                 sc.name(),
-                sc.file.duration
+                sc.file().duration
             ),
         )));
     }
@@ -102,7 +102,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .iter()
         .map(|sc| {
             args.implementation
-                .resolve(sc.closed_loop.implementation.as_ref())
+                .resolve(sc.closed_loop().implementation.as_ref())
         })
         .collect::<Result<_, _>>()?;
     let mut results = Vec::new();
@@ -137,7 +137,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
             out += "\n";
             table += &deployment_row(
                 &r.analysis,
-                sc.closed_loop.controller.mode_names()[0],
+                sc.closed_loop().controller.mode_names()[0],
                 r.simulated.as_ref(),
             );
         }

@@ -14,9 +14,9 @@ use deburr::sim::Trace;
 pub fn scenario_text(sc: &Scenario, summary: &Summary, outcomes: &[Outcome]) -> String {
     scenario_markdown(
         sc.name(),
-        &sc.file.title,
-        &sc.origin,
-        &sc.source_text,
+        &sc.file().title,
+        &sc.origin(),
+        &sc.source_text(),
         summary,
         outcomes,
     )
@@ -35,9 +35,9 @@ pub fn write_recording(
         None => record_run(
             RerunSink::Connect,
             sc.name(),
-            &sc.closed_loop,
+            sc.closed_loop(),
             trace,
-            sc.force_limit,
+            sc.force_limit(),
             text,
         )
         .map_err(|e| CliError::Write {
@@ -48,9 +48,9 @@ pub fn write_recording(
             record_run(
                 RerunSink::File(tmp),
                 sc.name(),
-                &sc.closed_loop,
+                sc.closed_loop(),
                 trace,
-                sc.force_limit,
+                sc.force_limit(),
                 text,
             )
             .map_err(|e| e.to_string())
@@ -71,7 +71,7 @@ pub fn write_figures(
         path: p.display().to_string(),
         message: e,
     };
-    let modes = sc.closed_loop.controller.mode_names();
+    let modes = sc.closed_loop().controller.mode_names();
     let errors = plot_errors(
         &figure_title(sc.name(), 'a', "position errors"),
         trace,
@@ -81,7 +81,7 @@ pub fn write_figures(
     let forces = plot_forces(
         &figure_title(sc.name(), 'b', "forces"),
         trace,
-        sc.force_limit,
+        sc.force_limit(),
         modes,
     )
     .map_err(|e| w(&dir.join(&f_name), e))?;

@@ -62,7 +62,7 @@ pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), 
     let len = if quiet {
         0
     } else {
-        (sc.options.t_end * 1000.0) as u64
+        (sc.options().t_end * 1000.0) as u64
     };
     let bar = super::progress_bar(len, "ms simulated");
     bar.set_prefix(format!("{} ", sc.name()));
@@ -91,20 +91,26 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         super::Outputs::check_dir("--figures", dir)?;
     }
     let mut outputs = super::Outputs::default();
-    if let Some(m) = &args.method {
-        sc.options.method = parse_method(m)?;
-    }
-    let method = sc.options.method;
+    let method = match &args.method {
+        Some(m) => parse_method(m)?,
+        None => sc.options().method,
+    };
     let bad_rtol =
         |r: f64, rule: String| CliError::Argument(Invalid::new("--rtol", r.to_string(), rule));
     // The scenario's own rtol is checked again too: `--method` may change the range.
-    let r = args.rtol.unwrap_or(sc.options.rtol);
-    sc.options.rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;
+    let r = args.rtol.unwrap_or(sc.options().rtol);
+    let rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;
+    let options = deburr::sim::SolverOptions {
+        method,
+        rtol,
+        ..*sc.options()
+    };
+    sc = sc.with_solver(options)?;
     if args.convergence {
-        let fine = sc.options.rtol / deburr::study::REFERENCE_FACTOR;
+        let fine = sc.options().rtol / deburr::study::REFERENCE_FACTOR;
         method.check_rtol(fine).map_err(|_| {
             bad_rtol(
-                sc.options.rtol,
+                sc.options().rtol,
                 format!(
                     "--convergence re-runs at rtol/100, so rtol must be ≥ {:e} for method {}",
                     100.0 * method.min_rtol(),
@@ -114,10 +120,10 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         })?;
     }
     let (trace, stats) = run_scenario(&sc, false)?;
-    let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
+    let summary = Summary::of(sc.name(), &trace, sc.transient(), sc.force_limit(), stats);
     let mut out = summary.to_text();
     let convergence = if args.convergence {
-        let len = (sc.options.t_end * 1000.0) as u64;
+        let len = (sc.options().t_end * 1000.0) as u64;
         let bar = super::progress_bar(len, "ms simulated");
         bar.set_prefix(format!("{} at rtol/100 ", sc.name()));
         let c =
@@ -146,7 +152,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         super::create_dir(dir)?;
         let (e, f) = super::recording::write_figures(&mut outputs, dir, &sc, &trace)?;
         let mut names = vec![e, f];
-        if let Some(est) = deburr::analysis::estimation::loop_estimates(&sc.closed_loop, &trace) {
+        if let Some(est) = deburr::analysis::estimation::loop_estimates(sc.closed_loop(), &trace) {
             let name = format!("{}_estimates.svg", sc.name());
             let path = dir.join(&name);
             let svg = deburr::record::plot_estimates(
@@ -192,8 +198,8 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     if let Some(path) = &args.json {
         let report = RunReport {
             summary: &summary,
-            method: sc.options.method.name(),
-            rtol: sc.options.rtol,
+            method: sc.options().method.name(),
+            rtol: sc.options().rtol,
             convergence: convergence.as_ref(),
         };
         let text = serde_json::to_string_pretty(&report).expect("serialisable") + "\n";
@@ -226,8 +232,8 @@ pub fn list() -> Result<String, CliError> {
         out += &format!(
             "{:<w$} {:<9} {}\n",
             name,
-            sc.options.method.name(),
-            sc.file.title
+            sc.options().method.name(),
+            sc.file().title
         );
     }
     Ok(out)

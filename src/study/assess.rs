@@ -47,14 +47,14 @@ pub fn analyze_sampled(
     t: f64,
 ) -> Result<SampledResult, StudyError> {
     let (analysis, certificates) =
-        assess_sampled(sc.name(), &sc.closed_loop, imp, &sc.options, sc.x0, t)
+        assess_sampled(sc.name(), sc.closed_loop(), imp, sc.options(), sc.x0(), t)
             .map_err(analysis_error(sc))?;
     let cutting_stable = analysis
         .modes
         .iter()
         .filter(|m| m.name.ends_with("plunging") || m.name.ends_with("retracting"))
         .all(|m| m.stable);
-    let (simulated, simulation_note) = if !imp.noise.is_some() || sc.options.t_end <= 2.0 {
+    let (simulated, simulation_note) = if !imp.noise.is_some() || sc.options().t_end <= 2.0 {
         (None, None)
     } else if !cutting_stable {
         (
@@ -62,7 +62,7 @@ pub fn analyze_sampled(
             Some("noise not simulated: the linearised loop is unstable while cutting".into()),
         )
     } else {
-        match simulated_noise(&sc.closed_loop, imp, &sc.options, sc.x0, 2.0) {
+        match simulated_noise(sc.closed_loop(), imp, sc.options(), sc.x0(), 2.0) {
             Ok(s) => (Some(s), None),
             Err(e) => (None, Some(format!("noise not measured: {e}"))),
         }
@@ -89,7 +89,8 @@ pub fn analyze_scenario(
     progress: &(dyn Fn() + Sync),
 ) -> Result<ScenarioAnalysis, StudyError> {
     let (mut analysis, certificates) =
-        assess(sc.name(), &sc.closed_loop, &sc.options, sc.x0, t).map_err(analysis_error(sc))?;
+        assess(sc.name(), sc.closed_loop(), sc.options(), sc.x0(), t)
+            .map_err(analysis_error(sc))?;
     let mut map_sweeps = Vec::new();
     if grid > 0 {
         let sweeps = maps::map_sweeps(sc, base, analysis.operating_point.edge_layer, t, grid);
@@ -101,10 +102,10 @@ pub fn analyze_scenario(
         Some(s) => sampling_margin(&s.analysis, &analysis.verdict),
         None => assess_sampled(
             sc.name(),
-            &sc.closed_loop,
+            sc.closed_loop(),
             &reference_implementation(),
-            &sc.options,
-            sc.x0,
+            sc.options(),
+            sc.x0(),
             t,
         )
         .ok()

@@ -128,7 +128,7 @@ pub fn own_outcomes(
     let mut runs = std::collections::BTreeMap::new();
     runs.insert(
         sc.name().to_string(),
-        Ok((trace.clone(), stats, sc.force_limit)),
+        Ok((trace.clone(), stats, sc.force_limit())),
     );
     crate::analysis::evaluate_claims(&crate::analysis::ClaimSet::thesis(), &runs)
         .into_iter()

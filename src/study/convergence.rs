@@ -87,12 +87,14 @@ pub fn convergence(
     trace: &Trace,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Convergence, StudyError> {
-    let mut fine = sc.clone();
-    fine.options.rtol = sc.options.rtol / REFERENCE_FACTOR;
+    let fine = sc.clone().with_solver(crate::sim::SolverOptions {
+        rtol: sc.options().rtol / REFERENCE_FACTOR,
+        ..*sc.options()
+    })?;
     let (reference, _) = super::run_scenario(&fine, progress)?;
     Ok(Convergence::of(
-        sc.options.rtol,
-        fine.options.rtol,
+        sc.options().rtol,
+        fine.options().rtol,
         compare_traces(trace, &reference),
     ))
 }

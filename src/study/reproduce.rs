@@ -29,7 +29,7 @@ impl Reproduction {
                 Ok((trace, stats, limit)) => Some(crate::analysis::Summary::of(
                     sc.name(),
                     trace,
-                    sc.transient,
+                    sc.transient(),
                     *limit,
                     *stats,
                 )),
@@ -74,7 +74,7 @@ pub fn reproduce_with_law(
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(sc) = scenarios.get(i) else { break };
-                let r = run_scenario(sc, &mut |_| {}).map(|(t, st)| (t, st, sc.force_limit));
+                let r = run_scenario(sc, &mut |_| {}).map(|(t, st)| (t, st, sc.force_limit()));
                 done(sc.name());
                 results
                     .lock()

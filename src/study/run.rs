@@ -9,8 +9,10 @@ pub fn run_scenario(
     sc: &Scenario,
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), StudyError> {
-    simulate(&sc.closed_loop, &sc.options, sc.x0, progress).map_err(|e| StudyError::Simulation {
-        scenario: sc.name().to_string(),
-        source: e,
+    simulate(sc.closed_loop(), sc.options(), sc.x0(), progress).map_err(|e| {
+        StudyError::Simulation {
+            scenario: sc.name().to_string(),
+            source: e,
+        }
     })
 }

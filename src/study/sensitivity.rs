@@ -81,8 +81,8 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
                     )
                 });
             per.push(Row {
-                summary: Summary::of(name, trace, sc.transient, *limit, *stats),
-                duration: sc.options.t_end,
+                summary: Summary::of(name, trace, sc.transient(), *limit, *stats),
+                duration: sc.options().t_end,
                 stability,
                 sampled,
             });

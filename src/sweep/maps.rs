@@ -45,8 +45,8 @@ impl Linear {
 /// one), its Hahn–Lindsay range in that field's unit, and how a value is drawn in m³/(s·kgf).
 fn lambda_axis(sc: &Scenario, n: usize) -> (String, Linear, f64) {
     let (lo, hi) = LAMBDA_RANGE;
-    let lambda_kgf = sc.closed_loop.grinding.removal_parameter * KGF;
-    if sc.file.grinding.removal_parameter.is_some() {
+    let lambda_kgf = sc.closed_loop().grinding.removal_parameter * KGF;
+    if sc.file().grinding.removal_parameter.is_some() {
         let axis = format!(
             "path = \"grinding.removal_parameter\"\nlog = {{ from = {:?}, to = {:?}, n = {n} }}\n",
             lo / KGF,
@@ -82,19 +82,19 @@ pub fn map_sweeps(
          base = {base:?}\nevaluate = \"stability\"\noperating_time = {time:?}\ndesign = \"grid\"\n"
     );
     let (lambda, lambda_of, lambda_kgf) = lambda_axis(sc, n);
-    let mu = sc.closed_loop.grinding.mu;
+    let mu = sc.closed_loop().grinding.mu;
     // Depth of cut d = cut_layer − h_c + nominal_depth, for d from 0.05 mm (or where the cut
     // layer would be 0) to 2 mm.
-    let cut0 = sc.closed_loop.edge.cut_layer;
+    let cut0 = sc.closed_loop().edge.cut_layer;
     let (d_lo, d_hi) = (0.05e-3_f64.max(nominal_depth - cut0), 2e-3);
     let depth_of = Linear {
         a: 1.0,
         b: nominal_depth - cut0,
     };
     // Speed v = v0 k / k0 for k from k0/4 to 2 k0, k0 the scenario's own time scale.
-    let spec = OperatingPointSpec::of_run(&sc.closed_loop, &sc.options, sc.x0, time);
-    let v0 = sc.closed_loop.path.sample(spec.t).vel.norm();
-    let k0 = sc.file.trajectory.time_scale();
+    let spec = OperatingPointSpec::of_run(sc.closed_loop(), sc.options(), sc.x0(), time);
+    let v0 = sc.closed_loop().path.sample(spec.t).vel.norm();
+    let k0 = sc.file().trajectory.time_scale();
     let speed_of = Linear { a: v0 / k0, b: 0.0 };
     [
         MapSweep {
@@ -137,9 +137,9 @@ pub fn map_sweeps(
 impl MapSweep {
     /// The sweep over the scenario `sc`, validated (every point built as a scenario).
     pub fn sweep(&self, sc: &Scenario, k: usize) -> Result<Sweep, PointError> {
-        let origin = format!("robustness map {} of {}", k + 1, sc.origin);
+        let origin = format!("robustness map {} of {}", k + 1, sc.origin());
         let file = SweepFile::from_toml(&self.text, &origin)?;
-        Sweep::over(file, &origin, &sc.source_text, &sc.origin, &sc.dir)
+        Sweep::over(file, &origin, &sc.source_text(), &sc.origin(), &sc.dir())
     }
 
     /// The map from the sweep's points' results (each a stability point; a failed point is

@@ -167,12 +167,18 @@ impl Sweep {
                 path::set(&mut table, &a.path, v.clone()).map_err(|e| point_err(e.to_string()))?;
             }
             let text = toml::to_string(&table).map_err(|e| point_err(e.to_string()))?;
-            let mut sc = Scenario::from_toml(&text, base_origin, base_dir)
+            let sc = Scenario::from_toml(&text, base_origin, base_dir)
+                .and_then(|sc| {
+                    let o = crate::sim::SolverOptions {
+                        max_wall_time_s: file.point_budget_s,
+                        ..*sc.options()
+                    };
+                    sc.with_solver(o)
+                })
                 .map_err(|e| point_err(e.to_string()))?;
-            sc.options.max_wall_time_s = file.point_budget_s;
             if file.evaluate == Evaluate::Run {
                 for (k, m) in file.metrics.iter().enumerate() {
-                    crate::analysis::check_name(m, sc.force_limit)
+                    crate::analysis::check_name(m, sc.force_limit())
                         .map_err(|e| point_err(format!("invalid metrics[{k}] = {m:?}: {e}")))?;
                 }
             }

@@ -88,7 +88,7 @@ type Outcome = (&'static str, String, Vec<Option<f64>>, Vec<String>);
 /// A run point: its metrics and claims, or its failure.
 fn run_metrics(sweep: &Sweep, index: usize) -> Outcome {
     let sc = &sweep.scenarios[index];
-    let outcome = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {});
+    let outcome = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {});
     match outcome {
         Ok((trace, stats)) => {
             let end = trace.samples.last().map_or(0.0, |s| s.t);
@@ -96,10 +96,10 @@ fn run_metrics(sweep: &Sweep, index: usize) -> Outcome {
                 .file
                 .metrics
                 .iter()
-                .map(|name| metric(&trace, name, (sc.transient, end), sc.force_limit).ok())
+                .map(|name| metric(&trace, name, (sc.transient(), end), sc.force_limit()).ok())
                 .collect();
             // The run under each claimed scenario's name: one copy per name, not per claim.
-            let run: RunResult = Ok((trace, stats, sc.force_limit));
+            let run: RunResult = Ok((trace, stats, sc.force_limit()));
             let mut runs: BTreeMap<String, RunResult> = BTreeMap::new();
             for c in &sweep.claims.claim {
                 runs.entry(c.scenario.clone())
@@ -119,12 +119,12 @@ fn run_metrics(sweep: &Sweep, index: usize) -> Outcome {
 fn stability_metrics(sweep: &Sweep, index: usize) -> Outcome {
     let sc = &sweep.scenarios[index];
     let spec = OperatingPointSpec::of_run(
-        &sc.closed_loop,
-        &sc.options,
-        sc.x0,
+        sc.closed_loop(),
+        sc.options(),
+        sc.x0(),
         sweep.file.operating_time(),
     );
-    match stability_point(&sc.closed_loop, &spec) {
+    match stability_point(sc.closed_loop(), &spec) {
         Ok(all) => {
             let m = sweep
                 .file

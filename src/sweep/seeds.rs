@@ -100,8 +100,8 @@ pub fn claims_over_seeds(
         .par_iter()
         .map(|&(i, j)| {
             let sc = build(i.map(|i| seeds[i]), j)?;
-            let r = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
-                .map(|(t, st)| (t, st, sc.force_limit))
+            let r = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
+                .map(|(t, st)| (t, st, sc.force_limit()))
                 .map_err(|e| e.to_string());
             progress();
             Ok(r)

@@ -9,12 +9,12 @@ use deburr::sim::{simulate, SolverStats, Trace};
 
 fn run(name: &str) -> (Scenario, Trace, SolverStats) {
     let sc = scenario::load(name).unwrap();
-    let (tr, st) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    let (tr, st) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
     (sc, tr, st)
 }
 
 fn mean_e_n(sc: &Scenario, tr: &Trace) -> f64 {
-    metric(tr, "mean_e_n", (sc.transient, 10.0), sc.force_limit).unwrap()
+    metric(tr, "mean_e_n", (sc.transient(), 10.0), sc.force_limit()).unwrap()
 }
 
 /// The mean e_n (m) of the adaptive run, the run with the right plan and the fixed run; asserts
@@ -44,11 +44,11 @@ fn the_loops_estimator_is_the_analysed_one() {
         let mut gaps = Vec::new();
         for dt in [1e-3, 1e-4] {
             let mut sc = scenario::load(name).unwrap();
-            sc.options.output_interval = dt;
-            sc.options.rtol = 1e-9;
-            let (tr, st) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
-            let a = sc.closed_loop.adaptation.unwrap();
-            let off = estimate_over_trace(&sc.closed_loop, &tr, a.stock, a.forgetting).unwrap();
+            sc = sc.with_options(|o| o.output_interval = dt).unwrap();
+            sc = sc.with_options(|o| o.rtol = 1e-9).unwrap();
+            let (tr, st) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
+            let a = sc.closed_loop().adaptation.unwrap();
+            let off = estimate_over_trace(sc.closed_loop(), &tr, a.stock, a.forgetting).unwrap();
             let mut gap: f64 = 0.0;
             for (s, e) in tr.samples.iter().zip(&off).filter(|(s, _)| s.t >= 1.0) {
                 let [l, mu] = s.estimates.expect("the loop's estimate after 1 s");
@@ -78,9 +78,16 @@ fn the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5() {
     for name in ["sim2-unknown-wheel-adaptive", "sim2-worn-wheel-adaptive"] {
         let (sc, tr, st) = run(name);
         let mut explicit = sc.clone();
-        explicit.options.method = deburr::sim::Method::Dopri5;
-        let (tr5, st5) =
-            simulate(&explicit.closed_loop, &explicit.options, sc.x0, &mut |_| {}).unwrap();
+        explicit = explicit
+            .with_options(|o| o.method = deburr::sim::Method::Dopri5)
+            .unwrap();
+        let (tr5, st5) = simulate(
+            explicit.closed_loop(),
+            explicit.options(),
+            sc.x0(),
+            &mut |_| {},
+        )
+        .unwrap();
         let (l, l5) = (st.estimates.unwrap().0, st5.estimates.unwrap().0);
         let (e, e5) = (mean_e_n(&sc, &tr), mean_e_n(&sc, &tr5));
         println!("{name}: Λ̂m {l:e} / {l5:e}, mean e_n {e:e} / {e5:e}");
@@ -96,10 +103,10 @@ fn the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5() {
 fn adaptation_finds_the_unknown_wheel() {
     let (sc, tr, st) = run("sim2-unknown-wheel-adaptive");
     let (l, mu) = st.estimates.unwrap();
-    let truth = sc.closed_loop.grinding.removal_parameter;
+    let truth = sc.closed_loop().grinding.removal_parameter;
     println!("Λ̂m/Λm = {}, μ̂ = {mu}", l / truth);
     assert!((l / truth - 1.0).abs() < 0.015);
-    assert!((mu - sc.closed_loop.grinding.mu).abs() < 1e-12);
+    assert!((mu - sc.closed_loop().grinding.mu).abs() < 1e-12);
     let (sc2, tr2, _) = run("sim2");
     let (scf, trf, _) = run("sim2-unknown-wheel");
     let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&sc2, &tr2), (&scf, &trf));
@@ -126,7 +133,7 @@ fn adaptation_follows_the_worn_wheel() {
 fn adaptation_plans_the_pf_set_point() {
     let (sc, tr, st) = run("sim6-sharp-wheel-adaptive");
     let (l, _) = st.estimates.unwrap();
-    let truth = sc.closed_loop.grinding.removal_parameter;
+    let truth = sc.closed_loop().grinding.removal_parameter;
     assert!((l / truth - 1.0).abs() < 0.015, "Λ̂m/Λm = {}", l / truth);
     let text = include_str!("../../scenarios/sim6-sharp-wheel-adaptive.toml");
     let right = text.replace(
@@ -138,27 +145,35 @@ fn adaptation_plans_the_pf_set_point() {
         "",
     );
     let scr = Scenario::from_toml(&right, "right.toml", std::path::Path::new("scenarios")).unwrap();
-    assert!(scr.closed_loop.adaptation.is_none());
-    let (trr, _) = simulate(&scr.closed_loop, &scr.options, scr.x0, &mut |_| {}).unwrap();
+    assert!(scr.closed_loop().adaptation.is_none());
+    let (trr, _) = simulate(scr.closed_loop(), scr.options(), scr.x0(), &mut |_| {}).unwrap();
     let (scf, trf, _) = run("sim6-sharp-wheel");
     let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&scr, &trr), (&scf, &trf));
     assert!(
         fixed < -10.0 * adaptive.abs(),
         "the fixed set-point gouges: {fixed}"
     );
-    let limit = sc.force_limit.unwrap();
-    let above = metric(&tr, "time_above_limit", (0.0, 10.0), sc.force_limit).unwrap();
+    let limit = sc.force_limit().unwrap();
+    let above = metric(&tr, "time_above_limit", (0.0, 10.0), sc.force_limit()).unwrap();
     println!("limit {limit} N, time above it {above} s");
     assert_eq!(above, 0.0);
 }
 
 /// An adaptive loop given a digital implementation afterwards (as `--sample-rate` does) is
-/// refused by the simulator, not run with the adaptation silently dropped.
+/// refused, not run with the adaptation silently dropped: by the scenario's override, which
+/// revalidates, and by the simulator for a closed loop assembled by hand.
 #[test]
 fn adaptation_with_a_digital_implementation_is_refused() {
-    let mut sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
-    sc.closed_loop.implementation = Some(deburr::sim::Implementation::sampled(1e-3).unwrap());
-    let e = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap_err();
+    let sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
+    let imp = deburr::sim::Implementation::sampled(1e-3).unwrap();
+    let e = sc
+        .clone()
+        .with_implementation(Some(imp.clone()))
+        .unwrap_err();
+    assert!(e.to_string().contains("continuous loop only"), "{e}");
+    let mut cl = sc.closed_loop().clone();
+    cl.implementation = Some(imp);
+    let e = simulate(&cl, sc.options(), sc.x0(), &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("continuous loop only"), "{e}");
 }
 

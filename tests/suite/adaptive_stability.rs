@@ -13,7 +13,7 @@ use deburr::sim::{simulate, ClosedLoop};
 fn family(sc: &Scenario, cl: &ClosedLoop, ratios: &[f64]) -> FrozenFamily {
     let l = cl.grinding.removal_parameter;
     let cases: Vec<_> = ratios.iter().map(|r| (cl, l * r)).collect();
-    frozen_estimates(&cases, &sc.options, sc.x0, 5.0).unwrap()
+    frozen_estimates(&cases, sc.options(), sc.x0(), 5.0).unwrap()
 }
 
 /// The slowest decay rate among the family's models, min(−Re λ), 1/s.
@@ -34,7 +34,7 @@ fn slowest(f: &FrozenFamily) -> f64 {
 fn frozen_estimates_of_the_unknown_wheel_share_a_lyapunov_function() {
     let sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
     let r = std::f64::consts::SQRT_2;
-    let f = family(&sc, &sc.closed_loop, &[0.5, 1.0 / r, 1.0, r, 2.0]);
+    let f = family(&sc, sc.closed_loop(), &[0.5, 1.0 / r, 1.0, r, 2.0]);
     assert_eq!(f.states, ["n", "t", "n_dot", "t_dot"]);
     assert_eq!(f.models.len(), 10);
     let (p, alpha) = (f.common.as_ref().unwrap(), f.decay_rate.unwrap());
@@ -42,7 +42,7 @@ fn frozen_estimates_of_the_unknown_wheel_share_a_lyapunov_function() {
     assert!(alpha > 0.05 && alpha < slowest(&f));
     assert!(verify_common_decay(p, &f.models, alpha));
     assert!(!verify_common_decay(p, &f.models, 1.01 * slowest(&f)));
-    let wide = family(&sc, &sc.closed_loop, &[0.25, 1.0, 4.0]);
+    let wide = family(&sc, sc.closed_loop(), &[0.25, 1.0, 4.0]);
     assert!(wide.common.is_none() && wide.decay_rate.is_none());
     assert!(slowest(&wide) > 0.0, "each model is stable on its own");
 }
@@ -56,7 +56,7 @@ fn frozen_estimates_of_the_unknown_wheel_share_a_lyapunov_function() {
 #[test]
 fn frozen_set_points_of_the_pf_controller_share_a_lyapunov_function() {
     let sc = scenario::load("sim6-sharp-wheel-adaptive").unwrap();
-    let f = family(&sc, &sc.closed_loop, &[0.25, 0.5, 1.0, 2.0, 4.0]);
+    let f = family(&sc, sc.closed_loop(), &[0.25, 0.5, 1.0, 2.0, 4.0]);
     assert_eq!(
         f.states,
         ["n", "t", "n_dot", "t_dot", "int_e_pt", "int_e_fn"]
@@ -77,10 +77,10 @@ fn frozen_set_points_of_the_pf_controller_share_a_lyapunov_function() {
 #[test]
 fn frozen_estimates_of_the_worn_wheel_share_a_lyapunov_function_at_each_wear() {
     let sc = scenario::load("sim2-worn-wheel-adaptive").unwrap();
-    let l0 = sc.closed_loop.grinding.removal_parameter;
+    let l0 = sc.closed_loop().grinding.removal_parameter;
     let mut plants = Vec::new();
     for w in [1.0, 0.5, 0.25] {
-        let mut cl = sc.closed_loop.clone();
+        let mut cl = sc.closed_loop().clone();
         cl.process = ProcessVariation::new(None, vec![]).unwrap();
         cl.grinding.removal_parameter = l0 * w;
         let f = family(&sc, &cl, &[0.8, 1.0, 1.25]);
@@ -99,7 +99,7 @@ fn frozen_estimates_of_the_worn_wheel_share_a_lyapunov_function_at_each_wear() {
         .iter()
         .map(|cl| (cl, cl.grinding.removal_parameter))
         .collect();
-    let across = frozen_estimates(&cases, &sc.options, sc.x0, 5.0).unwrap();
+    let across = frozen_estimates(&cases, sc.options(), sc.x0(), 5.0).unwrap();
     assert!(across.common.is_none());
 }
 
@@ -113,8 +113,8 @@ fn the_adaptive_runs_stay_in_the_certified_range() {
         ("sim2-worn-wheel-adaptive", 0.8, 1.25),
     ] {
         let sc = scenario::load(name).unwrap();
-        let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
-        let est = deburr::analysis::estimation::loop_estimates(&sc.closed_loop, &tr).unwrap();
+        let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
+        let est = deburr::analysis::estimation::loop_estimates(sc.closed_loop(), &tr).unwrap();
         let ratios: Vec<f64> = est
             .iter()
             .filter_map(|e| e.removal_parameter.map(|l| l / e.true_removal_parameter))
@@ -141,14 +141,14 @@ fn the_adaptive_runs_stay_in_the_certified_range() {
 fn analyze_reports_the_frozen_estimates() {
     use deburr::analysis::stability::{assess, REPORT_RATIOS};
     let sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
-    let (a, _) = assess("u", &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
+    let (a, _) = assess("u", sc.closed_loop(), sc.options(), sc.x0(), 5.0).unwrap();
     let r = a.adaptive.clone().expect("an adaptive report");
-    let direct = family(&sc, &sc.closed_loop, &REPORT_RATIOS);
+    let direct = family(&sc, sc.closed_loop(), &REPORT_RATIOS);
     assert_eq!(r.decay_rate, direct.decay_rate);
     assert!(r.note.contains("verified exactly"), "{}", r.note);
     let text = deburr::record::stability_summary(&a);
     assert!(text.contains("adaptive plan at frozen estimates"));
     let sc2 = scenario::load("sim2").unwrap();
-    let (a2, _) = assess("s", &sc2.closed_loop, &sc2.options, sc2.x0, 5.0).unwrap();
+    let (a2, _) = assess("s", sc2.closed_loop(), sc2.options(), sc2.x0(), 5.0).unwrap();
     assert!(a2.adaptive.is_none());
 }

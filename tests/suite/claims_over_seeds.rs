@@ -65,15 +65,15 @@ fn the_burr_seed_changes_the_edge() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let rms = |text: &str| {
         let s = Scenario::from_toml(text, "sim1", &dir).unwrap();
-        let (trace, _) = simulate(&s.closed_loop, &s.options, s.x0, &mut |_| {}).unwrap();
+        let (trace, _) = simulate(s.closed_loop(), s.options(), s.x0(), &mut |_| {}).unwrap();
         metric(&trace, "rms_e_n", (1.0, 10.0), None).unwrap()
     };
-    let own = rms(&sc.source_text);
-    let one = rms(&with_burr_seed(&sc.source_text, 1).unwrap());
-    let two = rms(&with_burr_seed(&sc.source_text, 2).unwrap());
+    let own = rms(&sc.source_text());
+    let one = rms(&with_burr_seed(&sc.source_text(), 1).unwrap());
+    let two = rms(&with_burr_seed(&sc.source_text(), 2).unwrap());
     assert_eq!(own, one, "seed 1 is sim1's own edge");
     assert!((one - two).abs() > 1e-3 * one, "{one} vs {two}");
     // Scenarios without random burrs are not seeded.
     let sim9 = scenario::load("sim9").unwrap();
-    assert_eq!(with_burr_seed(&sim9.source_text, 2), None);
+    assert_eq!(with_burr_seed(&sim9.source_text(), 2), None);
 }

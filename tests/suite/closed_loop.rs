@@ -11,7 +11,7 @@ use nalgebra::Vector2;
 
 fn run(name: &str) -> (scenario::Scenario, Trace) {
     let sc = scenario::load(name).unwrap();
-    let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
     (sc, tr)
 }
 
@@ -27,7 +27,7 @@ fn state_of(s: &deburr::sim::Sample) -> [f64; STATES] {
 #[test]
 fn inner_loop_gives_commanded_acceleration() {
     let (sc, tr) = run("sim5");
-    let cl = &sc.closed_loop;
+    let cl = &sc.closed_loop();
     let mut checked = 0;
     for s in tr.samples.iter().step_by(97) {
         let x = state_of(s);
@@ -57,7 +57,7 @@ fn inner_loop_gives_commanded_acceleration() {
 #[test]
 fn impedance_loop_follows_target() {
     let (sc, tr) = run("sim2");
-    let cl = &sc.closed_loop;
+    let cl = &sc.closed_loop();
     let Controller::Impedance(Impedance {
         mass,
         damping,
@@ -138,11 +138,11 @@ fn integrators_agree() {
     use deburr::analysis::metric;
     for name in ["sim2", "sim5", "sim6"] {
         let mut a = scenario::load(name).unwrap();
-        a.options.method = Method::Dopri5;
+        a = a.with_options(|o| o.method = Method::Dopri5).unwrap();
         let mut b = a.clone();
-        b.options.method = Method::Esdirk34;
-        let (ta, _) = simulate(&a.closed_loop, &a.options, a.x0, &mut |_| {}).unwrap();
-        let (tb, _) = simulate(&b.closed_loop, &b.options, b.x0, &mut |_| {}).unwrap();
+        b = b.with_options(|o| o.method = Method::Esdirk34).unwrap();
+        let (ta, _) = simulate(a.closed_loop(), a.options(), a.x0(), &mut |_| {}).unwrap();
+        let (tb, _) = simulate(b.closed_loop(), b.options(), b.x0(), &mut |_| {}).unwrap();
         for d in deburr::analysis::compare_traces(&ta, &tb) {
             // relative to the range, with floors 1 µm, 1 N, 1 N·m for outputs that stay near 0
             let (tol, floor) = match d.column.as_str() {
@@ -184,9 +184,11 @@ fn runs_are_deterministic() {
 #[test]
 fn sampled_data_control() {
     let mut sc = scenario::load("sim5").unwrap();
-    sc.closed_loop.implementation = Some(deburr::sim::Implementation::sampled(1e-3).unwrap());
-    sc.options.output_interval = 2.5e-4;
-    let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    sc = sc
+        .with_implementation(Some(deburr::sim::Implementation::sampled(1e-3).unwrap()))
+        .unwrap();
+    sc = sc.with_options(|o| o.output_interval = 2.5e-4).unwrap();
+    let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
     let worst = tr
         .samples
         .iter()
@@ -204,7 +206,7 @@ fn sampled_data_control() {
         assert_eq!(s[k + 1].tau1, s[k + 2].tau1);
         assert_eq!(s[k + 2].tau1, s[k + 3].tau1);
     }
-    assert!(sc.closed_loop.arm.torque_limits()[0] > 0.0);
+    assert!(sc.closed_loop().arm.torque_limits()[0] > 0.0);
 }
 
 /// The time-averaged forces (exact, from the impulse states) do not depend on the integrator,
@@ -222,8 +224,8 @@ fn time_averaged_forces_do_not_depend_on_integrator() {
             Method::Bdf,
         ] {
             let mut sc = scenario::load(name).unwrap();
-            sc.options.method = m;
-            let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+            sc = sc.with_options(|o| o.method = m).unwrap();
+            let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
             values.push((m, metric(&tr, "avg_f_n", (1.0, 10.0), None).unwrap()));
         }
         let reference = values[0].1;

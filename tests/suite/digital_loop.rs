@@ -13,7 +13,7 @@ fn load(name: &str) -> Scenario {
 }
 
 fn run(sc: &Scenario) -> Result<Trace, SimError> {
-    simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).map(|(t, _)| t)
+    simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).map(|(t, _)| t)
 }
 
 fn max_abs_after(tr: &Trace, t0: f64, f: impl Fn(&deburr::sim::Sample) -> f64) -> f64 {
@@ -38,12 +38,14 @@ fn every_scenario_sampled_runs_to_the_end_or_diverges() {
     for name in names {
         for period in [1e-4, 1e-3, 5e-3] {
             let mut sc = load(name);
-            sc.closed_loop.implementation = Some(Implementation::sampled(period).unwrap());
+            sc = sc
+                .with_implementation(Some(Implementation::sampled(period).unwrap()))
+                .unwrap();
             match run(&sc) {
                 Ok(tr) => {
                     let last = tr.samples.last().unwrap();
                     assert!(
-                        (last.t - sc.options.t_end).abs() < 1e-9,
+                        (last.t - sc.options().t_end).abs() < 1e-9,
                         "{name} at T = {period}: ends at {}",
                         last.t
                     );
@@ -65,7 +67,7 @@ fn empty_implementation_is_the_ideal_loop() {
     let text = std::fs::read_to_string(dir.join("sim6.toml")).unwrap();
     let plain = Scenario::from_toml(&text, "sim6", &dir).unwrap();
     let with = Scenario::from_toml(&format!("{text}\n[implementation]\n"), "sim6", &dir).unwrap();
-    assert!(with.closed_loop.implementation.is_none());
+    assert!(with.closed_loop().implementation.is_none());
     assert_eq!(run(&plain).unwrap().to_csv(), run(&with).unwrap().to_csv());
 }
 
@@ -78,10 +80,12 @@ fn empty_implementation_is_the_ideal_loop() {
 fn zero_order_hold_holds_the_torque() {
     for friction in [FrictionModel::StickSlip, FrictionModel::Thesis] {
         let mut sc = load("sim5");
-        sc.closed_loop.friction = friction;
-        sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
-        sc.options.output_interval = 2.5e-4;
-        let th = sc.closed_loop.arm.params().friction;
+        sc = sc.with_friction(friction).unwrap();
+        sc = sc
+            .with_implementation(Some(Implementation::sampled(1e-3).unwrap()))
+            .unwrap();
+        sc = sc.with_options(|o| o.output_interval = 2.5e-4).unwrap();
+        let th = sc.closed_loop().arm.params().friction;
         let compensation = |s: &deburr::sim::Sample| match friction {
             FrictionModel::Thesis => (th.th1 * sign(s.qd[0]), th.th2 * sign(s.qd[1])),
             FrictionModel::StickSlip => (0.0, 0.0),
@@ -136,10 +140,15 @@ fn sign(x: f64) -> f64 {
 #[test]
 fn one_sample_delay_shifts_the_torque() {
     let mut a = load("sim5");
-    a.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
+    a = a
+        .with_implementation(Some(Implementation::sampled(1e-3).unwrap()))
+        .unwrap();
     let mut b = a.clone();
-    b.closed_loop.implementation =
-        Some(Implementation::new(1e-3, 1, None, Noise::NONE, None, None).unwrap());
+    b = b
+        .with_implementation(Some(
+            Implementation::new(1e-3, 1, None, Noise::NONE, None, None).unwrap(),
+        ))
+        .unwrap();
     let (ta, tb) = (run(&a).unwrap(), run(&b).unwrap());
     // Both hold τ(t = 0) over the first sample; the delayed loop holds it over the second too.
     assert_eq!(ta.samples[0].tau1, tb.samples[0].tau1);
@@ -154,10 +163,13 @@ fn one_sample_delay_shifts_the_torque() {
 fn first_order_sensor_follows_its_equation() {
     let mut sc = load("sim6");
     let filter = SensorFilter::first_order(50.0).unwrap();
-    sc.closed_loop.implementation =
-        Some(Implementation::new(1e-3, 0, Some(filter), Noise::NONE, None, None).unwrap());
-    sc.options.output_interval = 1e-5;
-    sc.options.t_end = 0.5;
+    sc = sc
+        .with_implementation(Some(
+            Implementation::new(1e-3, 0, Some(filter), Noise::NONE, None, None).unwrap(),
+        ))
+        .unwrap();
+    sc = sc.with_options(|o| o.output_interval = 1e-5).unwrap();
+    sc = sc.with_options(|o| o.t_end = 0.5).unwrap();
     let tr = run(&sc).unwrap();
     let w = filter.omega();
     let mut worst: f64 = 0.0;
@@ -186,8 +198,11 @@ fn noise_is_seeded_and_deterministic() {
             qd_std: 1e-5,
             seed,
         };
-        sc.closed_loop.implementation =
-            Some(Implementation::new(1e-3, 0, None, noise, Some(1 << 20), None).unwrap());
+        sc = sc
+            .with_implementation(Some(
+                Implementation::new(1e-3, 0, None, noise, Some(1 << 20), None).unwrap(),
+            ))
+            .unwrap();
         run(&sc).unwrap()
     };
     let (a, b, c) = (noisy(7), noisy(7), noisy(8));
@@ -206,17 +221,23 @@ fn model_error_scales_the_inner_loop() {
     let base = load("sim5");
     let with_model = |model| {
         let mut sc = base.clone();
-        sc.closed_loop.implementation =
-            Some(Implementation::new(1e-3, 0, None, Noise::NONE, None, model).unwrap());
+        sc = sc
+            .with_implementation(Some(
+                Implementation::new(1e-3, 0, None, Noise::NONE, None, model).unwrap(),
+            ))
+            .unwrap();
         run(&sc).unwrap()
     };
     let exact = with_model(None);
     let same = with_model(Some(
-        base.closed_loop.arm.perturbed([0.0; 3], 0.0, 0.0).unwrap(),
+        base.closed_loop()
+            .arm
+            .perturbed([0.0; 3], 0.0, 0.0)
+            .unwrap(),
     ));
     assert_eq!(exact.to_csv(), same.to_csv());
     let off = with_model(Some(
-        base.closed_loop
+        base.closed_loop()
             .arm
             .perturbed([0.1, 0.1, 0.1], 0.0, 0.0)
             .unwrap(),
@@ -347,7 +368,7 @@ fn csv_carries_the_sensor_reading() {
         None,
     )
     .unwrap();
-    sc.closed_loop.implementation = Some(imp);
+    sc = sc.with_implementation(Some(imp)).unwrap();
     let tr = run(&sc).unwrap();
     let csv = tr.to_csv();
     let mut lines = csv.lines();
@@ -385,16 +406,18 @@ fn csv_carries_the_sensor_reading() {
 #[test]
 fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
     let mut sc = load("sim4");
-    sc.closed_loop.friction = FrictionModel::StickSlip;
-    sc.closed_loop.implementation = Some(Implementation::sampled(1e-3).unwrap());
-    sc.options.t_end = 5.0;
+    sc = sc.with_friction(FrictionModel::StickSlip).unwrap();
+    sc = sc
+        .with_implementation(Some(Implementation::sampled(1e-3).unwrap()))
+        .unwrap();
+    sc = sc.with_options(|o| o.t_end = 5.0).unwrap();
     let tr = run(&sc).unwrap();
-    let th1 = sc.closed_loop.arm.params().friction.th1;
+    let th1 = sc.closed_loop().arm.params().friction.th1;
     let mut max_hold: f64 = 0.0;
     for s in &tr.samples {
         assert_eq!(s.qd[0], 0.0, "joint 1 moves at t = {}", s.t);
         let hold = sc
-            .closed_loop
+            .closed_loop()
             .plant_response(
                 s.t,
                 &nalgebra::Vector2::new(s.q[0], s.q[1]),
@@ -417,7 +440,7 @@ fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
     assert!(max_hold > 0.8 * th1, "{max_hold}");
 
     // The continuous loop under the same friction holds joint 1 as long.
-    sc.closed_loop.implementation = None;
+    sc = sc.with_implementation(None).unwrap();
     let tr = run(&sc).unwrap();
     let moving = tr.samples.iter().find(|s| s.qd[0] != 0.0).map(|s| s.t);
     assert!(moving.is_none(), "joint 1 moves at t = {moving:?} s");

@@ -27,7 +27,7 @@ fn flat(text: &str) -> Scenario {
 }
 
 fn run(sc: &Scenario) -> Trace {
-    simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+    simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
         .unwrap()
         .0
 }
@@ -35,10 +35,10 @@ fn run(sc: &Scenario) -> Trace {
 #[test]
 fn flat_edge_with_exact_stock_is_exact() {
     let sc = flat(SIM5);
-    assert!(sc.closed_loop.edge.burr(0.15_f64) == 0.0);
+    assert!(sc.closed_loop().edge.burr(0.15_f64) == 0.0);
     let tr = run(&sc);
     let est =
-        estimate_over_trace(&sc.closed_loop, &tr, sc.closed_loop.edge.cut_layer, 1.0).unwrap();
+        estimate_over_trace(sc.closed_loop(), &tr, sc.closed_loop().edge.cut_layer, 1.0).unwrap();
     let last = est.last().unwrap();
     let l = last.removal_parameter.unwrap();
     println!("flat sim5: Λ̂m/Λm = {}", l / last.true_removal_parameter);
@@ -49,7 +49,7 @@ fn flat_edge_with_exact_stock_is_exact() {
 /// The stock's nominal surface: h_c plus the burrs' mean height over the path's first 0.1 m
 /// (as the operating point's flat edge takes it).
 fn stock(sc: &Scenario) -> f64 {
-    let cl = &sc.closed_loop;
+    let cl = &sc.closed_loop();
     let s0 = cl.physics_map_start();
     deburr::analysis::stability::flat_edge(cl, (s0, s0 + 0.1))
         .unwrap()
@@ -67,7 +67,7 @@ fn rough_edge_error_is_the_burrs_term() {
         ("sim6", include_str!("../../scenarios/sim6.toml")),
     ] {
         let sc = load(text);
-        let cl = &sc.closed_loop;
+        let cl = &sc.closed_loop();
         let h = stock(&sc);
         let tr = run(&sc);
         let tf = 1.0;
@@ -109,7 +109,8 @@ fn worn_wheel_estimate_is_the_windowed_mean() {
     let sc = flat(WORN);
     let tr = run(&sc);
     let tf = 0.5;
-    let est = estimate_over_trace(&sc.closed_loop, &tr, sc.closed_loop.edge.cut_layer, tf).unwrap();
+    let est =
+        estimate_over_trace(sc.closed_loop(), &tr, sc.closed_loop().edge.cut_layer, tf).unwrap();
     for t in [2.0, 5.0, 8.0] {
         let k = tr.samples.iter().position(|s| s.t >= t).unwrap();
         let (mut num, mut den) = (0.0, 0.0);

@@ -26,10 +26,12 @@ const FROM: f64 = 1.0;
 /// Mean e_n and max |e_n| (m) and the time-average F_n from the impulse (N) over [FROM, DURATION].
 pub(crate) fn stats(name: &str, friction: FrictionModel, period: Option<f64>) -> [f64; 3] {
     let mut sc = scenario::load(name).unwrap();
-    sc.closed_loop.friction = friction;
-    sc.closed_loop.implementation = period.map(|t| Implementation::sampled(t).unwrap());
-    sc.options.t_end = DURATION;
-    let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+    sc = sc.with_friction(friction).unwrap();
+    sc = sc
+        .with_implementation(period.map(|t| Implementation::sampled(t).unwrap()))
+        .unwrap();
+    sc = sc.with_options(|o| o.t_end = DURATION).unwrap();
+    let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
         .unwrap_or_else(|e| panic!("{name} {friction:?} at T = {period:?}: {e}"));
     let after: Vec<_> = tr.samples.iter().filter(|s| s.t >= FROM).collect();
     let (a, b) = (after[0], after[after.len() - 1]);

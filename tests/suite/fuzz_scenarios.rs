@@ -51,14 +51,20 @@ fn execute_unclocked(text: &str) -> Result<(), TestCaseError> {
             prop_assert!(m.starts_with("fuzz.toml") || m.contains("fuzz.toml"), "{m}");
             prop_assert!(m.len() < 2_000, "a {} byte message", m.len());
         }
-        Ok(mut sc) => {
+        Ok(sc) => {
             BUILT.fetch_add(1, Ordering::Relaxed);
-            sc.options.t_end = sc.options.t_end.min(SHORT_RUN);
-            // A mutant made stiff (a gain of 1e6 under an explicit method) is refused by the
-            // step limit as it would be on a long run, not left to take minutes.
-            sc.options.max_steps = MAX_STEPS;
-            sc.options.max_events = MAX_STEPS / 10;
-            if deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).is_ok() {
+            // A short run (its output interval no longer than it). A mutant made stiff (a gain
+            // of 1e6 under an explicit method) is refused by the step limit as it would be on a
+            // long run, not left to take minutes.
+            let short = sc.with_options(|o| {
+                o.t_end = o.t_end.min(SHORT_RUN);
+                o.output_interval = o.output_interval.min(o.t_end);
+                o.max_steps = MAX_STEPS;
+                o.max_events = MAX_STEPS / 10;
+            });
+            prop_assert!(short.is_ok(), "{:?}", short.err());
+            let sc = short.unwrap();
+            if deburr::sim::simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).is_ok() {
                 RAN.fetch_add(1, Ordering::Relaxed);
             }
         }

@@ -15,8 +15,8 @@ use nalgebra::Complex;
 
 fn setup(name: &str) -> (ClosedLoop, OperatingPoint) {
     let sc = scenario::load(name).unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
-    operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap()
+    let s0 = sc.closed_loop().physics_map_start();
+    operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap()
 }
 
 const OMEGAS: [f64; 7] = [0.01, 0.3, 1.0, 7.0, 40.0, 300.0, 5e3];

@@ -11,7 +11,7 @@ use deburr::sim::{simulate, ClosedLoop, STATES};
 use num_dual::Dual64;
 
 fn state_at(sc: &Scenario, pick: impl Fn(&deburr::sim::Sample) -> bool) -> (f64, [f64; STATES]) {
-    let (trace, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
+    let (trace, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
     let s = trace.samples.iter().find(|s| pick(s)).expect("a sample");
     let mut x = [0.0; STATES];
     x[0..2].copy_from_slice(&s.q);
@@ -48,7 +48,7 @@ fn worn_wheel_force_is_the_law_with_the_worn_removal_parameter() {
     let sc = scenario::load("sim2-worn-wheel").unwrap();
     let (t, x) = state_at(&sc, |s| s.t >= 4.0 && s.depth > 0.0);
     let w = 0.25 + 0.75 * (-t / 4.0f64).exp();
-    force_matches(&sc.closed_loop, t, &x, w, sc.closed_loop.grinding.mu);
+    force_matches(sc.closed_loop(), t, &x, w, sc.closed_loop().grinding.mu);
     let wear = Wear::Linear {
         rate: 0.1,
         floor: 0.3,
@@ -63,11 +63,11 @@ fn worn_wheel_force_is_the_law_with_the_worn_removal_parameter() {
 fn hard_section_force_is_the_law_with_the_section_material() {
     let sc = scenario::load("sim2-hard-section").unwrap();
     let (t, x) = state_at(&sc, |s| s.x > 0.16 && s.depth > 0.0);
-    let (_, aux) = sc.closed_loop.rhs(t, &x, 0).unwrap();
+    let (_, aux) = sc.closed_loop().rhs(t, &x, 0).unwrap();
     assert!(aux.s > 0.1525 && aux.s < 0.1775, "s = {}", aux.s);
-    force_matches(&sc.closed_loop, t, &x, 0.5, 0.8);
+    force_matches(sc.closed_loop(), t, &x, 0.5, 0.8);
     let (t, x) = state_at(&sc, |s| s.t > 2.0 && s.depth > 0.0);
-    force_matches(&sc.closed_loop, t, &x, 1.0, sc.closed_loop.grinding.mu);
+    force_matches(sc.closed_loop(), t, &x, 1.0, sc.closed_loop().grinding.mu);
 }
 
 /// The ramps: continuous at both ends of each transition, and their derivative by dual numbers
@@ -146,7 +146,7 @@ fn section_ramps_are_continuous_and_differentiate() {
 /// F_d = [5.5, 5.5 μ] kgf (simulation 2); planned for a wheel 4 times sharper, a quarter of it.
 #[test]
 fn force_plan_gives_chapter_four_desired_force() {
-    let fd = |name: &str| match &scenario::load(name).unwrap().closed_loop.controller {
+    let fd = |name: &str| match &scenario::load(name).unwrap().closed_loop().controller {
         deburr::control::Controller::Impedance(i) => i.desired_force,
         _ => panic!("impedance"),
     };

@@ -151,7 +151,7 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
             assert_eq!(mode[k].1[0], index as f64, "{name}: mode at row {k}");
             let sc = deburr::scenario::load(name).unwrap();
             assert_eq!(
-                sc.closed_loop.controller.mode_names()[index],
+                sc.closed_loop().controller.mode_names()[index],
                 r[col("mode_name")]
             );
         }
@@ -256,8 +256,9 @@ fn adaptive_recording_shows_the_estimate_beside_the_truth() {
     deburr(&["run", name, "--rerun", rrd.to_str().unwrap()]);
     let d = decode(&rrd);
     let sc = deburr::scenario::load(name).unwrap();
-    let (tr, _) = deburr::sim::simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {}).unwrap();
-    let est = deburr::analysis::estimation::loop_estimates(&sc.closed_loop, &tr).unwrap();
+    let (tr, _) =
+        deburr::sim::simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
+    let est = deburr::analysis::estimation::loop_estimates(sc.closed_loop(), &tr).unwrap();
     assert!(est
         .iter()
         .zip(&tr.samples)
@@ -297,21 +298,21 @@ fn a_runs_own_claims_and_its_scenario_text() {
     assert!(own
         .iter()
         .all(|o| o.scenario == "sim5" && o.verdict != ClaimVerdict::NotCheckable));
-    let summary = Summary::of(sc.name(), &trace, sc.transient, sc.force_limit, stats);
+    let summary = Summary::of(sc.name(), &trace, sc.transient(), sc.force_limit(), stats);
     let md = deburr::record::scenario_markdown(
         sc.name(),
-        &sc.file.title,
-        &sc.origin,
-        &sc.source_text,
+        &sc.file().title,
+        &sc.origin(),
+        &sc.source_text(),
         &summary,
         &own,
     );
-    assert!(md.starts_with(&format!("# sim5 — {}", sc.file.title)));
+    assert!(md.starts_with(&format!("# sim5 — {}", sc.file().title)));
     for o in &own {
         assert!(
             md.contains(&format!("**{}** `{}`", o.verdict.label(), o.id)),
             "{md}"
         );
     }
-    assert!(md.contains("## Scenario file") && md.contains(sc.source_text.trim_end()));
+    assert!(md.contains("## Scenario file") && md.contains(sc.source_text().trim_end()));
 }

@@ -62,8 +62,8 @@ fn rhs_does_not_allocate() {
 
     for (name, _) in BUILTIN {
         let sc = scenario::load(name).unwrap();
-        let cl = &sc.closed_loop;
-        let mut x = sc.x0;
+        let cl = &sc.closed_loop();
+        let mut x = sc.x0();
         x[2] = 0.1;
         x[3] = -0.2;
         let xd: [Dual64; deburr::sim::STATES] = std::array::from_fn(|i| Dual64::new(x[i], 1.0));

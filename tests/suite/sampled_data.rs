@@ -20,9 +20,9 @@ use nalgebra::DMatrix;
 
 fn setup(name: &str) -> (Scenario, ClosedLoop, OperatingPoint) {
     let sc = scenario::load(name).unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
-        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
     (sc, flat, op)
 }
 
@@ -302,9 +302,9 @@ fn discrete_lyapunov_solves_its_equation() {
 fn growth_rate_matches_largest_z() {
     use deburr::analysis::sampled::radius;
     let sc = scenario::load("sim5").unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
-        operating_point(&sc.closed_loop, &sc.options, sc.x0, 1.0, (s0, s0 + 0.1)).unwrap();
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 1.0, (s0, s0 + 0.1)).unwrap();
     let cl = forced(&flat, Branch::PLUNGING);
     let base = implementation(1e-3, 1, second_order_200());
     let w0 = sampled_point(&cl, &base, &op, 0).unwrap();
@@ -332,10 +332,10 @@ fn growth_rate_matches_largest_z() {
         let predicted = alternating.ln();
         let mut c = cl.clone();
         c.implementation = Some(implementation(period, 1, second_order_200()));
-        let mut opts = sc.options;
+        let mut opts = *sc.options();
         opts.output_interval = period;
         opts.t_end = period * 600.0;
-        let (tr, _) = deburr::sim::simulate(&c, &opts, sc.x0, &mut |_| {}).unwrap();
+        let (tr, _) = deburr::sim::simulate(&c, &opts, sc.x0(), &mut |_| {}).unwrap();
         let alt: Vec<f64> = tr
             .samples
             .windows(3)
@@ -390,13 +390,13 @@ fn predicted_noise_rms_matches_simulation() {
         let mut quiet = imp.clone();
         quiet.noise = Noise::NONE;
         c.implementation = Some(quiet);
-        let (clean, _) = deburr::sim::simulate(&c, &sc.options, sc.x0, &mut |_| {}).unwrap();
+        let (clean, _) = deburr::sim::simulate(&c, sc.options(), sc.x0(), &mut |_| {}).unwrap();
         let (mut se, mut sf, mut n) = (0.0, 0.0, 0.0);
         for seed in 1..=6 {
             let mut noisy = imp.clone();
             noisy.noise.seed = seed;
             c.implementation = Some(noisy);
-            let (tr, _) = deburr::sim::simulate(&c, &sc.options, sc.x0, &mut |_| {}).unwrap();
+            let (tr, _) = deburr::sim::simulate(&c, sc.options(), sc.x0(), &mut |_| {}).unwrap();
             for (a, b) in tr
                 .samples
                 .iter()
@@ -451,7 +451,7 @@ fn robust_box_verifies_or_names_the_unstable_vertex() {
     let spec = common::flat_edge_spec(&sc);
     let filtered = implementation(1e-3, 0, Some(SensorFilter::first_order(5.0).unwrap()));
     let b = robust_box(
-        &sc.closed_loop,
+        sc.closed_loop(),
         &filtered,
         &spec,
         ("plunging", Branch::PLUNGING),
@@ -463,7 +463,7 @@ fn robust_box_verifies_or_names_the_unstable_vertex() {
     assert!(b.vertex_radii.iter().all(|r| *r < 1.0));
     let ideal = implementation(1e-3, 0, None);
     let b = robust_box(
-        &sc.closed_loop,
+        sc.closed_loop(),
         &ideal,
         &spec,
         ("plunging", Branch::PLUNGING),
@@ -482,7 +482,7 @@ fn sampled_assessment_is_the_same_on_one_thread() {
     let imp = implementation(1e-3, 1, second_order_200());
     let run = || {
         let (a, certs) =
-            assess_sampled("sim8", &sc.closed_loop, &imp, &sc.options, sc.x0, 5.0).unwrap();
+            assess_sampled("sim8", sc.closed_loop(), &imp, sc.options(), sc.x0(), 5.0).unwrap();
         let certs: Vec<String> = certs
             .iter()
             .map(|(name, c)| format!("{name}: {:?} {:?}", c.rho, c.p))

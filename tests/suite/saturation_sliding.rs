@@ -22,7 +22,7 @@ fn sim5(removal_kgf: f64, seed: u32) -> Scenario {
 }
 
 fn run(sc: &Scenario) -> (Trace, deburr::sim::SolverStats) {
-    simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+    simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
         .unwrap_or_else(|e| panic!("{}: {e}", sc.name()))
 }
 
@@ -52,7 +52,7 @@ fn a_saturated_joint_slides_at_rest_instead_of_stalling_the_solver() {
         let qdd2 = |v: f64| {
             let mut y = x;
             y[3] = v;
-            let (dx, aux) = sc.closed_loop.rhs(s.t, &y, 0).unwrap();
+            let (dx, aux) = sc.closed_loop().rhs(s.t, &y, 0).unwrap();
             (dx[3], aux.saturated())
         };
         let ((up, sat_up), (down, sat_down)) = (qdd2(1e-9), qdd2(-1e-9));
@@ -76,9 +76,9 @@ fn no_wheel_and_edge_of_the_sweep_stalls() {
         for seed in 1..=8 {
             for friction in [FrictionModel::Thesis, FrictionModel::StickSlip] {
                 let mut sc = sim5(removal, seed);
-                sc.closed_loop.friction = friction;
-                sc.options.max_steps = 1_000_000;
-                let (tr, _) = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+                sc = sc.with_friction(friction).unwrap();
+                sc = sc.with_options(|o| o.max_steps = 1_000_000).unwrap();
+                let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
                     .unwrap_or_else(|e| panic!("Λm {removal}, seed {seed}, {friction:?}: {e}"));
                 assert_eq!(
                     tr.samples.last().unwrap().t,
@@ -133,7 +133,9 @@ fn an_lspb_path_into_a_rectangle_runs_to_its_end() {
         (b.impulse[0] - a.impulse[0]) / (b.t - a.t)
     };
     let continuous = mean_f(&tr);
-    sc.closed_loop.implementation = Some(Implementation::sampled(1e-4).unwrap());
+    sc = sc
+        .with_implementation(Some(Implementation::sampled(1e-4).unwrap()))
+        .unwrap();
     let sampled = mean_f(&run(&sc).0);
     assert!(
         (sampled / continuous - 1.0).abs() < 0.01,

@@ -108,8 +108,8 @@ fn time_scale_retimes_the_path() {
         let fast = parse(&scaled(text, &format!("{k:?}"))).unwrap();
         for t in [0.0, 0.7, 3.3, 4.9] {
             let (a, b) = (
-                base.closed_loop.path.sample(k * t),
-                fast.closed_loop.path.sample(t),
+                base.closed_loop().path.sample(k * t),
+                fast.closed_loop().path.sample(t),
             );
             for (x, y, scale) in [
                 (b.pos, a.pos, 1.0),
@@ -270,12 +270,12 @@ fn cli_convergence_report_for_sim6() {
 fn convergence_study_through_the_library() {
     use deburr::study::{convergence, run_scenario, Convergence, CONVERGENCE_FACTOR};
     let mut sc = scenario::load("sim5").unwrap();
-    sc.options.t_end = 2.0;
+    sc = sc.with_options(|o| o.t_end = 2.0).unwrap();
     let (trace, _) = run_scenario(&sc, &mut |_| {}).unwrap();
     let c = convergence(&sc, &trace, &mut |_| {}).unwrap();
     assert!(c.passed, "{}", c.to_text());
-    assert_eq!(c.reference_rtol, sc.options.rtol / 100.0);
-    assert_eq!(c.tolerance, CONVERGENCE_FACTOR * sc.options.rtol);
+    assert_eq!(c.reference_rtol, sc.options().rtol / 100.0);
+    assert_eq!(c.tolerance, CONVERGENCE_FACTOR * sc.options().rtol);
     assert_eq!(c.failures(), 0);
     let worst = c
         .columns
@@ -370,4 +370,38 @@ fn solver_options_validate_at_construction() {
         (Method::Tsit45, 1e-7, 3.0, 1e-2)
     );
     assert_eq!(o.max_steps, SolverOptions::default().max_steps);
+}
+
+/// The scenario's overrides revalidate as the file is validated: a friction model error under
+/// the thesis' friction is refused when the implementation (or the friction) changes, a solver
+/// out of range is refused with its field, and a valid override takes effect.
+#[test]
+fn scenario_overrides_revalidate() {
+    use deburr::model::robot::FrictionModel;
+    use deburr::sim::Implementation;
+    let sc = scenario::load("sim5-deployed").unwrap();
+    assert_eq!(sc.closed_loop().friction, FrictionModel::StickSlip);
+    // sim5-deployed's implementation has a friction model error: not allowed under `thesis`.
+    let e = sc.clone().with_friction(FrictionModel::Thesis).unwrap_err();
+    assert!(
+        e.to_string().contains("invalid robot.friction = thesis"),
+        "{e}"
+    );
+    let mut imp = sc.closed_loop().implementation.clone().unwrap();
+    let thesis = scenario::load("sim5").unwrap();
+    let e = thesis
+        .clone()
+        .with_implementation(Some(imp.clone()))
+        .unwrap_err();
+    assert!(e.to_string().contains("robot.friction"), "{e}");
+    imp.model = None;
+    let ok = thesis.clone().with_implementation(Some(imp)).unwrap();
+    assert!(ok.closed_loop().implementation.is_some());
+    let e = thesis.clone().with_options(|o| o.rtol = 0.5).unwrap_err();
+    assert!(e.to_string().contains("invalid solver.rtol = 0.5"), "{e}");
+    let e = thesis.clone().with_duration(-1.0).unwrap_err();
+    assert!(e.to_string().contains("invalid duration = -1"), "{e}");
+    let short = thesis.with_duration(2.0).unwrap();
+    assert_eq!(short.options().t_end, 2.0);
+    assert!(Implementation::sampled(1e-3).is_ok());
 }

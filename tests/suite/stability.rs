@@ -21,9 +21,9 @@ fn setup(
     deburr::analysis::stability::OperatingPoint,
 ) {
     let sc = scenario::load(name).unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
-        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
     (sc, flat, op)
 }
 
@@ -473,12 +473,12 @@ fn robustness_maps_resolve_the_operating_point() {
     assert_eq!((m.x.len(), m.y.len()), (2, 2));
     assert!((m.x[1] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
     assert_eq!(m.y, vec![0.3, 1.0]);
-    let mut c = sc.closed_loop.clone();
+    let mut c = sc.closed_loop().clone();
     c.grinding.removal_parameter = 2e-10 / KGF;
     c.grinding.mu = 0.3;
-    let (flat, op) = grid_attempts(&sc.options)
+    let (flat, op) = grid_attempts(sc.options())
         .iter()
-        .find_map(|o| operating_point(&c, o, sc.x0, 5.0, spec.s_range).ok())
+        .find_map(|o| operating_point(&c, o, sc.x0(), 5.0, spec.s_range).ok())
         .unwrap();
     assert!(op.depth > 0.0);
     assert!(m.in_contact[0][0]);

@@ -22,7 +22,7 @@ fn committed_reports_match_a_fresh_analysis() {
         )
         .unwrap();
         let sc = scenario::load(name).unwrap();
-        let (a, certs) = assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
+        let (a, certs) = assess(name, sc.closed_loop(), sc.options(), sc.x0(), 5.0).unwrap();
         let fresh = serde_json::to_value(&a).unwrap();
         for key in ["depth", "v_n", "v_t", "f_n", "f_t"] {
             let (x, y) = (
@@ -125,9 +125,9 @@ fn analysis_json_has_a_unit_for_every_number() {
     let mut seen = 0;
     for name in ["sim2", "sim7", "sim2-unknown-wheel-adaptive"] {
         let sc = scenario::load(name).unwrap();
-        let (a, _) = assess(name, &sc.closed_loop, &sc.options, sc.x0, 5.0).unwrap();
+        let (a, _) = assess(name, sc.closed_loop(), sc.options(), sc.x0(), 5.0).unwrap();
         let sampled = (name == "sim7").then(|| {
-            assess_sampled(name, &sc.closed_loop, &imp, &sc.options, sc.x0, 5.0)
+            assess_sampled(name, sc.closed_loop(), &imp, sc.options(), sc.x0(), 5.0)
                 .unwrap()
                 .0
         });

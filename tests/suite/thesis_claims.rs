@@ -25,8 +25,8 @@ fn claims_verdicts_hold() {
     let mut runs = BTreeMap::new();
     for n in &names {
         let sc = scenario::load(n).unwrap();
-        let r = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
-            .map(|(t, s)| (t, s, sc.force_limit))
+        let r = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
+            .map(|(t, s)| (t, s, sc.force_limit()))
             .map_err(|e| e.to_string());
         runs.insert(n.clone(), r);
     }

@@ -17,14 +17,18 @@ fn wrist(k: f64) -> Wrist {
 
 fn run(t_end: f64, w: Option<Wrist>) -> (scenario::Scenario, Trace) {
     let mut sc = scenario::load("sim5").unwrap();
-    sc.closed_loop.friction = deburr::model::robot::FrictionModel::StickSlip;
-    sc.options.t_end = t_end;
+    sc = sc
+        .with_friction(deburr::model::robot::FrictionModel::StickSlip)
+        .unwrap();
+    sc = sc.with_options(|o| o.t_end = t_end).unwrap();
     let imp = Implementation::sampled(1e-3).unwrap();
-    sc.closed_loop.implementation = Some(match w {
-        Some(w) => imp.with_wrist(w),
-        None => imp,
-    });
-    let tr = simulate(&sc.closed_loop, &sc.options, sc.x0, &mut |_| {})
+    sc = sc
+        .with_implementation(Some(match w {
+            Some(w) => imp.with_wrist(w),
+            None => imp,
+        }))
+        .unwrap();
+    let tr = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
         .unwrap()
         .0;
     (sc, tr)
@@ -41,7 +45,7 @@ fn wrist_deflection_is_force_over_stiffness() {
     let (mut dx, mut dy, mut f_n, mut f_t, mut read, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for s in tr.samples.iter().filter(|s| s.t >= 2.0) {
         let flange = sc
-            .closed_loop
+            .closed_loop()
             .arm
             .forward_kinematics(&nalgebra::Vector2::new(s.q[0], s.q[1]));
         dx += s.x - flange[0];
@@ -121,9 +125,9 @@ fn sampled_routes_agree_with_a_wrist() {
     use deburr::analysis::stability::operating_point;
     use deburr::model::grinding::Branch;
     let sc = scenario::load("sim5").unwrap();
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
-        operating_point(&sc.closed_loop, &sc.options, sc.x0, 5.0, (s0, s0 + 0.1)).unwrap();
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
     let imp = Implementation::sampled(1e-3)
         .unwrap()
         .with_wrist(wrist(1e5));

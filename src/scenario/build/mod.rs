@@ -17,34 +17,34 @@ use crate::model::edge::{Edge, EdgeComponent, LargeBurr, MeasuredProfile, Random
 use crate::model::grinding::{
     GrindingParams, MaterialSection, ProcessVariation, Wear, DEFAULT_TRANSITION, KGF,
 };
-use crate::model::robot::{ElbowBranch, Manipulator, Scara, ScaraParams};
+use crate::model::robot::{ElbowBranch, FrictionModel, Manipulator, Scara, ScaraParams};
 use crate::model::trajectory::{
     ConstantSpeed, EllipseConstantSpeed, EllipseConstantVx, Lspb, LspbLine, Path as PathKind,
     Trajectory,
 };
-use crate::sim::{ClosedLoop, SolverOptions, STATES};
+use crate::sim::{ClosedLoop, Implementation, SolverOptions, STATES};
 
 /// A validated scenario, ready to run.
 #[derive(Debug, Clone)]
 pub struct Scenario {
     /// The file as read.
-    pub file: ScenarioFile,
+    pub(super) file: ScenarioFile,
     /// Where it came from.
-    pub origin: String,
+    pub(super) origin: String,
     /// The file's text.
-    pub source_text: String,
+    pub(super) source_text: String,
     /// The directory its relative paths (a robot parameter file, a burr profile) start from.
-    pub dir: std::path::PathBuf,
+    pub(super) dir: std::path::PathBuf,
     /// The closed loop.
-    pub closed_loop: ClosedLoop,
+    pub(super) closed_loop: ClosedLoop,
     /// How to integrate it.
-    pub options: SolverOptions,
+    pub(super) options: SolverOptions,
     /// Initial state.
-    pub x0: [f64; STATES],
+    pub(super) x0: [f64; STATES],
     /// Statistics window start, s.
-    pub transient: f64,
+    pub(super) transient: f64,
     /// Normal force limit for "time above limit", N.
-    pub force_limit: Option<f64>,
+    pub(super) force_limit: Option<f64>,
 }
 
 /// |sin q2| below this counts as a singular configuration (det J_c = l1 l2 sin q2).
@@ -73,6 +73,129 @@ impl Scenario {
         self.closed_loop.grinding.law = law;
         self.file.grinding.law = law;
         self
+    }
+
+    /// The file as read.
+    pub fn file(&self) -> &ScenarioFile {
+        &self.file
+    }
+    /// Where it came from (a built-in name or a path).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+    /// The file's text.
+    pub fn source_text(&self) -> &str {
+        &self.source_text
+    }
+    /// The directory its relative paths start from.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+    /// The closed loop.
+    pub fn closed_loop(&self) -> &ClosedLoop {
+        &self.closed_loop
+    }
+    /// How to integrate it.
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+    /// The initial state.
+    pub fn x0(&self) -> [f64; STATES] {
+        self.x0
+    }
+    /// The statistics window's start, s.
+    pub fn transient(&self) -> f64 {
+        self.transient
+    }
+    /// The normal force limit the summary measures time above, N.
+    pub fn force_limit(&self) -> Option<f64> {
+        self.force_limit
+    }
+
+    fn builder(&self) -> Builder<'_> {
+        Builder {
+            origin: &self.origin,
+            dir: &self.dir,
+        }
+    }
+
+    /// The same scenario implemented by `imp` (`None`: the continuous, ideal loop), checked as
+    /// the file's `[implementation]` is: under the thesis' friction no friction model error
+    /// and compensation on, and no online adaptation in a digital loop.
+    pub fn with_implementation(
+        mut self,
+        imp: Option<Implementation>,
+    ) -> Result<Self, ScenarioError> {
+        if imp.is_some() && self.closed_loop.adaptation.is_some() {
+            return Err(self.builder().invalid(
+                "controller.adaptation",
+                "with [implementation]",
+                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
+            ));
+        }
+        self.closed_loop.implementation = imp;
+        self.builder().check_friction(&self.closed_loop)?;
+        Ok(self)
+    }
+
+    /// The same scenario with the plant's friction model `friction` (`[robot] friction`),
+    /// checked against its implementation as the file's is.
+    pub fn with_friction(mut self, friction: FrictionModel) -> Result<Self, ScenarioError> {
+        self.closed_loop.friction = friction;
+        self.file.robot.friction = friction;
+        self.builder().check_friction(&self.closed_loop)?;
+        Ok(self)
+    }
+
+    /// The same scenario integrated with `options`, validated as `SolverOptions::new` does (the
+    /// method's rtol range, the duration, the output interval); the budgets (`max_steps`,
+    /// `max_events`, `max_wall_time_s`) and tolerance scales as given.
+    pub fn with_solver(mut self, options: SolverOptions) -> Result<Self, ScenarioError> {
+        let checked = SolverOptions::new(
+            options.method,
+            options.rtol,
+            options.t_end,
+            options.output_interval,
+        )
+        .map_err(|e| {
+            let section = if e.field == "duration" { "" } else { "solver" };
+            ScenarioError::Invalid {
+                origin: self.origin.clone(),
+                invalid: e.within(section),
+            }
+        })?;
+        if options.max_steps == 0 || options.max_events == 0 {
+            return Err(self.builder().invalid(
+                "solver.max_steps",
+                format!("{} steps, {} events", options.max_steps, options.max_events),
+                "the step and event budgets must be > 0",
+            ));
+        }
+        self.options = SolverOptions {
+            rtol: checked.rtol,
+            ..options
+        };
+        Ok(self)
+    }
+
+    /// [`Scenario::with_solver`] with only the end time changed, s.
+    pub fn with_duration(self, t_end: f64) -> Result<Self, ScenarioError> {
+        let o = SolverOptions {
+            t_end,
+            ..self.options
+        };
+        self.with_solver(o)
+    }
+
+    /// [`Scenario::with_solver`] with `change` applied to a copy of the options (a method, a
+    /// tolerance, a step budget), revalidated.
+    pub fn with_options(
+        self,
+        change: impl FnOnce(&mut SolverOptions),
+    ) -> Result<Self, ScenarioError> {
+        let mut o = self.options;
+        change(&mut o);
+        self.with_solver(o)
     }
 }
 

@@ -113,10 +113,10 @@ pub fn assert_routes_agree(
 pub fn flat_edge_spec(
     sc: &deburr::scenario::Scenario,
 ) -> deburr::analysis::stability::OperatingPointSpec<'_> {
-    let s0 = sc.closed_loop.physics_map_start();
+    let s0 = sc.closed_loop().physics_map_start();
     deburr::analysis::stability::OperatingPointSpec {
-        options: &sc.options,
-        x0: sc.x0,
+        options: sc.options(),
+        x0: sc.x0(),
         t: 5.0,
         s_range: (s0, s0 + 0.1),
         gain_mode: 0,
