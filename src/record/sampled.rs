@@ -6,6 +6,7 @@ use crate::analysis::sampled::{
     sampled_class, Band, Limit, SampledAnalysis, SampledModeReport, SimulatedNoise, ZPole,
     CUTOFF_RANGE, PERIOD_RANGE,
 };
+use crate::number::Fixed;
 
 /// Bands in words, `scale` converting into `unit`: "≤ 1 – 251 Hz, 1318 – ≥ 10000 Hz", or
 /// "none in RANGE".
@@ -250,11 +251,11 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
         );
         if let Some(n) = &m.noise {
             s += &format!(
-                "  noise at the samples: e_n RMS {:.4} µm, F_n RMS {:.4} N (per N of force noise: {:.4} µm, {:.4} N)\n",
-                n.e_n_rms_m * 1e6,
-                n.f_n_rms_n,
-                n.e_n_per_force_m_per_n * 1e6,
-                n.f_n_per_force
+                "  noise at the samples: e_n RMS {} µm, F_n RMS {} N (per N of force noise: {} µm, {} N)\n",
+                Fixed(n.e_n_rms_m * 1e6, 4),
+                Fixed(n.f_n_rms_n, 4),
+                Fixed(n.e_n_per_force_m_per_n * 1e6, 4),
+                Fixed(n.f_n_per_force, 4)
             );
         }
     }
@@ -270,11 +271,11 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
     }
     if let Some(sim) = simulated {
         s += &format!(
-            "\nnoise measured in simulation (noisy − noise-free, t ≥ {} s, seed {}): e_n RMS {:.4} µm, F_n RMS {:.4} N\n",
+            "\nnoise measured in simulation (noisy − noise-free, t ≥ {} s, seed {}): e_n RMS {} µm, F_n RMS {} N\n",
             sim.from_s,
             sim.seed,
-            sim.e_n_rms_m * 1e6,
-            sim.f_n_rms_n
+            Fixed(sim.e_n_rms_m * 1e6, 4),
+            Fixed(sim.f_n_rms_n, 4)
         );
     }
     s
@@ -315,10 +316,10 @@ pub fn sampled_report(
             limit(&m.model_error_over, 100.0, "%", 1),
             limit(&m.model_error_under, 100.0, "%", 1),
             m.noise
-                .map(|n| format!("{:.3} µm", n.e_n_rms_m * 1e6))
+                .map(|n| format!("{} µm", Fixed(n.e_n_rms_m * 1e6, 3)))
                 .unwrap_or("—".into()),
             m.noise
-                .map(|n| format!("{:.3} N", n.f_n_rms_n))
+                .map(|n| format!("{} N", Fixed(n.f_n_rms_n, 3)))
                 .unwrap_or("—".into()),
         );
     }
@@ -343,11 +344,11 @@ pub fn sampled_report(
     }
     if let Some(sim) = simulated {
         s += &format!(
-            "\nNoise measured in simulation (noisy − noise-free run, t ≥ {} s, seed {}): e_n RMS {:.3} µm, F_n RMS {:.3} N.\n",
+            "\nNoise measured in simulation (noisy − noise-free run, t ≥ {} s, seed {}): e_n RMS {} µm, F_n RMS {} N.\n",
             sim.from_s,
             sim.seed,
-            sim.e_n_rms_m * 1e6,
-            sim.f_n_rms_n
+            Fixed(sim.e_n_rms_m * 1e6, 3),
+            Fixed(sim.f_n_rms_n, 3)
         );
     }
     for m in &a.modes {

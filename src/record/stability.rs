@@ -40,7 +40,7 @@ pub fn stability_summary(a: &Analysis) -> String {
         );
         for p in &m.poles {
             s += &format!(
-                "  λ = {:>12.4e} {:+.4e} i  ζ = {:>7}  ω_n = {:.4e} rad/s  τ = {}\n",
+                "  λ = {:>12.4e} {:+.4e} i 1/s  ζ = {:>7}  ω_n = {:.4e} rad/s  τ = {}\n",
                 p.re,
                 p.im,
                 p.damping

@@ -5,6 +5,7 @@ use super::{analyze_scenario, reproduce_with_law, Reproduction, StudyError};
 use crate::analysis::sampled::reference_implementation;
 use crate::analysis::Summary;
 use crate::model::grinding::{ForceLaw, KGF};
+use crate::number::Fixed;
 use crate::scenario::THESIS_SCENARIOS;
 
 /// The variants compared, the thesis' law first.
@@ -106,16 +107,16 @@ pub fn sensitivity() -> Result<(String, Vec<(String, String)>), StudyError> {
             let r = &per[k];
             let m = &r.summary;
             s += &format!(
-                "| {name} | {} | {:.1} / {:.1} | {:.1} | {:.2} / {:.2} | {} | {:.1} % | {} | {} |\n",
+                "| {name} | {} | {} / {} | {} | {:.2} / {:.2} | {} | {} % | {} | {} |\n",
                 law.name(),
-                m.e_n.mean * 1e6,
-                m.e_n.rms * 1e6,
-                m.e_t.rms * 1e6,
+                Fixed(m.e_n.mean * 1e6, 1),
+                Fixed(m.e_n.rms * 1e6, 1),
+                Fixed(m.e_t.rms * 1e6, 1),
                 m.f_n.mean / KGF,
                 m.f_n.max / KGF,
                 m.time_above_limit
-                    .map_or("—".to_string(), |t| format!("{t:.3}")),
-                100.0 * m.time_out_of_contact / r.duration,
+                    .map_or("—".to_string(), |t| Fixed(t, 3).to_string()),
+                Fixed(100.0 * m.time_out_of_contact / r.duration, 1),
                 r.stability,
                 r.sampled
             );

@@ -86,7 +86,9 @@ pub fn passivity(
              (sweep), {} (KYP SDP); the manipulator is stable in contact with any passive \
              environment (Colgate and Hogan)",
             sw.min,
-            nu_sdp.map(|v| format!("{v:.3e}")).unwrap_or("—".into())
+            nu_sdp
+                .map(|v| format!("{v:.3e} (m/s)/N"))
+                .unwrap_or("—".into())
         )
     } else {
         format!(
@@ -95,7 +97,9 @@ pub fn passivity(
              environment destabilises the loop",
             sw.min,
             sw.omega_at_min,
-            nu_sdp.map(|v| format!("{v:.3e}")).unwrap_or("—".into())
+            nu_sdp
+                .map(|v| format!("{v:.3e} (m/s)/N"))
+                .unwrap_or("—".into())
         )
     };
     Ok((
