@@ -77,9 +77,6 @@ pub struct ClosedLoop {
     /// The joints' friction and how the inner loop meets it, the same in the continuous and
     /// the digital loop (`[robot] friction`).
     pub friction: FrictionModel,
-    /// Hold the force law on one branch of (2.17) whatever the state (for linearising each
-    /// contact mode); `None`, the branch the state selects.
-    pub forced_branch: Option<Branch>,
     /// A digital implementation of the controller (sampling, delay, sensor, noise, model
     /// error); `None`, the thesis' continuous, ideal loop.
     pub implementation: Option<super::digital::Implementation>,
@@ -133,6 +130,9 @@ pub struct Eval<T: Scalar> {
     /// The desired force F_d set online (N, controller frame), in place of the controller's
     /// own (an adaptive plan's, docs/adaptive.md); `None`, the controller's.
     pub f_d: Option<Vector2<T>>,
+    /// Hold the force law on this branch of (2.17) whatever the state (for linearising one
+    /// contact mode); `None`, the branch the state selects.
+    pub branch: Option<Branch>,
 }
 
 impl<T: Scalar> Eval<T> {
@@ -143,6 +143,15 @@ impl<T: Scalar> Eval<T> {
             stuck: [false; 2],
             f_env: Vector2::zeros(),
             f_d: None,
+            branch: None,
+        }
+    }
+
+    /// Mode `mode` with the force law held on `branch` (a contact mode's linearisation).
+    pub fn on_branch(mode: usize, branch: Branch) -> Self {
+        Eval {
+            branch: Some(branch),
+            ..Eval::mode(mode)
         }
     }
 }
@@ -199,6 +208,7 @@ impl ClosedLoop {
         q: &Vector2<T>,
         qd: &Vector2<T>,
         f_env: &Vector2<T>,
+        branch: Option<Branch>,
     ) -> Contact<T> {
         let ctl = task_state(&self.arm, &self.control_map, q, qd);
         let same = self.physics_map == self.control_map;
@@ -210,7 +220,7 @@ impl ClosedLoop {
         };
         let (n_hat, t_hat) = self.physics_map.frame(&ctl.y);
         let (depth, lead) = self.depths(n, s);
-        let branch = self.branch_at(depth, lead, v_n, v_t);
+        let branch = self.branch_at(depth, lead, v_n, v_t, branch);
         let f = self.grinding_force(t, s, branch, depth, lead, v_n, v_t);
         let (nc, tc) = if same {
             (n_hat, t_hat)
@@ -313,7 +323,7 @@ impl ClosedLoop {
         let qd = Vector2::new(held(0), held(1));
         let z = view.z();
         let arm = &self.arm;
-        let k = self.contact(t, &q, &qd, f_env);
+        let k = self.contact(t, &q, &qd, f_env, at.branch);
         let m = arm.mass_matrix(&q);
         let cor = arm.coriolis(&q, &qd);
         let cmd = self.command(
@@ -419,8 +429,9 @@ impl ClosedLoop {
         qd: &Vector2<T>,
         tau: &Vector2<T>,
         stuck: [bool; 2],
+        branch: Option<Branch>,
     ) -> PlantResponse<T> {
-        let k = self.contact(t, q, qd, &Vector2::zeros());
+        let k = self.contact(t, q, qd, &Vector2::zeros(), branch);
         let m = self.arm.mass_matrix(q);
         let cor = self.arm.coriolis(q, qd);
         let (qdd, friction) = self.plant(qd, &m, &cor, tau, &k.torque, stuck);
@@ -440,8 +451,15 @@ impl ClosedLoop {
 
     /// The contact force resolved in the controller's frame (n̂, t̂) at (q, q̇), N: what an ideal
     /// force sensor on the tool reads.
-    pub fn sensed_force<T: Scalar>(&self, t: f64, q: &Vector2<T>, qd: &Vector2<T>) -> Vector2<T> {
-        self.contact(t, q, qd, &Vector2::zeros()).measured
+    /// `branch`: the force law held on a branch ([`Eval::branch`]), `None` in simulation.
+    pub fn sensed_force<T: Scalar>(
+        &self,
+        t: f64,
+        q: &Vector2<T>,
+        qd: &Vector2<T>,
+        branch: Option<Branch>,
+    ) -> Vector2<T> {
+        self.contact(t, q, qd, &Vector2::zeros(), branch).measured
     }
 
     /// The depth of cut at the tip (n, s), d = n − n_e(s), and the depth the traverse removes:
@@ -464,8 +482,15 @@ impl ClosedLoop {
 
     /// The branch of (2.17) at tip depth d, leading depth d_ℓ and speeds (m, m/s), or the one
     /// the analysis forces: in contact where the tip or the leading arc is in the stock.
-    pub(crate) fn branch_at<T: Scalar>(&self, d: T, lead: T, v_n: T, v_t: T) -> Branch {
-        self.forced_branch.unwrap_or_else(|| {
+    pub(crate) fn branch_at<T: Scalar>(
+        &self,
+        d: T,
+        lead: T,
+        v_n: T,
+        v_t: T,
+        forced: Option<Branch>,
+    ) -> Branch {
+        forced.unwrap_or_else(|| {
             let mut b = Branch::of(d, v_n, v_t);
             b.contact = b.contact || lead > T::zero();
             b

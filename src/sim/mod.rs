@@ -18,5 +18,7 @@ pub use closed_loop::{
 pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use method::UnknownMethod;
-pub use solver::{simulate, Method, SimError, SolverOptions, SolverStats, MAX_OUTPUT_SAMPLES};
+pub use solver::{
+    simulate, simulate_held, Method, SimError, SolverOptions, SolverStats, MAX_OUTPUT_SAMPLES,
+};
 pub use trace::{Sample, Trace};

@@ -169,6 +169,25 @@ pub enum SimError {
 /// Number of root functions besides the edge's discontinuities: d, v_n, v_t, mode switch.
 pub(super) const BASE_ROOTS: usize = 4;
 
+/// The digital loop of `cl` (which must have an implementation) with the force law held on
+/// `branch` of (2.17) whatever the state: a contact mode's model run in time, to check its
+/// sampled-data linearisation against (tests/suite/sampled_data.rs). Not a simulation of the
+/// process: the real force law switches branches.
+pub fn simulate_held(
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    branch: crate::model::grinding::Branch,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Trace, SolverStats), SimError> {
+    let Some(imp) = &cl.implementation else {
+        return Err(SimError::Setup {
+            message: "a held branch runs the digital loop: give the loop an implementation".into(),
+        });
+    };
+    super::digital::simulate_digital(cl, imp, opts, x0, Some(branch), progress)
+}
+
 /// Integrates the closed loop from `x0` at t = 0 and samples it every output interval: the
 /// continuous loop of the thesis, or, when the closed loop has an implementation, the digital
 /// loop ([`super::digital`]). `progress` is called with the simulated time now and then.
@@ -186,7 +205,7 @@ pub fn simulate(
                     .into(),
             });
         }
-        return super::digital::simulate_digital(cl, imp, opts, x0, progress);
+        return super::digital::simulate_digital(cl, imp, opts, x0, None, progress);
     }
     let started = Instant::now();
     let adaptive = match &cl.adaptation {

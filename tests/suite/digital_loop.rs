@@ -424,6 +424,7 @@ fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
                 &nalgebra::Vector2::new(s.qd[0], s.qd[1]),
                 &nalgebra::Vector2::new(s.tau1, s.tau2),
                 [true, false],
+                None,
             )
             .friction[0];
         assert!(hold.abs() <= th1, "holding torque {hold} at t = {}", s.t);

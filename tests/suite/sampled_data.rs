@@ -8,8 +8,8 @@ use crate::common;
 
 use deburr::analysis::sampled::{
     assess_sampled, discrete_certificate, discrete_lyapunov, discrete_model, kept_matrix,
-    largest_period, linearise_period, sampled_parts, sampled_point, spectral_radius, van_loan,
-    verify_discrete, z_poles, Limit,
+    largest_period, linearise_period, period_map, sampled_parts, sampled_point, spectral_radius,
+    van_loan, verify_discrete, z_poles, Limit, ModeAt, NOISE, W_U,
 };
 use deburr::analysis::stability::{eigen_analysis, linearise, operating_point, OperatingPoint};
 use deburr::model::grinding::Branch;
@@ -26,10 +26,12 @@ fn setup(name: &str) -> (Scenario, ClosedLoop, OperatingPoint) {
     (sc, flat, op)
 }
 
-fn forced(cl: &ClosedLoop, branch: Branch) -> ClosedLoop {
-    let mut c = cl.clone();
-    c.forced_branch = Some(branch);
-    c
+/// Gain mode 0 with the force law held on `branch`.
+fn mode_at(branch: Branch) -> ModeAt {
+    ModeAt {
+        gain_mode: 0,
+        branch,
+    }
 }
 
 fn implementation(period: f64, delay: usize, sensor: Option<SensorFilter>) -> Implementation {
@@ -87,11 +89,11 @@ fn van_loan_matches_eigendecomposition() {
 
 /// The largest difference between the two routes' A_d and B_w, relative to each row's largest
 /// entry of the exponential route.
-fn route_difference(cl: &ClosedLoop, imp: &Implementation, op: &OperatingPoint) -> f64 {
-    let w0 = sampled_point(cl, imp, op, 0).unwrap();
-    let parts = sampled_parts(cl, imp, op, &w0, 0).unwrap();
+fn route_difference(cl: &ClosedLoop, imp: &Implementation, op: &OperatingPoint, at: ModeAt) -> f64 {
+    let w0 = sampled_point(cl, imp, op, at).unwrap();
+    let parts = sampled_parts(cl, imp, op, &w0, at).unwrap();
     let (a_exp, b_exp) = discrete_model(&parts, imp.sample_period, imp.delay_samples);
-    let (a_sim, b_sim) = linearise_period(cl, imp, op, &w0, 0).unwrap();
+    let (a_sim, b_sim) = linearise_period(cl, imp, op, &w0, at).unwrap();
     let mut worst: f64 = 0.0;
     for (m_exp, m_sim) in [(&a_exp, &a_sim), (&b_exp, &b_sim)] {
         for i in 0..m_exp.nrows() {
@@ -127,15 +129,15 @@ fn simulator_route_matches_exponential_route() {
     for name in ["sim1", "sim5", "sim6", "admittance5"] {
         let (_, flat, op) = setup(name);
         for branch in [Branch::PLUNGING, Branch::RETRACTING] {
-            let cl = forced(&flat, branch);
+            let (cl, at) = (flat.clone(), mode_at(branch));
             let (mut at_t, mut at_half) = (0.0f64, 0.0f64);
             for imp in implementations() {
-                let d = route_difference(&cl, &imp, &op);
+                let d = route_difference(&cl, &imp, &op, at);
                 assert!(d <= 2e-3, "{name} {branch:?} {imp:?}: {d:e}");
                 let mut half = imp.clone();
                 half.sample_period /= 2.0;
                 at_t = at_t.max(d);
-                at_half = at_half.max(route_difference(&cl, &half, &op));
+                at_half = at_half.max(route_difference(&cl, &half, &op, at));
             }
             assert!(
                 at_half < at_t / 1.5,
@@ -161,13 +163,13 @@ fn discrete_poles_approach_exp_lambda_t() {
             let lin = linearise(&flat, &op, branch, 0).unwrap();
             let lambda = eigen_analysis(&lin.a).unwrap();
             let scale = lambda.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
-            let cl = forced(&flat, branch);
+            let (cl, at) = (flat.clone(), mode_at(branch));
             let (mut matrix, mut poles) = (Vec::new(), Vec::new());
             let mut fastest = max_abs(&(&lin.a * &lin.a));
             for period in [1e-6, 1e-7] {
                 let imp = implementation(period, 0, None);
-                let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
-                let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+                let w0 = sampled_point(&cl, &imp, &op, at).unwrap();
+                let parts = sampled_parts(&cl, &imp, &op, &w0, at).unwrap();
                 let (a_d, _) = discrete_model(&parts, period, 0);
                 fastest = fastest.max(max_abs(&(&parts.a_p * &parts.a_p)));
                 let (kept, a) = kept_matrix(&a_d);
@@ -210,10 +212,10 @@ fn discrete_certificates_verify_and_tampered_ones_fail() {
     use deburr::analysis::sampled::{DiscreteCertificate, DiscreteCertificateError as E};
     use num_rational::BigRational;
     let (_, flat, op) = setup("sim5");
-    let cl = forced(&flat, Branch::PLUNGING);
+    let (cl, at) = (flat.clone(), mode_at(Branch::PLUNGING));
     let model = |imp: &Implementation| {
-        let w0 = sampled_point(&cl, imp, &op, 0).unwrap();
-        let parts = sampled_parts(&cl, imp, &op, &w0, 0).unwrap();
+        let w0 = sampled_point(&cl, imp, &op, at).unwrap();
+        let parts = sampled_parts(&cl, imp, &op, &w0, at).unwrap();
         kept_matrix(&discrete_model(&parts, imp.sample_period, imp.delay_samples).0).1
     };
     let stable = model(&implementation(1e-3, 1, second_order_200()));
@@ -291,7 +293,7 @@ fn discrete_lyapunov_solves_its_equation() {
 /// A_d. Simulation 5 with a 200 Hz sensor and a one-sample delay has its boundary at T_max ≈ 2.76
 /// ms, where a real pole crosses z = −1 (the torque alternates from sample to sample). Sampled at
 /// 0.98, 1.02 and 1.05 T_max (the force law held on the plunging branch, as the linearisation,
-/// so that the simulated loop is smooth), the alternating part of τ₁, |τ_k − 2τ_(k−1) + τ_(k−2)|/4,
+/// so that the simulated loop is smooth: `sim::simulate_held`), the alternating part of τ₁, |τ_k − 2τ_(k−1) + τ_(k−2)|/4,
 /// is that mode alone; its envelope over blocks of 100 samples, from sample 100 to 300 (after
 /// the start's transient, before the torque saturates and bounds the growth), gives the rate
 /// per sample, ln|z| of the mode. The operating point is the state at 1 s, where the blocks
@@ -305,10 +307,10 @@ fn growth_rate_matches_largest_z() {
     let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
         operating_point(sc.closed_loop(), sc.options(), sc.x0(), 1.0, (s0, s0 + 0.1)).unwrap();
-    let cl = forced(&flat, Branch::PLUNGING);
+    let (cl, at) = (flat.clone(), mode_at(Branch::PLUNGING));
     let base = implementation(1e-3, 1, second_order_200());
-    let w0 = sampled_point(&cl, &base, &op, 0).unwrap();
-    let parts = sampled_parts(&cl, &base, &op, &w0, 0).unwrap();
+    let w0 = sampled_point(&cl, &base, &op, at).unwrap();
+    let parts = sampled_parts(&cl, &base, &op, &w0, at).unwrap();
     let Limit::Found(t_max) = largest_period(&parts, 1) else {
         panic!("a boundary")
     };
@@ -335,7 +337,8 @@ fn growth_rate_matches_largest_z() {
         let mut opts = *sc.options();
         opts.output_interval = period;
         opts.t_end = period * 600.0;
-        let (tr, _) = deburr::sim::simulate(&c, &opts, sc.x0(), &mut |_| {}).unwrap();
+        let (tr, _) =
+            deburr::sim::simulate_held(&c, &opts, sc.x0(), at.branch, &mut |_| {}).unwrap();
         let alt: Vec<f64> = tr
             .samples
             .windows(3)
@@ -369,7 +372,7 @@ fn growth_rate_matches_largest_z() {
 fn predicted_noise_rms_matches_simulation() {
     use deburr::analysis::sampled::{noise_gain, output_rows};
     let (sc, flat, op) = setup("sim5");
-    let cl = forced(&flat, Branch::PLUNGING);
+    let (cl, at) = (flat.clone(), mode_at(Branch::PLUNGING));
     let noise = Noise {
         force_std: 0.5,
         q_std: 1e-5,
@@ -378,12 +381,12 @@ fn predicted_noise_rms_matches_simulation() {
     };
     for (delay, sensor) in [(1, second_order_200()), (0, None)] {
         let imp = Implementation::new(1e-3, delay, sensor, noise, None, None).unwrap();
-        let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
-        let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+        let w0 = sampled_point(&cl, &imp, &op, at).unwrap();
+        let parts = sampled_parts(&cl, &imp, &op, &w0, at).unwrap();
         let (a_d, b_d) = discrete_model(&parts, 1e-3, delay);
         let (kept, a) = kept_matrix(&a_d);
         let b = DMatrix::from_fn(kept.len(), b_d.ncols(), |i, j| b_d[(kept[i], j)]);
-        let rows = output_rows(&cl, &imp, &op, &w0).unwrap();
+        let rows = output_rows(&cl, &imp, &op, &w0, at.branch).unwrap();
         let predicted = noise_gain(&a, &b, &kept, &rows, &noise).unwrap();
 
         let mut c = cl.clone();

@@ -251,8 +251,8 @@ fn dual_jacobian_matches_finite_differences() {
         let (_, flat, op) = setup(name);
         for branch in [Branch::PLUNGING, Branch::RETRACTING] {
             let lin = linearise(&flat, &op, branch, 0).unwrap();
-            let mut cl = flat.clone();
-            cl.forced_branch = Some(branch);
+            let cl = flat.clone();
+            let at = deburr::sim::Eval::on_branch(0, branch);
             let xi0 = task_point(&cl, &op);
             let scales = [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-1, 1e-1];
             for j in 0..IMPULSE {
@@ -261,8 +261,8 @@ fn dual_jacobian_matches_finite_differences() {
                 let mut m = xi0;
                 p[j] += h;
                 m[j] -= h;
-                let fp = task_rhs(&cl, &op, &p, 0).unwrap();
-                let fm = task_rhs(&cl, &op, &m, 0).unwrap();
+                let fp = task_rhs(&cl, &op, &p, &at).unwrap();
+                let fm = task_rhs(&cl, &op, &m, &at).unwrap();
                 let col: Vec<f64> = (0..IMPULSE).map(|i| (fp[i] - fm[i]) / (2.0 * h)).collect();
                 let big = (0..IMPULSE)
                     .map(|i| lin.full[(i, j)].abs())

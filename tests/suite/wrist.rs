@@ -132,12 +132,17 @@ fn sampled_routes_agree_with_a_wrist() {
         .unwrap()
         .with_wrist(wrist(1e5));
     for branch in [Branch::PLUNGING, Branch::RETRACTING] {
-        let mut cl = flat.clone();
-        cl.forced_branch = Some(branch);
-        let w0 = sampled_point(&cl, &imp, &op, 0).unwrap();
-        let parts = sampled_parts(&cl, &imp, &op, &w0, 0).unwrap();
+        let (cl, at) = (
+            flat.clone(),
+            deburr::analysis::sampled::ModeAt {
+                gain_mode: 0,
+                branch,
+            },
+        );
+        let w0 = sampled_point(&cl, &imp, &op, at).unwrap();
+        let parts = sampled_parts(&cl, &imp, &op, &w0, at).unwrap();
         let (a_exp, _) = discrete_model(&parts, 1e-3, 0);
-        let (a_sim, _) = linearise_period(&cl, &imp, &op, &w0, 0).unwrap();
+        let (a_sim, _) = linearise_period(&cl, &imp, &op, &w0, at).unwrap();
         let kept = common::assert_routes_agree(&a_exp, &a_sim, 1e-3, &format!("{branch:?}"));
         assert!((W_D..W_D + 4).all(|k| kept.contains(&k)), "{kept:?}");
     }

@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::discretise::{discrete_model, sampled_parts};
 use super::layout::sampled_names;
+use super::layout::ModeAt;
 use super::limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, Band,
     Limit,
@@ -156,9 +157,11 @@ pub fn assess_sampled(
                     } else {
                         cname.to_string()
                     };
-                    let mut c = flat.clone();
-                    c.forced_branch = Some(branch);
-                    analyse_mode(&c, imp, &op, gm, name)
+                    let at = ModeAt {
+                        gain_mode: gm,
+                        branch,
+                    };
+                    analyse_mode(&flat, imp, &op, at, name)
                 })
                 .collect()
         },
@@ -208,18 +211,18 @@ pub fn assess_sampled(
     ))
 }
 
-/// One (gain mode, contact mode) of the sampled loop on the flat edge `c` (its branch forced):
-/// A_d, poles, certificate, limits, noise gains.
+/// One (gain mode, contact mode) of the sampled loop on the flat edge `c`, the force law held on
+/// the contact mode's branch: A_d, poles, certificate, limits, noise gains.
 fn analyse_mode(
     c: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
-    gm: usize,
+    at: ModeAt,
     name: String,
 ) -> Result<(SampledModeReport, Option<DiscreteCertificate>), AnalysisError> {
     let singular = |_| AnalysisError::Singular { t: op.t };
-    let w0 = sampled_point(c, imp, op, gm).map_err(singular)?;
-    let parts = sampled_parts(c, imp, op, &w0, gm).map_err(singular)?;
+    let w0 = sampled_point(c, imp, op, at).map_err(singular)?;
+    let parts = sampled_parts(c, imp, op, &w0, at).map_err(singular)?;
     let (a_full, b_full) = discrete_model(&parts, imp.sample_period, imp.delay_samples);
     let (kept, a) = kept_matrix(&a_full);
     let b = nalgebra::DMatrix::from_fn(kept.len(), b_full.ncols(), |i, j| b_full[(kept[i], j)]);
@@ -234,13 +237,13 @@ fn analyse_mode(
     let certified_contraction = cert
         .as_ref()
         .and_then(|c| num_traits::ToPrimitive::to_f64(&c.rho));
-    let rows = output_rows(c, imp, op, &w0).map_err(singular)?;
+    let rows = output_rows(c, imp, op, &w0, at.branch).map_err(singular)?;
     let noise = if stable {
         noise_gain(&a, &b, &kept, &rows, &imp.noise)
     } else {
         None
     };
-    let (over, under) = model_error_margin(c, imp, op, gm).map_err(singular)?;
+    let (over, under) = model_error_margin(c, imp, op, at).map_err(singular)?;
     let report = SampledModeReport {
         name,
         states: kept
@@ -259,7 +262,7 @@ fn analyse_mode(
         largest_period_delayed_s: largest_period(&parts, 1),
         period_bands: period_bands(&parts, 0),
         period_bands_delayed: period_bands(&parts, 1),
-        cutoff_bands: cutoff_bands(c, imp, op, gm).map_err(singular)?,
+        cutoff_bands: cutoff_bands(c, imp, op, at).map_err(singular)?,
         model_error_over: over,
         model_error_under: under,
         noise,

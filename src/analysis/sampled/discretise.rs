@@ -6,6 +6,7 @@
 use nalgebra::{DMatrix, Vector2};
 use num_dual::DualSVec64;
 
+use super::layout::ModeAt;
 use super::layout::{NOISE, PLANT_PART, SAMPLED, W_U, W_Z};
 use super::period::sample_output;
 use super::SampledError;
@@ -62,6 +63,7 @@ pub fn plant_task_rates<T: Scalar>(
     q0: [f64; 2],
     xp: &[T; 12],
     tau: &Vector2<T>,
+    branch: crate::model::grinding::Branch,
 ) -> Result<[T; 12], SampledError> {
     let x = Vector2::new(xp[0], xp[1]);
     let xd = Vector2::new(xp[2], xp[3]);
@@ -73,7 +75,16 @@ pub fn plant_task_rates<T: Scalar>(
     p[3] = qd[1];
     p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&xp[4..8]);
     p[PLANT_WRIST..].copy_from_slice(&xp[8..]);
-    let dp = plant_rates(cl, t, sensor, wrist, &p, &Drive::Held(*tau), [false; 2]);
+    let dp = plant_rates(
+        cl,
+        t,
+        sensor,
+        wrist,
+        &p,
+        &Drive::Held(*tau),
+        [false; 2],
+        Some(branch),
+    );
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dp[2], dp[3]) + st.jdot * qd;
     let mut f = [T::zero(); 12];
@@ -93,7 +104,7 @@ pub fn sampled_parts(
     imp: &Implementation,
     op: &OperatingPoint,
     w0: &[f64; SAMPLED],
-    mode: usize,
+    at: ModeAt,
 ) -> Result<SampledParts, SampledError> {
     let q0 = [op.state[0], op.state[1]];
     let sensor = imp.sensor.as_ref();
@@ -104,7 +115,16 @@ pub fn sampled_parts(
         P::from_re(w0[W_U]).derivative(12),
         P::from_re(w0[W_U + 1]).derivative(13),
     );
-    let dp = plant_task_rates(cl, op.t, sensor, imp.wrist.as_ref(), q0, &xp, &tau)?;
+    let dp = plant_task_rates(
+        cl,
+        op.t,
+        sensor,
+        imp.wrist.as_ref(),
+        q0,
+        &xp,
+        &tau,
+        at.branch,
+    )?;
     let dpe = |i: usize, j: usize| {
         dp[i]
             .eps
@@ -117,7 +137,7 @@ pub fn sampled_parts(
     type Q = DualSVec64<K>;
     let w: [Q; SAMPLED] = std::array::from_fn(|i| Q::from_re(w0[i]).derivative(i));
     let n: [Q; NOISE] = std::array::from_fn(|i| Q::from_re(0.0).derivative(SAMPLED + i));
-    let (tau_k, zdot, _, _) = sample_output(cl, imp, op.t, q0, &w, &n, mode)?;
+    let (tau_k, zdot, _, _) = sample_output(cl, imp, op.t, q0, &w, &n, at)?;
     let out: Vec<Q> = tau_k.iter().copied().chain(zdot).collect();
     let ke = |i: usize, j: usize| {
         out[i]

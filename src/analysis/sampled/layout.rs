@@ -73,3 +73,11 @@ pub fn sampled_names(controller: &crate::control::Controller) -> [&'static str; 
     }
     names
 }
+
+/// Which linearisation of the sampled loop: the controller's gain mode and the branch of (2.17)
+/// the force law is held on (one contact mode), whatever the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModeAt {
+    pub gain_mode: usize,
+    pub branch: crate::model::grinding::Branch,
+}

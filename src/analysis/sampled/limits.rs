@@ -6,6 +6,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::discretise::{discrete_model, reduce_sampled, sampled_parts, SampledParts};
+use super::layout::ModeAt;
 use super::period::sampled_point;
 use super::poles::spectral_radius;
 use super::SampledError;
@@ -201,7 +202,7 @@ pub fn cutoff_bands(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
-    mode: usize,
+    at: ModeAt,
 ) -> Result<Vec<Band>, SampledError> {
     let filter = |hz: f64| match imp.sensor {
         Some(SensorFilter::SecondOrder { damping, .. }) => SensorFilter::second_order(hz, damping),
@@ -211,7 +212,7 @@ pub fn cutoff_bands(
     bands_on_grid(lo, hi, 1.25, &mut |hz| {
         let mut trial = imp.clone();
         trial.sensor = filter(hz).ok();
-        stable_with(cl, &trial, op, mode)
+        stable_with(cl, &trial, op, at)
     })
 }
 
@@ -222,7 +223,7 @@ pub fn model_error_margin(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
-    mode: usize,
+    at: ModeAt,
 ) -> Result<(Limit, Limit), SampledError> {
     let mut out = [Limit::Never(0.0); 2];
     for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
@@ -234,7 +235,7 @@ pub fn model_error_margin(
                 Ok(m) => trial.model = Some(m),
                 Err(_) => return false,
             }
-            match stable_with(cl, &trial, op, mode) {
+            match stable_with(cl, &trial, op, at) {
                 Ok(s) => s,
                 Err(e) => {
                     err = Some(e);
@@ -255,10 +256,10 @@ pub fn stable_with(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
-    mode: usize,
+    at: ModeAt,
 ) -> Result<bool, SampledError> {
-    let w0 = sampled_point(cl, imp, op, mode)?;
-    let parts = sampled_parts(cl, imp, op, &w0, mode)?;
+    let w0 = sampled_point(cl, imp, op, at)?;
+    let parts = sampled_parts(cl, imp, op, &w0, at)?;
     Ok(is_stable(radius(
         &parts,
         imp.sample_period,

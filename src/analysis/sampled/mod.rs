@@ -32,7 +32,7 @@ pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
 };
 pub use layout::{
-    sampled_names, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,
+    sampled_names, ModeAt, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,
 };
 pub use limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,

@@ -55,6 +55,7 @@ pub fn output_rows(
     imp: &Implementation,
     op: &OperatingPoint,
     w0: &[f64; SAMPLED],
+    branch: crate::model::grinding::Branch,
 ) -> Result<(DVector<f64>, DVector<f64>), SampledError> {
     let mut e_n = DVector::zeros(SAMPLED);
     e_n[W_X] = -1.0;
@@ -79,13 +80,23 @@ pub fn output_rows(
         joint_state(cl, [op.state[0], op.state[1]], &x, &xd).map_err(|_| SampledError::Singular)?;
     let f = match &imp.wrist {
         None => {
-            cl.plant_response(op.t, &q, &qd, &Vector2::zeros(), [false; 2])
+            cl.plant_response(op.t, &q, &qd, &Vector2::zeros(), [false; 2], Some(branch))
                 .f[0]
         }
         Some(wr) => {
-            cl.plant_response_wrist(op.t, wr, &q, &qd, &d, &dd, &Vector2::zeros(), [false; 2])
-                .0
-                .f[0]
+            cl.plant_response_wrist(
+                op.t,
+                wr,
+                &q,
+                &qd,
+                &d,
+                &dd,
+                &Vector2::zeros(),
+                [false; 2],
+                Some(branch),
+            )
+            .0
+            .f[0]
         }
     };
     let mut f_n = DVector::zeros(SAMPLED);

@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, Vector2};
 use num_dual::DualSVec64;
 
-use super::layout::{NOISE, SAMPLED, W_D, W_S, W_U, W_X, W_XD, W_Z};
+use super::layout::{ModeAt, NOISE, SAMPLED, W_D, W_S, W_U, W_X, W_XD, W_Z};
 use super::SampledError;
 use crate::analysis::stability::{joint_state, task_point, OperatingPoint};
 use crate::control::INTEGRATORS;
@@ -41,14 +41,14 @@ pub fn sampled_point(
     cl: &ClosedLoop,
     imp: &Implementation,
     op: &OperatingPoint,
-    mode: usize,
+    at: ModeAt,
 ) -> Result<[f64; SAMPLED], SampledError> {
     let xi = task_point(cl, op);
     let mut w = [0.0; SAMPLED];
     w[..W_S].copy_from_slice(&xi[..W_S]);
     let q = Vector2::new(op.state[0], op.state[1]);
     let qd = Vector2::new(op.state[2], op.state[3]);
-    let f = cl.sensed_force(op.t, &q, &qd);
+    let f = cl.sensed_force(op.t, &q, &qd, Some(at.branch));
     if imp.sensor.is_some() {
         w[W_S..W_U].copy_from_slice(&SensorFilter::steady(&f));
     }
@@ -71,7 +71,7 @@ pub fn sampled_point(
             joint_state(cl, [q[0], q[1]], &flange, &xd).map_err(|_| SampledError::Singular)?;
     }
     let z: [f64; INTEGRATORS] = std::array::from_fn(|i| op.state[W_Z + i]);
-    let cmd = sample_command(cl, model_of(cl, imp), op.t, &q, &qd, &f, &z, mode)
+    let cmd = sample_command(cl, model_of(cl, imp), op.t, &q, &qd, &f, &z, at.gain_mode)
         .map_err(|_| SampledError::Singular)?;
     w[W_U] = cmd.tau[0];
     w[W_U + 1] = cmd.tau[1];
@@ -89,7 +89,7 @@ pub fn sample_output<T: Scalar>(
     q0: [f64; 2],
     w: &[T; SAMPLED],
     n: &[T; NOISE],
-    mode: usize,
+    at: ModeAt,
 ) -> Result<(Vector2<T>, [T; INTEGRATORS], Vector2<T>, Vector2<T>), SampledError> {
     let x = Vector2::new(w[W_X], w[W_X + 1]);
     let xd = Vector2::new(w[W_XD], w[W_XD + 1]);
@@ -99,7 +99,7 @@ pub fn sample_output<T: Scalar>(
             let s: [T; SENSOR_STATES] = std::array::from_fn(|i| w[W_S + i]);
             SensorFilter::output(&s)
         }
-        (None, None) => cl.sensed_force(t, &q, &qd),
+        (None, None) => cl.sensed_force(t, &q, &qd, Some(at.branch)),
         (None, Some(wr)) => cl.wrist_reading(
             wr,
             &q,
@@ -111,7 +111,7 @@ pub fn sample_output<T: Scalar>(
     let qdm = qd + Vector2::new(n[2], n[3]);
     let fm = reading + Vector2::new(n[4], n[5]);
     let z: [T; INTEGRATORS] = std::array::from_fn(|i| w[W_Z + i]);
-    let cmd = sample_command(cl, model_of(cl, imp), t, &qm, &qdm, &fm, &z, mode)
+    let cmd = sample_command(cl, model_of(cl, imp), t, &qm, &qdm, &fm, &z, at.gain_mode)
         .map_err(|_| SampledError::Singular)?;
     Ok((cmd.tau, cmd.zdot, q, qd))
 }
@@ -129,11 +129,11 @@ pub fn period_map<T: Scalar>(
     op: &OperatingPoint,
     w: &[T; SAMPLED],
     n: &[T; NOISE],
-    mode: usize,
+    at: ModeAt,
     magnitude: &impl Fn(&T) -> f64,
 ) -> Result<[T; SAMPLED], SampledError> {
     let q0 = [op.state[0], op.state[1]];
-    let (tau_k, zdot, q, qd) = sample_output(cl, imp, op.t, q0, w, n, mode)?;
+    let (tau_k, zdot, q, qd) = sample_output(cl, imp, op.t, q0, w, n, at)?;
     let tau = if imp.delay_samples == 1 {
         Vector2::new(w[W_U], w[W_U + 1])
     } else {
@@ -153,7 +153,16 @@ pub fn period_map<T: Scalar>(
     let mut stats = StepStats::default();
     integrate_measured(
         &mut |_t, x: &[T; PLANT]| {
-            plant_rates(cl, op.t, sensor, wrist, x, &Drive::Held(tau), [false; 2])
+            plant_rates(
+                cl,
+                op.t,
+                sensor,
+                wrist,
+                x,
+                &Drive::Held(tau),
+                [false; 2],
+                Some(at.branch),
+            )
         },
         0.0,
         period,
@@ -198,7 +207,7 @@ pub fn linearise_period(
     imp: &Implementation,
     op: &OperatingPoint,
     w0: &[f64; SAMPLED],
-    mode: usize,
+    at: ModeAt,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), SampledError> {
     type D = DualSVec64<DIRECTIONS>;
     let w: [D; SAMPLED] = std::array::from_fn(|i| D::from_re(w0[i]).derivative(i));
@@ -209,7 +218,7 @@ pub fn linearise_period(
             .amax()
             .max(x.re.abs())
     };
-    let next = period_map(cl, imp, op, &w, &n, mode, &magnitude)?;
+    let next = period_map(cl, imp, op, &w, &n, at, &magnitude)?;
     let d = |i: usize, j: usize| {
         next[i]
             .eps

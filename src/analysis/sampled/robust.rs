@@ -8,6 +8,7 @@ use num_rational::BigRational;
 use serde::Serialize;
 
 use super::discretise::{discrete_model, sampled_parts};
+use super::layout::ModeAt;
 use super::limits::{is_stable, kept_matrix};
 use super::noise::discrete_lyapunov;
 use super::period::sampled_point;
@@ -127,16 +128,18 @@ pub fn robust_box_at(
         let Some((flat, op)) = found else {
             continue;
         };
-        let mut flat = flat.clone();
-        flat.forced_branch = Some(branch.1);
         for (ie, &e) in errors.iter().enumerate() {
             let mut trial = imp.clone();
             trial.model = match cl.arm.perturbed([e; 3], 0.0, 0.0) {
                 Ok(m) => Some(m),
                 Err(_) => continue,
             };
-            let a = sampled_point(&flat, &trial, op, gain_mode).and_then(|w0| {
-                sampled_parts(&flat, &trial, op, &w0, gain_mode).map(|parts| {
+            let at = ModeAt {
+                gain_mode,
+                branch: branch.1,
+            };
+            let a = sampled_point(flat, &trial, op, at).and_then(|w0| {
+                sampled_parts(flat, &trial, op, &w0, at).map(|parts| {
                     kept_matrix(&discrete_model(&parts, trial.sample_period, trial.delay_samples).0)
                         .1
                 })

@@ -111,26 +111,26 @@ pub struct LinearModel {
 /// The closed loop in the controller's task coordinates, ξ = [X, Ẋ, z] ↦ [Ẋ, Ẍ, ż], through
 /// [`ClosedLoop::rhs`]: q(X) by Newton's method on L_ct(L(q)) = X from the operating point's q
 /// (8 steps; for dual numbers the first already carries the exact derivative), q̇ = J⁻¹ Ẋ, and
-/// Ẍ = J q̈ + J̇ q̇ from the simulator's q̈.
+/// Ẍ = J q̈ + J̇ q̇ from the simulator's q̈, evaluated as `at` says (the controller's mode, the
+/// force law held on a contact mode's branch).
 pub fn task_rhs<T: crate::model::Scalar>(
     cl: &ClosedLoop,
     op: &OperatingPoint,
     xi: &[T; IMPULSE],
-    mode: usize,
+    at: &crate::sim::Eval<T>,
 ) -> Result<[T; IMPULSE], crate::sim::RhsError> {
-    task_rhs_port(cl, op, xi, mode, &nalgebra::Vector2::zeros()).map(|(f, _)| f)
+    task_rhs_port(cl, op, xi, at).map(|(f, _)| f)
 }
 
-/// [`task_rhs`] with the contact port: the input u = F_env (N), a force the environment exerts
-/// on the tool in the controller's frame (n̂, t̂) (see [`crate::sim::Eval::f_env`]), and
+/// [`task_rhs`] with the contact port: the input u = F_env (N) of `at` (`at.f_env`), a force the
+/// environment exerts on the tool in the controller's frame (n̂, t̂), and
 /// the output y = [n̂·Ẏ, t̂·Ẏ] (m/s), the tool's velocity resolved in that frame, so that u·y is
 /// the power (W) flowing into the manipulator at the port.
 pub fn task_rhs_port<T: crate::model::Scalar>(
     cl: &ClosedLoop,
     op: &OperatingPoint,
     xi: &[T; IMPULSE],
-    mode: usize,
-    u: &nalgebra::Vector2<T>,
+    at: &crate::sim::Eval<T>,
 ) -> Result<([T; IMPULSE], [T; 2]), crate::sim::RhsError> {
     use crate::model::contour::{task_state, TaskMap};
     use nalgebra::Vector2;
@@ -143,11 +143,7 @@ pub fn task_rhs_port<T: crate::model::Scalar>(
     state[2] = qd[0];
     state[3] = qd[1];
     state[Z..IMPULSE].copy_from_slice(&xi[Z..IMPULSE]);
-    let at = crate::sim::Eval {
-        f_env: *u,
-        ..crate::sim::Eval::mode(mode)
-    };
-    let (dx, _) = cl.rhs_at(op.t, &state, &at)?;
+    let (dx, _) = cl.rhs_at(op.t, &state, at)?;
     let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
     let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
     let mut f = [T::zero(); IMPULSE];
@@ -216,12 +212,11 @@ pub fn linearise(
     branch: Branch,
     mode: usize,
 ) -> Result<LinearModel, crate::sim::RhsError> {
-    let mut cl = flat.clone();
-    cl.forced_branch = Some(branch);
-    let xi0 = task_point(&cl, op);
+    let cl = flat;
+    let xi0 = task_point(cl, op);
     let xi: [DualSVec64<IMPULSE>; IMPULSE] =
         std::array::from_fn(|i| DualSVec64::from_re(xi0[i]).derivative(i));
-    let dx = task_rhs(&cl, op, &xi, mode)?;
+    let dx = task_rhs(cl, op, &xi, &crate::sim::Eval::on_branch(mode, branch))?;
     let full = DMatrix::from_fn(IMPULSE, IMPULSE, |i, j| {
         dx[i]
             .eps

@@ -257,7 +257,6 @@ impl Builder<'_> {
             controller,
             friction_compensation: f.robot.friction_compensation,
             friction: f.robot.friction,
-            forced_branch: None,
             implementation,
             adaptation,
         };

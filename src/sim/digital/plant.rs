@@ -3,6 +3,7 @@
 
 use nalgebra::Vector2;
 
+use crate::model::grinding::Branch;
 use crate::model::scalar::Scalar;
 use crate::model::sensor::{SensorFilter, SENSOR_STATES};
 use crate::model::wrist::{Wrist, WRIST_STATES};
@@ -24,7 +25,8 @@ pub const PLANT_SCALE: [f64; PLANT] = [
     1e-4, 1e-4, 1e-5, 1e-5, 1e-2, 1e-2, 1e-2, 1e-2, 1e2, 1e2, 1e-6, 1e-6, 1e-5, 1e-5,
 ];
 
-/// ẋ of the plant under the actuators' torque of `drive` (N·m), the joints in `stuck` held by
+/// ẋ of the plant under the actuators' torque of `drive` (N·m), the force law held on `branch`
+/// if one is given (a contact mode's linearisation; `None` in simulation), the joints in `stuck` held by
 /// stiction:
 /// [q̇, q̈ (2.31), F_n, F_t, sensor rates, δ̇, δ̈]. Without a sensor filter the sensor states stay
 /// where they are (zero), and without a wrist the wrist states.
@@ -36,17 +38,19 @@ pub fn plant_rates<T: Scalar>(
     x: &[T; PLANT],
     drive: &Drive<T>,
     stuck: [bool; 2],
+    branch: Option<Branch>,
 ) -> [T; PLANT] {
     let q = Vector2::new(x[0], x[1]);
     let qd = Vector2::new(x[2], x[3]);
     let tau = &cl.drive_torque(drive, &qd).1;
     let mut dx = [T::zero(); PLANT];
     let r = match wrist {
-        None => cl.plant_response(t, &q, &qd, tau, stuck),
+        None => cl.plant_response(t, &q, &qd, tau, stuck, branch),
         Some(w) => {
             let delta = Vector2::new(x[PLANT_WRIST], x[PLANT_WRIST + 1]);
             let delta_dot = Vector2::new(x[PLANT_WRIST + 2], x[PLANT_WRIST + 3]);
-            let (r, dd) = cl.plant_response_wrist(t, w, &q, &qd, &delta, &delta_dot, tau, stuck);
+            let (r, dd) =
+                cl.plant_response_wrist(t, w, &q, &qd, &delta, &delta_dot, tau, stuck, branch);
             dx[PLANT_WRIST] = delta_dot[0];
             dx[PLANT_WRIST + 1] = delta_dot[1];
             dx[PLANT_WRIST + 2] = dd[0];

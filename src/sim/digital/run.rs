@@ -12,6 +12,7 @@ use super::noise::{quantise, NoiseSource};
 use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use super::Implementation;
 use crate::model::contour::task_state;
+use crate::model::grinding::Branch;
 use crate::model::robot::FrictionModel;
 use crate::model::sensor::SensorFilter;
 use crate::model::wrist::Wrist;
@@ -44,11 +45,14 @@ pub fn thesis_friction_holds(cl: &ClosedLoop, model: &crate::model::robot::Scara
 
 /// Integrates the digital loop from `x0` (the continuous loop's state layout; its integrator
 /// states are the controller's initial z) for `opts.t_end` seconds.
+/// `held`: the force law held on one branch of (2.17) whatever the state (a contact mode's
+/// model, for checking its linearisation against a run); `None` in simulation.
 pub fn simulate_digital(
     cl: &ClosedLoop,
     imp: &Implementation,
     opts: &SolverOptions,
     x0: [f64; STATES],
+    held: Option<Branch>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), SimError> {
     let started = Instant::now();
@@ -76,7 +80,7 @@ pub fn simulate_digital(
         FrictionModel::Thesis => [false; 2],
     };
     if sensor.is_some() {
-        let f0 = contact_reading(cl, 0.0, wrist, &p);
+        let f0 = contact_reading(cl, 0.0, wrist, &p, held);
         p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&SensorFilter::steady(&f0));
     }
     let mut noise = NoiseSource::new(imp);
@@ -127,7 +131,7 @@ pub fn simulate_digital(
         let qdm = Vector2::new(p[2] + n[2], p[3] + n[3]);
         let reading = match sensor {
             Some(_) => SensorFilter::output(&sensor_states(&p)),
-            None => contact_reading(cl, tk, wrist, &p),
+            None => contact_reading(cl, tk, wrist, &p, held),
         };
         let fm = reading + Vector2::new(n[4], n[5]);
         let meas = task_state(model, &cl.control_map, &qm, &qdm);
@@ -171,14 +175,14 @@ pub fn simulate_digital(
             let target = if due { t_out.max(t) } else { t_next };
             advance(
                 cl, sensor, wrist, &drive, th, &mut p, &mut stuck, t, target, &mut h, &ctl,
-                &mut st, &mut stats, opts,
+                &mut st, &mut stats, opts, held,
             )
             .map_err(|e| e.unwrap_or_else(|f| fail(f)))?;
             t = target;
             if !due {
                 break;
             }
-            let s = sample(cl, sensor, wrist, &p, stuck, t_out, &drive, mode, &z);
+            let s = sample(cl, sensor, wrist, &p, stuck, t_out, &drive, mode, &z, held);
             if !(s.e_n.abs() <= DIVERGENCE_BOUND && s.e_t.abs() <= DIVERGENCE_BOUND) {
                 return Err(SimError::Unstable {
                     t: t_out,
@@ -220,10 +224,11 @@ fn contact_reading(
     t: f64,
     wrist: Option<&Wrist>,
     p: &[f64; PLANT],
+    held: Option<Branch>,
 ) -> Vector2<f64> {
     let q = Vector2::new(p[0], p[1]);
     match wrist {
-        None => cl.sensed_force(t, &q, &Vector2::new(p[2], p[3])),
+        None => cl.sensed_force(t, &q, &Vector2::new(p[2], p[3]), held),
         Some(w) => cl.wrist_reading(
             w,
             &q,
@@ -241,15 +246,16 @@ fn response(
     p: &[f64; PLANT],
     tau: &Vector2<f64>,
     stuck: [bool; 2],
+    held: Option<Branch>,
 ) -> crate::sim::PlantResponse<f64> {
     let q = Vector2::new(p[0], p[1]);
     let qd = Vector2::new(p[2], p[3]);
     match wrist {
-        None => cl.plant_response(t, &q, &qd, tau, stuck),
+        None => cl.plant_response(t, &q, &qd, tau, stuck, held),
         Some(w) => {
             let d = Vector2::new(p[PLANT_WRIST], p[PLANT_WRIST + 1]);
             let dd = Vector2::new(p[PLANT_WRIST + 2], p[PLANT_WRIST + 3]);
-            cl.plant_response_wrist(t, w, &q, &qd, &d, &dd, tau, stuck)
+            cl.plant_response_wrist(t, w, &q, &qd, &d, &dd, tau, stuck, held)
                 .0
         }
     }
@@ -277,11 +283,13 @@ fn advance(
     st: &mut StepStats,
     stats: &mut SolverStats,
     opts: &SolverOptions,
+    held: Option<Branch>,
 ) -> Result<(), Result<SimError, StepFailure>> {
     let watch = cl.friction == FrictionModel::StickSlip;
     while target > t {
         let s = *stuck;
-        let mut f = |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, drive, s);
+        let mut f =
+            |tt: f64, x: &[f64; PLANT]| plant_rates(cl, tt, sensor, wrist, x, drive, s, held);
         // Which joints the last step checked crossed their surface.
         let hit = std::cell::Cell::new([false; 2]);
         // q̈_i just above and just below q̇_i = 0, joint i slipping (Filippov's sides).
@@ -291,7 +299,7 @@ fn advance(
                 y[QD + i] = v;
                 let mut free = s;
                 free[i] = false;
-                plant_rates(cl, tt, sensor, wrist, &y, drive, free)[2 + i]
+                plant_rates(cl, tt, sensor, wrist, &y, drive, free, held)[2 + i]
             };
             (side(STILL), side(-STILL))
         };
@@ -301,7 +309,7 @@ fn advance(
             let flags: [bool; 2] = if watch {
                 std::array::from_fn(|i| {
                     if s[i] {
-                        holding(cl, t, wrist, new, drive, s)[i].abs() > th[i]
+                        holding(cl, t, wrist, new, drive, s, held)[i].abs() > th[i]
                     } else {
                         reached_rest(old[2 + i], new[2 + i])
                     }
@@ -388,7 +396,7 @@ fn advance(
                         trial[i] = true;
                         let mut x = *p;
                         x[QD + i] = 0.0;
-                        if holding(cl, t, wrist, &x, drive, trial)[i].abs() <= th[i] {
+                        if holding(cl, t, wrist, &x, drive, trial, held)[i].abs() <= th[i] {
                             stuck[i] = true;
                         }
                         // Stuck, or reversing from rest: either way it leaves q̇ = 0.
@@ -409,9 +417,10 @@ fn holding(
     x: &[f64; PLANT],
     drive: &Drive<f64>,
     stuck: [bool; 2],
+    held: Option<Branch>,
 ) -> Vector2<f64> {
     let tau = cl.drive_torque(drive, &Vector2::new(x[2], x[3])).1;
-    response(cl, t, wrist, x, &tau, stuck).friction
+    response(cl, t, wrist, x, &tau, stuck, held).friction
 }
 
 /// One output sample of the plant state at time t.
@@ -426,10 +435,11 @@ fn sample(
     drive: &Drive<f64>,
     mode: usize,
     z: &[f64; 4],
+    held: Option<Branch>,
 ) -> Sample {
     let (tau_cmd, tau) = cl.drive_torque(drive, &Vector2::new(p[2], p[3]));
     let (tau_cmd, tau) = (&tau_cmd, &tau);
-    let r = response(cl, t, wrist, p, tau, stuck);
+    let r = response(cl, t, wrist, p, tau, stuck, held);
     let e = cl.reference::<f64>(t).x - r.x;
     let f_sensor = match sensor {
         Some(_) => SensorFilter::output(&sensor_states(p)),

@@ -4,6 +4,7 @@
 use nalgebra::Vector2;
 
 use crate::model::contour::{task_state, TaskMap};
+use crate::model::grinding::Branch;
 use crate::model::robot::Manipulator;
 use crate::model::scalar::{c, Scalar};
 use crate::model::wrist::Wrist;
@@ -41,6 +42,7 @@ impl ClosedLoop {
         delta_dot: &Vector2<T>,
         tau: &Vector2<T>,
         stuck: [bool; 2],
+        branch: Option<Branch>,
     ) -> (PlantResponse<T>, Vector2<T>) {
         let flange = task_state(&self.arm, &self.control_map, q, qd);
         let y = flange.y + delta;
@@ -50,7 +52,7 @@ impl ClosedLoop {
         let (n, s, v_n, v_t) = (ph[0], ph[1], phd[0], phd[1]);
         let (n_hat, t_hat) = self.physics_map.frame(&y);
         let (depth, lead) = self.depths(n, s);
-        let branch = self.branch_at(depth, lead, v_n, v_t);
+        let branch = self.branch_at(depth, lead, v_n, v_t, branch);
         let f = self.grinding_force(t, s, branch, depth, lead, v_n, v_t);
         let f_vec = n_hat * f[0] + t_hat * f[1];
         let hold = wrist.force(delta, delta_dot);

@@ -48,11 +48,11 @@ pub fn rebalanced(
     gain_mode: usize,
 ) -> OperatingPoint {
     let command = |cl: &ClosedLoop, state: &[f64]| {
-        let mut c = cl.clone();
-        c.forced_branch = Some(branch);
         let mut x = [0.0; STATES];
         x[..state.len()].copy_from_slice(state);
-        c.rhs(op.t, &x, gain_mode).map(|(_, aux)| aux.v).ok()
+        cl.rhs_at(op.t, &x, &crate::sim::Eval::on_branch(gain_mode, branch))
+            .map(|(_, aux)| aux.v)
+            .ok()
     };
     let (Some(v0), Some(v1)) = (command(original, &op.state), command(changed, &op.state)) else {
         return op.clone();

@@ -36,13 +36,15 @@ pub(super) fn mode_report(
         None
     };
     let saturated = {
-        let mut c = flat.clone();
-        c.forced_branch = Some(entry.branch);
         let mut x = [0.0; STATES];
         x[..op.state.len()].copy_from_slice(&op.state);
-        c.rhs(op.t, &x, entry.gain_mode)
-            .map(|(_, aux)| aux.saturated())
-            .unwrap_or(false)
+        flat.rhs_at(
+            op.t,
+            &x,
+            &crate::sim::Eval::on_branch(entry.gain_mode, entry.branch),
+        )
+        .map(|(_, aux)| aux.saturated())
+        .unwrap_or(false)
     };
     let report = ModeReport {
         saturated,

@@ -61,9 +61,7 @@ pub fn port_model(
     op: &OperatingPoint,
     mode: usize,
 ) -> Result<PortModel, RhsError> {
-    let mut cl = flat.clone();
-    cl.forced_branch = Some(Branch::OUT_OF_CONTACT);
-    let xi0 = task_point(&cl, op);
+    let xi0 = task_point(flat, op);
     let u0 = port_force_at(flat, op);
     let xi: [DualSVec64<NU>; IMPULSE] =
         std::array::from_fn(|i| DualSVec64::from_re(xi0[i]).derivative(i));
@@ -71,7 +69,11 @@ pub fn port_model(
         DualSVec64::from_re(u0[0]).derivative(IMPULSE),
         DualSVec64::from_re(u0[1]).derivative(IMPULSE + 1),
     );
-    let (dx, y) = task_rhs_port(&cl, op, &xi, mode, &u)?;
+    let at = crate::sim::Eval {
+        f_env: u,
+        ..crate::sim::Eval::on_branch(mode, Branch::OUT_OF_CONTACT)
+    };
+    let (dx, y) = task_rhs_port(flat, op, &xi, &at)?;
     let grad = |v: &DualSVec64<NU>| v.eps.unwrap_generic(nalgebra::Const::<NU>, nalgebra::U1);
     let mut ab = DMatrix::from_fn(IMPULSE, NU, |i, j| grad(&dx[i])[j]);
     let mut cd = DMatrix::from_fn(2, NU, |i, j| grad(&y[i])[j]);
