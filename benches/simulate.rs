@@ -105,11 +105,17 @@ fn adaptive_overhead(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(8))
         .warm_up_time(Duration::from_secs(1));
     let fixed = scenario::load("sim2").unwrap();
-    let mut adaptive = fixed.closed_loop().clone();
-    adaptive.adaptation = scenario::load("sim2-unknown-wheel-adaptive")
-        .unwrap()
+    let adaptive = fixed
         .closed_loop()
-        .adaptation;
+        .clone()
+        .with_adaptation(
+            scenario::load("sim2-unknown-wheel-adaptive")
+                .unwrap()
+                .closed_loop()
+                .adaptation()
+                .copied(),
+        )
+        .unwrap();
     for (name, cl) in [
         ("sim2", fixed.closed_loop()),
         ("sim2 + estimator and adaptive plan", &adaptive),

@@ -102,7 +102,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
         .iter()
         .map(|sc| {
             args.implementation
-                .resolve(sc.closed_loop().implementation.as_ref())
+                .resolve(sc.closed_loop().implementation())
         })
         .collect::<Result<_, _>>()?;
     let mut results = Vec::new();
@@ -137,7 +137,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<String, CliError> {
             out += "\n";
             table += &deployment_row(
                 &r.analysis,
-                sc.closed_loop().controller.mode_names()[0],
+                sc.closed_loop().controller().mode_names()[0],
                 r.simulated.as_ref(),
             );
         }

@@ -71,7 +71,7 @@ pub fn write_figures(
         path: p.display().to_string(),
         message: e,
     };
-    let modes = sc.closed_loop().controller.mode_names();
+    let modes = sc.closed_loop().controller().mode_names();
     let errors = plot_errors(
         &figure_title(sc.name(), 'a', "position errors"),
         trace,

@@ -54,35 +54,160 @@ impl<T: Scalar> StateView<'_, T> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClosedLoop {
     /// The arm.
-    pub arm: Scara,
+    pub(crate) arm: Scara,
     /// The task coordinates the controller works in.
-    pub control_map: Contour,
+    pub(crate) control_map: Contour,
     /// The true contact geometry (straight edge or normal-distance/arc-length coordinates).
-    pub physics_map: Contour,
+    pub(crate) physics_map: Contour,
     /// The desired contour's n in `physics_map` coordinates, m (0.4 on the straight edge).
-    pub n_contour: f64,
+    pub(crate) n_contour: f64,
     /// The rough edge.
-    pub edge: Edge,
+    pub(crate) edge: Edge,
     /// The grinding process: the fresh wheel on the edge's own material.
-    pub grinding: GrindingParams,
+    pub(crate) grinding: GrindingParams,
     /// How the process varies along the run (wheel wear, other material along the edge);
     /// none in the thesis.
-    pub process: ProcessVariation,
+    pub(crate) process: ProcessVariation,
     /// The desired motion.
-    pub path: Path,
+    pub(crate) path: Path,
     /// The outer loop.
-    pub controller: Controller,
+    pub(crate) controller: Controller,
     /// Compensate kinetic friction th·sign(q̇) in the inner loop (ideal model).
-    pub friction_compensation: bool,
+    pub(crate) friction_compensation: bool,
     /// The joints' friction and how the inner loop meets it, the same in the continuous and
     /// the digital loop (`[robot] friction`).
-    pub friction: FrictionModel,
+    pub(crate) friction: FrictionModel,
     /// A digital implementation of the controller (sampling, delay, sensor, noise, model
     /// error); `None`, the thesis' continuous, ideal loop.
-    pub implementation: Option<super::digital::Implementation>,
+    pub(crate) implementation: Option<super::digital::Implementation>,
     /// The force plan adapted online from estimates of Λm and μ (continuous loop only);
     /// `None`, the plan fixed.
-    pub adaptation: Option<crate::control::Adaptation>,
+    pub(crate) adaptation: Option<crate::control::Adaptation>,
+}
+
+/// Reading a closed loop (its fields are the crate's; a caller changes a copy through the
+/// `with_*` overrides, which keep it consistent).
+impl ClosedLoop {
+    /// The arm.
+    pub fn arm(&self) -> &Scara {
+        &self.arm
+    }
+    /// The task coordinates the controller works in.
+    pub fn control_map(&self) -> &Contour {
+        &self.control_map
+    }
+    /// The true contact geometry.
+    pub fn physics_map(&self) -> &Contour {
+        &self.physics_map
+    }
+    /// The desired contour's n in the physics' coordinates, m.
+    pub fn n_contour(&self) -> f64 {
+        self.n_contour
+    }
+    /// The rough edge.
+    pub fn edge(&self) -> &Edge {
+        &self.edge
+    }
+    /// The grinding process: the fresh wheel on the edge's own material.
+    pub fn grinding(&self) -> &GrindingParams {
+        &self.grinding
+    }
+    /// How the process varies along the run.
+    pub fn process(&self) -> &ProcessVariation {
+        &self.process
+    }
+    /// The desired motion.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+    /// The outer loop.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+    /// Whether the inner loop compensates kinetic friction.
+    pub fn friction_compensation(&self) -> bool {
+        self.friction_compensation
+    }
+    /// The joints' friction model.
+    pub fn friction(&self) -> FrictionModel {
+        self.friction
+    }
+    /// The digital implementation, if any.
+    pub fn implementation(&self) -> Option<&super::digital::Implementation> {
+        self.implementation.as_ref()
+    }
+    /// The online adaptation of the force plan, if any.
+    pub fn adaptation(&self) -> Option<&crate::control::Adaptation> {
+        self.adaptation.as_ref()
+    }
+
+    /// The same loop with outer loop `controller` (a gain scaled, a set-point replaced).
+    pub fn with_controller(mut self, controller: Controller) -> Self {
+        self.controller = controller;
+        self
+    }
+
+    /// The same loop on edge `edge` (the burrs as their mean height, for an operating point).
+    pub fn with_edge(mut self, edge: Edge) -> Self {
+        self.edge = edge;
+        self
+    }
+
+    /// The same loop with grinding parameters `grinding` (another wheel or material).
+    pub fn with_grinding(mut self, grinding: GrindingParams) -> Self {
+        self.grinding = grinding;
+        self
+    }
+
+    /// The same loop with process variation `process`.
+    pub fn with_process(mut self, process: ProcessVariation) -> Self {
+        self.process = process;
+        self
+    }
+
+    /// The same loop implemented by `imp` (`None`: continuous), checked as a scenario's is:
+    /// under the thesis' friction no friction model error and compensation on
+    /// (`digital::thesis_friction_holds`), and no online adaptation in a digital loop.
+    pub fn with_implementation(
+        mut self,
+        imp: Option<super::digital::Implementation>,
+    ) -> Result<Self, crate::error::Invalid> {
+        if imp.is_some() && self.adaptation.is_some() {
+            return Err(crate::error::Invalid::new(
+                "controller.adaptation",
+                "with [implementation]",
+                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
+            ));
+        }
+        self.implementation = imp;
+        if let Some(i) = &self.implementation {
+            let model = i.model.as_ref().unwrap_or(&self.arm);
+            if !super::digital::thesis_friction_holds(&self, model) {
+                return Err(crate::error::Invalid::new(
+                    "robot.friction",
+                    "thesis",
+                    super::digital::THESIS_FRICTION_RULE,
+                ));
+            }
+        }
+        Ok(self)
+    }
+
+    /// The same loop with the online adaptation `adaptation` (continuous loop only).
+    pub fn with_adaptation(
+        mut self,
+        adaptation: Option<crate::control::Adaptation>,
+    ) -> Result<Self, crate::error::Invalid> {
+        if adaptation.is_some() && self.implementation.is_some() {
+            return Err(crate::error::Invalid::new(
+                "controller.adaptation",
+                "with [implementation]",
+                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
+            ));
+        }
+        self.adaptation = adaptation;
+        Ok(self)
+    }
 }
 
 /// What one evaluation computes besides ẋ, for outputs, events and summaries.
@@ -260,11 +385,7 @@ impl ClosedLoop {
 
     /// The friction compensation F̂_s = tĥ·sign(q̇) of the inner loop (3.4) at joint velocity q̇
     /// (rad/s) with the friction magnitudes of `model` (N·m); zero without compensation.
-    pub(crate) fn friction_compensation<T: Scalar>(
-        &self,
-        model: &Scara,
-        qd: &Vector2<T>,
-    ) -> Vector2<T> {
+    pub(crate) fn compensation<T: Scalar>(&self, model: &Scara, qd: &Vector2<T>) -> Vector2<T> {
         if !self.friction_compensation {
             return Vector2::zeros();
         }
@@ -282,7 +403,7 @@ impl ClosedLoop {
         match drive {
             Drive::Held(tau) => (*tau, *tau),
             Drive::Compensated(tau_h) => {
-                let cmd = tau_h + self.friction_compensation(&self.arm, qd);
+                let cmd = tau_h + self.compensation(&self.arm, qd);
                 (cmd, self.arm.saturate(&cmd))
             }
         }
@@ -403,7 +524,7 @@ impl ClosedLoop {
             f: *f_meas,
         };
         let (v, zdot) = self.controller.command(mode, &r, &meas, z);
-        let f_hat = self.friction_compensation(model, qd);
+        let f_hat = self.compensation(model, qd);
         let tau_cmd = computed_torque(m, cor, &ctl.j, &ctl.jdot, qd, &v, &f_hat, contact_torque)
             .ok_or(RhsError::SingularJacobian)?;
         let tau = self.arm.saturate(&tau_cmd);

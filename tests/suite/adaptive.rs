@@ -47,7 +47,7 @@ fn the_loops_estimator_is_the_analysed_one() {
             sc = sc.with_options(|o| o.output_interval = dt).unwrap();
             sc = sc.with_options(|o| o.rtol = 1e-9).unwrap();
             let (tr, st) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
-            let a = sc.closed_loop().adaptation.unwrap();
+            let a = sc.closed_loop().adaptation().unwrap();
             let off = estimate_over_trace(sc.closed_loop(), &tr, a.stock, a.forgetting).unwrap();
             let mut gap: f64 = 0.0;
             for (s, e) in tr.samples.iter().zip(&off).filter(|(s, _)| s.t >= 1.0) {
@@ -103,10 +103,10 @@ fn the_adaptive_loop_is_solved_alike_by_bdf_and_dopri5() {
 fn adaptation_finds_the_unknown_wheel() {
     let (sc, tr, st) = run("sim2-unknown-wheel-adaptive");
     let (l, mu) = st.estimates.unwrap();
-    let truth = sc.closed_loop().grinding.removal_parameter;
+    let truth = sc.closed_loop().grinding().removal_parameter;
     println!("Λ̂m/Λm = {}, μ̂ = {mu}", l / truth);
     assert!((l / truth - 1.0).abs() < 0.015);
-    assert!((mu - sc.closed_loop().grinding.mu).abs() < 1e-12);
+    assert!((mu - sc.closed_loop().grinding().mu).abs() < 1e-12);
     let (sc2, tr2, _) = run("sim2");
     let (scf, trf, _) = run("sim2-unknown-wheel");
     let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&sc2, &tr2), (&scf, &trf));
@@ -133,7 +133,7 @@ fn adaptation_follows_the_worn_wheel() {
 fn adaptation_plans_the_pf_set_point() {
     let (sc, tr, st) = run("sim6-sharp-wheel-adaptive");
     let (l, _) = st.estimates.unwrap();
-    let truth = sc.closed_loop().grinding.removal_parameter;
+    let truth = sc.closed_loop().grinding().removal_parameter;
     assert!((l / truth - 1.0).abs() < 0.015, "Λ̂m/Λm = {}", l / truth);
     let text = include_str!("../../scenarios/sim6-sharp-wheel-adaptive.toml");
     let right = text.replace(
@@ -145,7 +145,7 @@ fn adaptation_plans_the_pf_set_point() {
         "",
     );
     let scr = Scenario::from_toml(&right, "right.toml", std::path::Path::new("scenarios")).unwrap();
-    assert!(scr.closed_loop().adaptation.is_none());
+    assert!(scr.closed_loop().adaptation().is_none());
     let (trr, _) = simulate(scr.closed_loop(), scr.options(), scr.x0(), &mut |_| {}).unwrap();
     let (scf, trf, _) = run("sim6-sharp-wheel");
     let (adaptive, _, fixed) = cut_as_planned((&sc, &tr), (&scr, &trr), (&scf, &trf));
@@ -160,8 +160,8 @@ fn adaptation_plans_the_pf_set_point() {
 }
 
 /// An adaptive loop given a digital implementation afterwards (as `--sample-rate` does) is
-/// refused, not run with the adaptation silently dropped: by the scenario's override, which
-/// revalidates, and by the simulator for a closed loop assembled by hand.
+/// refused, not run with the adaptation silently dropped: by the scenario's override and by the
+/// closed loop's, which revalidate (the simulator refuses such a loop too).
 #[test]
 fn adaptation_with_a_digital_implementation_is_refused() {
     let sc = scenario::load("sim2-unknown-wheel-adaptive").unwrap();
@@ -171,9 +171,11 @@ fn adaptation_with_a_digital_implementation_is_refused() {
         .with_implementation(Some(imp.clone()))
         .unwrap_err();
     assert!(e.to_string().contains("continuous loop only"), "{e}");
-    let mut cl = sc.closed_loop().clone();
-    cl.implementation = Some(imp);
-    let e = simulate(&cl, sc.options(), sc.x0(), &mut |_| {}).unwrap_err();
+    let e = sc
+        .closed_loop()
+        .clone()
+        .with_implementation(Some(imp))
+        .unwrap_err();
     assert!(e.to_string().contains("continuous loop only"), "{e}");
 }
 

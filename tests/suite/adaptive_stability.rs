@@ -4,6 +4,7 @@
 //! estimates inside the certified range.
 
 use deburr::analysis::stability::{frozen_estimates, verify_common_decay, FrozenFamily};
+use deburr::model::grinding::GrindingParams;
 use deburr::model::grinding::ProcessVariation;
 use deburr::scenario::{self, Scenario};
 use deburr::sim::{simulate, ClosedLoop};
@@ -11,7 +12,7 @@ use deburr::sim::{simulate, ClosedLoop};
 /// The family of `cl` at the estimates Λm × `ratios`, operating points 5 s into the flat-edge
 /// run (as `deburr analyze`).
 fn family(sc: &Scenario, cl: &ClosedLoop, ratios: &[f64]) -> FrozenFamily {
-    let l = cl.grinding.removal_parameter;
+    let l = cl.grinding().removal_parameter;
     let cases: Vec<_> = ratios.iter().map(|r| (cl, l * r)).collect();
     frozen_estimates(&cases, sc.options(), sc.x0(), 5.0).unwrap()
 }
@@ -77,12 +78,17 @@ fn frozen_set_points_of_the_pf_controller_share_a_lyapunov_function() {
 #[test]
 fn frozen_estimates_of_the_worn_wheel_share_a_lyapunov_function_at_each_wear() {
     let sc = scenario::load("sim2-worn-wheel-adaptive").unwrap();
-    let l0 = sc.closed_loop().grinding.removal_parameter;
+    let l0 = sc.closed_loop().grinding().removal_parameter;
     let mut plants = Vec::new();
     for w in [1.0, 0.5, 0.25] {
-        let mut cl = sc.closed_loop().clone();
-        cl.process = ProcessVariation::new(None, vec![]).unwrap();
-        cl.grinding.removal_parameter = l0 * w;
+        let cl = sc
+            .closed_loop()
+            .clone()
+            .with_process(ProcessVariation::new(None, vec![]).unwrap())
+            .with_grinding(GrindingParams {
+                removal_parameter: l0 * w,
+                ..sc.closed_loop().grinding().clone()
+            });
         let f = family(&sc, &cl, &[0.8, 1.0, 1.25]);
         let alpha = f.decay_rate.unwrap();
         println!(
@@ -97,7 +103,7 @@ fn frozen_estimates_of_the_worn_wheel_share_a_lyapunov_function_at_each_wear() {
     }
     let cases: Vec<_> = plants
         .iter()
-        .map(|cl| (cl, cl.grinding.removal_parameter))
+        .map(|cl| (cl, cl.grinding().removal_parameter))
         .collect();
     let across = frozen_estimates(&cases, sc.options(), sc.x0(), 5.0).unwrap();
     assert!(across.common.is_none());

@@ -131,7 +131,7 @@ fn semi_implicit_euler_is_ros2s_integrator_and_keeps_an_undamped_oscillation() {
 #[test]
 fn admittance_holds_the_desired_force_on_simulation_5s_task() {
     let sc = scenario::load("admittance5").unwrap();
-    let Controller::Admittance(a) = &sc.closed_loop().controller else {
+    let Controller::Admittance(a) = &sc.closed_loop().controller() else {
         panic!("admittance5 is not an admittance")
     };
     assert_eq!(a.damping()[0], 0.0, "D = 2ζ√(MK) = 0 where K = 0");

@@ -38,7 +38,7 @@ fn inner_loop_gives_commanded_acceleration() {
         }
         let q = Vector2::new(x[0], x[1]);
         let qd = Vector2::new(x[2], x[3]);
-        let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
+        let st = task_state(cl.arm(), cl.control_map(), &q, &qd);
         let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
         assert!(
             (xdd - aux.v).norm() <= 1e-9 * aux.v.norm().max(1e-3),
@@ -63,7 +63,7 @@ fn impedance_loop_follows_target() {
         damping,
         stiffness,
         desired_force,
-    }) = cl.controller
+    }) = cl.controller()
     else {
         panic!("sim2 is impedance control")
     };
@@ -75,7 +75,7 @@ fn impedance_loop_follows_target() {
         }
         let q = Vector2::new(x[0], x[1]);
         let qd = Vector2::new(x[2], x[3]);
-        let st = task_state(&cl.arm, &cl.control_map, &q, &qd);
+        let st = task_state(cl.arm(), cl.control_map(), &q, &qd);
         let xdd = st.j * Vector2::new(dx[2], dx[3]) + st.jdot * qd;
         let r = cl.reference::<f64>(s.t);
         for i in 0..2 {
@@ -206,7 +206,7 @@ fn sampled_data_control() {
         assert_eq!(s[k + 1].tau1, s[k + 2].tau1);
         assert_eq!(s[k + 2].tau1, s[k + 3].tau1);
     }
-    assert!(sc.closed_loop().arm.torque_limits()[0] > 0.0);
+    assert!(sc.closed_loop().arm().torque_limits()[0] > 0.0);
 }
 
 /// The time-averaged forces (exact, from the impulse states) do not depend on the integrator,

@@ -32,7 +32,7 @@ fn committed_deployment_table_is_current() {
         let r = analyze_sampled(&sc, &imp, 5.0).unwrap();
         fresh += &deployment_row(
             &r.analysis,
-            sc.closed_loop().controller.mode_names()[0],
+            sc.closed_loop().controller().mode_names()[0],
             r.simulated.as_ref(),
         );
     }

@@ -67,7 +67,7 @@ fn empty_implementation_is_the_ideal_loop() {
     let text = std::fs::read_to_string(dir.join("sim6.toml")).unwrap();
     let plain = Scenario::from_toml(&text, "sim6", &dir).unwrap();
     let with = Scenario::from_toml(&format!("{text}\n[implementation]\n"), "sim6", &dir).unwrap();
-    assert!(with.closed_loop().implementation.is_none());
+    assert!(with.closed_loop().implementation().is_none());
     assert_eq!(run(&plain).unwrap().to_csv(), run(&with).unwrap().to_csv());
 }
 
@@ -85,7 +85,7 @@ fn zero_order_hold_holds_the_torque() {
             .with_implementation(Some(Implementation::sampled(1e-3).unwrap()))
             .unwrap();
         sc = sc.with_options(|o| o.output_interval = 2.5e-4).unwrap();
-        let th = sc.closed_loop().arm.params().friction;
+        let th = sc.closed_loop().arm().params().friction;
         let compensation = |s: &deburr::sim::Sample| match friction {
             FrictionModel::Thesis => (th.th1 * sign(s.qd[0]), th.th2 * sign(s.qd[1])),
             FrictionModel::StickSlip => (0.0, 0.0),
@@ -231,14 +231,14 @@ fn model_error_scales_the_inner_loop() {
     let exact = with_model(None);
     let same = with_model(Some(
         base.closed_loop()
-            .arm
+            .arm()
             .perturbed([0.0; 3], 0.0, 0.0)
             .unwrap(),
     ));
     assert_eq!(exact.to_csv(), same.to_csv());
     let off = with_model(Some(
         base.closed_loop()
-            .arm
+            .arm()
             .perturbed([0.1, 0.1, 0.1], 0.0, 0.0)
             .unwrap(),
     ));
@@ -412,7 +412,7 @@ fn sim4_sampled_stalls_by_stiction_against_the_grinding_force() {
         .unwrap();
     sc = sc.with_options(|o| o.t_end = 5.0).unwrap();
     let tr = run(&sc).unwrap();
-    let th1 = sc.closed_loop().arm.params().friction.th1;
+    let th1 = sc.closed_loop().arm().params().friction.th1;
     let mut max_hold: f64 = 0.0;
     for s in &tr.samples {
         assert_eq!(s.qd[0], 0.0, "joint 1 moves at t = {}", s.t);

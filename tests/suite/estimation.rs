@@ -35,10 +35,15 @@ fn run(sc: &Scenario) -> Trace {
 #[test]
 fn flat_edge_with_exact_stock_is_exact() {
     let sc = flat(SIM5);
-    assert!(sc.closed_loop().edge.burr(0.15_f64) == 0.0);
+    assert!(sc.closed_loop().edge().burr(0.15_f64) == 0.0);
     let tr = run(&sc);
-    let est =
-        estimate_over_trace(sc.closed_loop(), &tr, sc.closed_loop().edge.cut_layer, 1.0).unwrap();
+    let est = estimate_over_trace(
+        sc.closed_loop(),
+        &tr,
+        sc.closed_loop().edge().cut_layer,
+        1.0,
+    )
+    .unwrap();
     let last = est.last().unwrap();
     let l = last.removal_parameter.unwrap();
     println!("flat sim5: Λ̂m/Λm = {}", l / last.true_removal_parameter);
@@ -53,7 +58,7 @@ fn stock(sc: &Scenario) -> f64 {
     let s0 = cl.physics_map_start();
     deburr::analysis::stability::flat_edge(cl, (s0, s0 + 0.1))
         .unwrap()
-        .edge
+        .edge()
         .cut_layer
 }
 
@@ -72,7 +77,7 @@ fn rough_edge_error_is_the_burrs_term() {
         let tr = run(&sc);
         let tf = 1.0;
         let est = estimate_over_trace(cl, &tr, h, tf).unwrap();
-        let (b, lam) = (cl.grinding.width, cl.grinding.removal_parameter);
+        let (b, lam) = (cl.grinding().width, cl.grinding().removal_parameter);
         let last = tr.samples.last().unwrap().t;
         let (mut burrs, mut cut) = (0.0, 0.0);
         let mut t_prev = tr.samples[0].t;
@@ -81,7 +86,7 @@ fn rough_edge_error_is_the_burrs_term() {
             t_prev = s.t;
             if s.f_sensor[0] > 0.0 {
                 let w = (-(last - s.t) / tf).exp();
-                let d0 = (s.y - cl.n_contour) + h; // n − surface on the straight edge, n = y
+                let d0 = (s.y - cl.n_contour()) + h; // n − surface on the straight edge, n = y
                 let beta = s.depth - d0;
                 burrs += w * b * (s.v_t.max(0.0) + s.v_n.max(0.0)) * beta * dt;
                 cut += w * lam * s.f_sensor[0] * dt;
@@ -110,7 +115,7 @@ fn worn_wheel_estimate_is_the_windowed_mean() {
     let tr = run(&sc);
     let tf = 0.5;
     let est =
-        estimate_over_trace(sc.closed_loop(), &tr, sc.closed_loop().edge.cut_layer, tf).unwrap();
+        estimate_over_trace(sc.closed_loop(), &tr, sc.closed_loop().edge().cut_layer, tf).unwrap();
     for t in [2.0, 5.0, 8.0] {
         let k = tr.samples.iter().position(|s| s.t >= t).unwrap();
         let (mut num, mut den) = (0.0, 0.0);

@@ -91,12 +91,12 @@ fn scenario_files_select_the_law() {
     let with = text.replace("[grinding]", "[grinding]\nlaw = \"exact_arc\"");
     let dir = std::path::Path::new("scenarios");
     let sc = Scenario::from_toml(&with, "t.toml", dir).unwrap();
-    assert_eq!(sc.closed_loop().grinding.law, ForceLaw::ExactArc);
+    assert_eq!(sc.closed_loop().grinding().law, ForceLaw::ExactArc);
     assert_eq!(
         Scenario::from_toml(text, "t.toml", dir)
             .unwrap()
             .closed_loop()
-            .grinding
+            .grinding()
             .law,
         ForceLaw::Thesis
     );

@@ -55,7 +55,7 @@ fn assert_response(m: &PortModel, expected: impl Fn(Complex<f64>) -> [[Complex<f
 #[test]
 fn impedance_port_admittance_is_the_target_impedance() {
     let (flat, op) = setup("sim2");
-    let Controller::Impedance(g) = flat.controller else {
+    let Controller::Impedance(g) = flat.controller() else {
         panic!()
     };
     let m = port_model(&flat, &op, 0).unwrap();
@@ -71,7 +71,7 @@ fn impedance_port_admittance_is_the_target_impedance() {
 #[test]
 fn hybrid_impedance_port_admittance() {
     let (flat, op) = setup("sim4");
-    let Controller::HybridImpedance(g) = flat.controller else {
+    let Controller::HybridImpedance(g) = flat.controller() else {
         panic!()
     };
     assert_eq!(g.position_controlled, [false, true]);
@@ -91,13 +91,15 @@ fn pf_port_admittance_per_direction() {
     let (flat, op) = setup("sim6");
     for ki_n in [None, Some(0.5)] {
         let mut c = flat.clone();
-        let Controller::Simultaneous(g) = &mut c.controller else {
+        let mut ctl = c.controller().clone();
+        let Controller::Simultaneous(g) = &mut ctl else {
             panic!()
         };
         if let Some(k) = ki_n {
             g.ki[0] = k;
         }
         let g = *g;
+        c = c.with_controller(ctl);
         let m = port_model(&c, &op, 0).unwrap();
         let z = Complex::new(0.0, 0.0);
         assert_response(&m, |s| {
@@ -116,17 +118,19 @@ fn pf_port_admittance_per_direction() {
 #[test]
 fn pf_passivity_boundary() {
     let (flat, op) = setup("sim6");
-    let Controller::Simultaneous(g0) = flat.controller else {
+    let Controller::Simultaneous(g0) = flat.controller() else {
         panic!()
     };
     let boundary = g0.kf[0] * g0.kd[0];
     assert!((boundary - 0.670820393).abs() < 1e-8);
     for (factor, expect) in [(0.9, true), (1.1, false), (3.0, false)] {
         let mut c = flat.clone();
-        let Controller::Simultaneous(g) = &mut c.controller else {
+        let mut ctl = c.controller().clone();
+        let Controller::Simultaneous(g) = &mut ctl else {
             panic!()
         };
         g.kfi[0] = factor * boundary;
+        c = c.with_controller(ctl);
         let (p, cert) = passivity(&c, &op, 0, "position_force").unwrap();
         assert_eq!(p.passive, expect, "k_fi = {factor} × k_f k_d: {}", p.note);
         assert!(
@@ -159,7 +163,7 @@ fn pf_passivity_boundary() {
 fn thesis_scenarios_ports_are_passive() {
     for name in scenario::THESIS_SCENARIOS {
         let (flat, op) = setup(name);
-        for (gm, gname) in flat.controller.mode_names().iter().enumerate() {
+        for (gm, gname) in flat.controller().mode_names().iter().enumerate() {
             let (p, cert) = passivity(&flat, &op, gm, gname).unwrap();
             assert!(p.passive, "{name}/{gname}: {}", p.note);
             if p.minimal_order > 0 {
@@ -203,7 +207,7 @@ fn grinding_environment_is_not_passive() {
     use deburr::model::grinding::Branch;
     for name in ["sim4", "sim6"] {
         let (flat, op) = setup(name);
-        let mu = flat.grinding.mu;
+        let mu = flat.grinding().mu;
         for (b, bname) in [
             (Branch::PLUNGING, "plunging"),
             (Branch::RETRACTING, "retracting"),

@@ -4,6 +4,7 @@
 //! with the parameters scaled by hand, the ramps' derivative (dual numbers) against finite
 //! differences, the plan against chapter IV's F_d.
 
+use deburr::model::grinding::GrindingParams;
 use deburr::model::grinding::KGF;
 use deburr::model::grinding::{force_on_branch, Branch, MaterialSection, ProcessVariation, Wear};
 use deburr::scenario::{self, Scenario};
@@ -25,10 +26,14 @@ fn state_at(sc: &Scenario, pick: impl Fn(&deburr::sim::Sample) -> bool) -> (f64,
 /// set by hand to the varied ones there.
 fn force_matches(cl: &ClosedLoop, t: f64, x: &[f64; STATES], lambda_factor: f64, mu: f64) {
     let (_, aux) = cl.rhs(t, x, 0).unwrap();
-    let mut by_hand = cl.clone();
-    by_hand.process = ProcessVariation::default();
-    by_hand.grinding.removal_parameter *= lambda_factor;
-    by_hand.grinding.mu = mu;
+    let by_hand = cl
+        .clone()
+        .with_process(ProcessVariation::default())
+        .with_grinding(GrindingParams {
+            removal_parameter: cl.grinding().removal_parameter * lambda_factor,
+            mu,
+            ..cl.grinding().clone()
+        });
     let (_, want) = by_hand.rhs(t, x, 0).unwrap();
     assert!(aux.f[0] > 1.0, "in contact: F_n = {}", aux.f[0]);
     for k in 0..2 {
@@ -48,7 +53,7 @@ fn worn_wheel_force_is_the_law_with_the_worn_removal_parameter() {
     let sc = scenario::load("sim2-worn-wheel").unwrap();
     let (t, x) = state_at(&sc, |s| s.t >= 4.0 && s.depth > 0.0);
     let w = 0.25 + 0.75 * (-t / 4.0f64).exp();
-    force_matches(sc.closed_loop(), t, &x, w, sc.closed_loop().grinding.mu);
+    force_matches(sc.closed_loop(), t, &x, w, sc.closed_loop().grinding().mu);
     let wear = Wear::Linear {
         rate: 0.1,
         floor: 0.3,
@@ -67,7 +72,7 @@ fn hard_section_force_is_the_law_with_the_section_material() {
     assert!(aux.s > 0.1525 && aux.s < 0.1775, "s = {}", aux.s);
     force_matches(sc.closed_loop(), t, &x, 0.5, 0.8);
     let (t, x) = state_at(&sc, |s| s.t > 2.0 && s.depth > 0.0);
-    force_matches(sc.closed_loop(), t, &x, 1.0, sc.closed_loop().grinding.mu);
+    force_matches(sc.closed_loop(), t, &x, 1.0, sc.closed_loop().grinding().mu);
 }
 
 /// The ramps: continuous at both ends of each transition, and their derivative by dual numbers
@@ -146,7 +151,7 @@ fn section_ramps_are_continuous_and_differentiate() {
 /// F_d = [5.5, 5.5 μ] kgf (simulation 2); planned for a wheel 4 times sharper, a quarter of it.
 #[test]
 fn force_plan_gives_chapter_four_desired_force() {
-    let fd = |name: &str| match &scenario::load(name).unwrap().closed_loop().controller {
+    let fd = |name: &str| match &scenario::load(name).unwrap().closed_loop().controller() {
         deburr::control::Controller::Impedance(i) => i.desired_force,
         _ => panic!("impedance"),
     };

@@ -151,7 +151,7 @@ fn reproduce_writes_recordings_and_figures_that_read_back() {
             assert_eq!(mode[k].1[0], index as f64, "{name}: mode at row {k}");
             let sc = deburr::scenario::load(name).unwrap();
             assert_eq!(
-                sc.closed_loop().controller.mode_names()[index],
+                sc.closed_loop().controller().mode_names()[index],
                 r[col("mode_name")]
             );
         }

@@ -8,8 +8,8 @@ use crate::common;
 
 use deburr::analysis::sampled::{
     assess_sampled, discrete_certificate, discrete_lyapunov, discrete_model, kept_matrix,
-    largest_period, linearise_period, period_map, sampled_parts, sampled_point, spectral_radius,
-    van_loan, verify_discrete, z_poles, Limit, ModeAt, NOISE, W_U,
+    largest_period, linearise_period, sampled_parts, sampled_point, spectral_radius, van_loan,
+    verify_discrete, z_poles, Limit, ModeAt,
 };
 use deburr::analysis::stability::{eigen_analysis, linearise, operating_point, OperatingPoint};
 use deburr::model::grinding::Branch;
@@ -333,7 +333,9 @@ fn growth_rate_matches_largest_z() {
         }
         let predicted = alternating.ln();
         let mut c = cl.clone();
-        c.implementation = Some(implementation(period, 1, second_order_200()));
+        c = c
+            .with_implementation(Some(implementation(period, 1, second_order_200())))
+            .unwrap();
         let mut opts = *sc.options();
         opts.output_interval = period;
         opts.t_end = period * 600.0;
@@ -392,13 +394,13 @@ fn predicted_noise_rms_matches_simulation() {
         let mut c = cl.clone();
         let mut quiet = imp.clone();
         quiet.noise = Noise::NONE;
-        c.implementation = Some(quiet);
+        c = c.with_implementation(Some(quiet)).unwrap();
         let (clean, _) = deburr::sim::simulate(&c, sc.options(), sc.x0(), &mut |_| {}).unwrap();
         let (mut se, mut sf, mut n) = (0.0, 0.0, 0.0);
         for seed in 1..=6 {
             let mut noisy = imp.clone();
             noisy.noise.seed = seed;
-            c.implementation = Some(noisy);
+            c = c.with_implementation(Some(noisy)).unwrap();
             let (tr, _) = deburr::sim::simulate(&c, sc.options(), sc.x0(), &mut |_| {}).unwrap();
             for (a, b) in tr
                 .samples

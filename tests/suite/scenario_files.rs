@@ -108,8 +108,8 @@ fn time_scale_retimes_the_path() {
         let fast = parse(&scaled(text, &format!("{k:?}"))).unwrap();
         for t in [0.0, 0.7, 3.3, 4.9] {
             let (a, b) = (
-                base.closed_loop().path.sample(k * t),
-                fast.closed_loop().path.sample(t),
+                base.closed_loop().path().sample(k * t),
+                fast.closed_loop().path().sample(t),
             );
             for (x, y, scale) in [
                 (b.pos, a.pos, 1.0),
@@ -380,23 +380,30 @@ fn scenario_overrides_revalidate() {
     use deburr::model::robot::FrictionModel;
     use deburr::sim::Implementation;
     let sc = scenario::load("sim5-deployed").unwrap();
-    assert_eq!(sc.closed_loop().friction, FrictionModel::StickSlip);
+    assert_eq!(sc.closed_loop().friction(), FrictionModel::StickSlip);
     // sim5-deployed's implementation has a friction model error: not allowed under `thesis`.
     let e = sc.clone().with_friction(FrictionModel::Thesis).unwrap_err();
     assert!(
         e.to_string().contains("invalid robot.friction = thesis"),
         "{e}"
     );
-    let mut imp = sc.closed_loop().implementation.clone().unwrap();
+    let mut imp = sc.closed_loop().implementation().cloned().unwrap();
     let thesis = scenario::load("sim5").unwrap();
     let e = thesis
         .clone()
         .with_implementation(Some(imp.clone()))
         .unwrap_err();
     assert!(e.to_string().contains("robot.friction"), "{e}");
+    // The closed loop's own override checks the same rule.
+    let e = thesis
+        .closed_loop()
+        .clone()
+        .with_implementation(Some(imp.clone()))
+        .unwrap_err();
+    assert_eq!(e.field, "robot.friction");
     imp.model = None;
     let ok = thesis.clone().with_implementation(Some(imp)).unwrap();
-    assert!(ok.closed_loop().implementation.is_some());
+    assert!(ok.closed_loop().implementation().is_some());
     let e = thesis.clone().with_options(|o| o.rtol = 0.5).unwrap_err();
     assert!(e.to_string().contains("invalid solver.rtol = 0.5"), "{e}");
     let e = thesis.clone().with_duration(-1.0).unwrap_err();

@@ -8,6 +8,7 @@ use deburr::analysis::stability::{
     task_rhs, verify_certificate, Certificate,
 };
 use deburr::control::Controller;
+use deburr::model::grinding::GrindingParams;
 use deburr::model::grinding::{Branch, LinearForce, Nominal};
 use deburr::scenario;
 use deburr::sim::{ClosedLoop, IMPULSE};
@@ -92,7 +93,7 @@ fn env_on(
     use num_dual::DualSVec64;
     let (f, j) = num_dual::jacobian(
         |v: Vector3<DualSVec64<3>>| {
-            deburr::model::grinding::force_on_branch(&cl.grinding, branch, v[0], v[1], v[2])
+            deburr::model::grinding::force_on_branch(&cl.grinding(), branch, v[0], v[1], v[2])
         },
         &Vector3::new(op.depth, op.v_n, op.v_t),
     );
@@ -131,7 +132,7 @@ fn simulation5_double_poles_at_minus_20() {
 #[test]
 fn impedance_poles_match_closed_form() {
     let (_, flat, op) = setup("sim1");
-    let Controller::Impedance(imp) = flat.controller else {
+    let Controller::Impedance(imp) = flat.controller() else {
         panic!()
     };
     let lin = linearise(&flat, &op, Branch::PLUNGING, 0).unwrap();
@@ -196,7 +197,7 @@ fn quadratic_matrix_poly_roots(
 #[test]
 fn hybrid_impedance_poles_match_closed_form() {
     let (_, flat, op) = setup("sim4");
-    let Controller::HybridImpedance(h) = flat.controller else {
+    let Controller::HybridImpedance(h) = flat.controller() else {
         panic!()
     };
     let s = Matrix2::new(
@@ -223,7 +224,7 @@ fn hybrid_impedance_poles_match_closed_form() {
 #[test]
 fn simultaneous_pf_characteristic_polynomials() {
     let (_, flat, op) = setup("sim6");
-    let Controller::Simultaneous(g) = flat.controller else {
+    let Controller::Simultaneous(g) = flat.controller() else {
         panic!()
     };
     let lin = linearise(&flat, &op, Branch::PLUNGING, 0).unwrap();
@@ -336,15 +337,17 @@ fn unstable_system_gets_no_certificate() {
 fn simulation6_critical_force_integral_gain() {
     use deburr::analysis::stability::rebalanced;
     let (_, flat, op) = setup("sim6");
-    let Controller::Simultaneous(g) = flat.controller else {
+    let Controller::Simultaneous(g) = flat.controller() else {
         panic!()
     };
     for branch in [Branch::PLUNGING, Branch::RETRACTING] {
         let a_of = |f: f64| {
             let mut c = flat.clone();
-            if let Controller::Simultaneous(g) = &mut c.controller {
+            let mut ctl = c.controller().clone();
+            if let Controller::Simultaneous(g) = &mut ctl {
                 g.kfi[0] *= f;
             }
+            c = c.with_controller(ctl);
             let o = rebalanced(&flat, &c, &op, branch, 0);
             linearise(&c, &o, branch, 0).unwrap().a
         };
@@ -377,7 +380,7 @@ fn simulation6_lower_critical_normal_damping_gain() {
     use deburr::analysis::stability::rebalanced;
     use deburr::control::{Gain, SimultaneousPF};
     let (_, flat, op) = setup("sim6");
-    let Controller::Simultaneous(g) = flat.controller else {
+    let Controller::Simultaneous(g) = flat.controller() else {
         panic!()
     };
     let branch = Branch::RETRACTING;
@@ -387,7 +390,7 @@ fn simulation6_lower_critical_normal_damping_gain() {
     };
     let a_of = |f: f64| {
         let mut c = flat.clone();
-        c.controller = flat.controller.with_gain_scaled(0, kd_n, f);
+        c = c.with_controller(flat.controller().with_gain_scaled(0, kd_n, f));
         let o = rebalanced(&flat, &c, &op, branch, 0);
         linearise(&c, &o, branch, 0).unwrap().a
     };
@@ -473,9 +476,11 @@ fn robustness_maps_resolve_the_operating_point() {
     assert_eq!((m.x.len(), m.y.len()), (2, 2));
     assert!((m.x[1] - 1e-8).abs() < 1e-20 && (m.x[0] - 2e-10).abs() < 1e-22);
     assert_eq!(m.y, vec![0.3, 1.0]);
-    let mut c = sc.closed_loop().clone();
-    c.grinding.removal_parameter = 2e-10 / KGF;
-    c.grinding.mu = 0.3;
+    let c = sc.closed_loop().clone().with_grinding(GrindingParams {
+        removal_parameter: 2e-10 / KGF,
+        mu: 0.3,
+        ..sc.closed_loop().grinding().clone()
+    });
     let (flat, op) = grid_attempts(sc.options())
         .iter()
         .find_map(|o| operating_point(&c, o, sc.x0(), 5.0, spec.s_range).ok())

@@ -216,11 +216,11 @@ fn every_point_is_a_validated_scenario() {
     assert_eq!(s.points[0][0], Value::Float(1e-9));
     assert_eq!(s.points[5][0], Value::Float(1e-7));
     let base = deburr::scenario::load("sim5").unwrap();
-    let lambda0 = base.closed_loop().grinding.removal_parameter;
+    let lambda0 = base.closed_loop().grinding().removal_parameter;
     // Λm scales with the kgf value: 1e-9 is a tenth of the base's 1e-8.
-    let ratio = s.scenarios[0].closed_loop().grinding.removal_parameter / lambda0;
+    let ratio = s.scenarios[0].closed_loop().grinding().removal_parameter / lambda0;
     assert!((ratio - 0.1).abs() < 1e-12, "{ratio}");
-    let ratio = s.scenarios[5].closed_loop().grinding.removal_parameter / lambda0;
+    let ratio = s.scenarios[5].closed_loop().grinding().removal_parameter / lambda0;
     assert!((ratio - 10.0).abs() < 1e-9, "{ratio}");
     // The point's scenario text carries the values.
     let text: Table = toml::from_str(&s.scenarios[3].source_text()).unwrap();

@@ -46,7 +46,7 @@ fn wrist_deflection_is_force_over_stiffness() {
     for s in tr.samples.iter().filter(|s| s.t >= 2.0) {
         let flange = sc
             .closed_loop()
-            .arm
+            .arm()
             .forward_kinematics(&nalgebra::Vector2::new(s.q[0], s.q[1]));
         dx += s.x - flange[0];
         dy += s.y - flange[1];
