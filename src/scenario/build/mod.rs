@@ -126,15 +126,14 @@ impl Scenario {
         mut self,
         imp: Option<Implementation>,
     ) -> Result<Self, ScenarioError> {
-        if imp.is_some() && self.closed_loop.adaptation.is_some() {
-            return Err(self.builder().invalid(
-                "controller.adaptation",
-                "with [implementation]",
-                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
-            ));
-        }
-        self.closed_loop.implementation = imp;
-        self.builder().check_friction(&self.closed_loop)?;
+        self.closed_loop =
+            self.closed_loop
+                .clone()
+                .with_implementation(imp)
+                .map_err(|invalid| ScenarioError::Invalid {
+                    origin: self.origin.clone(),
+                    invalid,
+                })?;
         Ok(self)
     }
 
