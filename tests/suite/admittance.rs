@@ -164,3 +164,48 @@ fn admittance_digital_loop_converges_to_the_continuous_loop() {
         );
     }
 }
+
+/// The sampled analysis of `admittance5` while plunging (no delay): a pole outside the unit
+/// circle at 1 kHz (z ≈ −1.07, the alternating mode of the virtual mass against the plunge
+/// damping), inside at 10 kHz; and at 10 kHz the digital loop holds F_d (time-average F_n over
+/// 0.1–2 s within 1 %). The 1 kHz digital run is *not* asserted: the unstable mode shows there
+/// as bounded torque chatter, whose bound is not yet explained (docs/controllers.md,
+/// "Admittance").
+#[test]
+fn admittance_sampled_analysis_and_the_10_khz_loop() {
+    use deburr::analysis::sampled::{sampled_parts, sampled_point, ModeAt};
+    use deburr::analysis::stability::operating_point;
+    use deburr::model::grinding::Branch;
+    use deburr::sim::{simulate, Implementation};
+    let sc = scenario::load("admittance5").unwrap();
+    let s0 = sc.closed_loop().physics_map_start();
+    let (flat, op) =
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
+    let at = ModeAt {
+        gain_mode: 0,
+        branch: Branch::PLUNGING,
+    };
+    let radius = |period: f64| {
+        let imp = Implementation::sampled(period).unwrap();
+        let w0 = sampled_point(&flat, &imp, &op, at).unwrap();
+        let parts = sampled_parts(&flat, &imp, &op, &w0, at).unwrap();
+        deburr::analysis::sampled::radius(&parts, period, 0)
+    };
+    let (r_slow, r_fast) = (radius(1e-3), radius(1e-4));
+    assert!(
+        r_slow > 1.05 && r_fast < 1.0,
+        "|z| {r_slow} at 1 ms, {r_fast} at 0.1 ms"
+    );
+    let sc = sc
+        .with_implementation(Some(Implementation::sampled(1e-4).unwrap()))
+        .unwrap()
+        .with_duration(2.0)
+        .unwrap();
+    let (tr, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {}).unwrap();
+    let (a, b) = (tr.samples[100], tr.samples[tr.samples.len() - 1]);
+    let f_n = (b.impulse[0] - a.impulse[0]) / (b.t - a.t);
+    assert!(
+        (f_n - 5.0 * KGF).abs() <= 0.01 * 5.0 * KGF,
+        "F_n {f_n} N at 10 kHz"
+    );
+}
