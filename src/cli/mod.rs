@@ -176,9 +176,7 @@ impl Outputs {
         if !existing.is_dir() {
             return Err(bad(format!("{} is not a directory", existing.display())));
         }
-        deburr::record::check_target(&existing.join("probe"))
-            .map(|_| ())
-            .map_err(|e| bad(format!("cannot be written: {e}")))
+        deburr::record::check_writable(existing).map_err(|e| bad(format!("cannot be written: {e}")))
     }
 
     /// Stages `bytes` for `path`.

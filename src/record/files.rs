@@ -58,12 +58,20 @@ pub fn check_target(path: &Path) -> std::io::Result<PathBuf> {
             format!("{} is not a directory", dir.display()),
         ));
     }
-    // Writable: create and remove a probe (permissions alone do not say, e.g. read-only mounts).
+    check_writable(dir)?;
+    Ok(target)
+}
+
+/// Whether files can be created in the existing directory `dir`: a probe file is created and
+/// removed (permissions alone do not say, e.g. on a read-only mount). The probe's name is the
+/// process' own, so nothing of the user's in `dir` can stand in its way.
+pub fn check_writable(dir: &Path) -> std::io::Result<()> {
+    use std::io::Error;
     let probe = dir.join(format!(".deburr-probe-{}", std::process::id()));
     std::fs::File::create(&probe)
         .map_err(|e| Error::new(e.kind(), format!("cannot write in {}: {e}", dir.display())))?;
     let _ = std::fs::remove_file(&probe);
-    Ok(target)
+    Ok(())
 }
 
 fn directory_of(path: &Path) -> &Path {

@@ -302,3 +302,21 @@ fn analyze_uses_the_scenarios_implementation() {
     assert!(stdout.contains("the inner loop on its own (erroneous) model"));
     assert!(stdout.contains("noise measured in simulation"), "{stdout}");
 }
+
+/// An output directory is checked by writing a probe of the process' own name in its nearest
+/// existing ancestor, so a user's directory or file named like a probe there ("probe") does not
+/// make the check fail.
+#[test]
+fn an_output_check_is_not_fooled_by_a_users_probe_directory() {
+    let dir = std::env::temp_dir().join(format!("deburr-probe-dir-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("probe")).unwrap();
+    let out = dir.join("new");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_deburr"))
+        .args(["analyze", "sim1", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("sim1_stability.md").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
