@@ -3,11 +3,14 @@
 
 mod adaptive;
 mod closed_loop;
+mod loop_access;
+pub(crate) use loop_access::continuous_only;
 pub mod digital;
 pub(crate) mod dopri5;
 mod method;
 mod run_context;
 mod solver;
+mod state;
 pub(crate) mod stiction;
 mod trace;
 

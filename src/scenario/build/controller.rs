@@ -25,13 +25,12 @@ impl Builder<'_> {
                 "an adaptive F_d is a plan: give desired_force_plan (its depth of cut and speed)",
             ));
         };
-        if implemented {
-            return Err(self.invalid(
-                "controller.adaptation",
-                "with [implementation]",
-                "the adaptation runs in the continuous loop only (docs/adaptive.md)",
-            ));
-        }
+        crate::sim::continuous_only(true, implemented).map_err(|invalid| {
+            ScenarioError::Invalid {
+                origin: self.origin.to_string(),
+                invalid,
+            }
+        })?;
         let forgetting = a.forgetting.unwrap_or(1.0);
         self.positive("controller.adaptation.stock", a.stock)?;
         self.positive("controller.adaptation.forgetting", forgetting)?;
