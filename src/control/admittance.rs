@@ -218,7 +218,7 @@ impl Law for Admittance {
             Self::SERVO_KD => &mut self.servo_kd,
             _ => return None,
         };
-        law::entry(m, gain.axis)
+        m.get_mut(gain.axis)
     }
 
     fn with_desired_force(&self, fd: Vector2<f64>) -> Self {

@@ -86,7 +86,7 @@ impl Law for HybridImpedance {
             Impedance::STIFFNESS => &mut self.stiffness,
             _ => return None,
         };
-        law::entry(m, gain.axis)
+        m.get_mut(gain.axis)
     }
 
     /// K_d on a force-controlled axis does not act: (3.19) multiplies it by S = 0.

@@ -96,7 +96,7 @@ impl Law for Impedance {
             Self::STIFFNESS => &mut self.stiffness,
             _ => return None,
         };
-        law::entry(m, gain.axis)
+        m.get_mut(gain.axis)
     }
 
     fn with_desired_force(&self, fd: Vector2<f64>) -> Self {

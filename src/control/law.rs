@@ -237,8 +237,3 @@ pub fn desired_force(
         }
     }
 }
-
-/// The diagonal entry `axis` of a gain pair, mutable.
-pub fn entry(m: &mut Vector2<f64>, axis: usize) -> Option<&mut f64> {
-    m.get_mut(axis)
-}

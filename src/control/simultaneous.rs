@@ -128,7 +128,7 @@ impl SimultaneousPF {
             Self::KFI => &mut self.kfi,
             _ => return None,
         };
-        law::entry(m, gain.axis)
+        m.get_mut(gain.axis)
     }
 
     /// Per axis, ∫e_f absorbs a change of v if its gain is nonzero, else ∫e_p.

@@ -10,6 +10,23 @@ use crate::model::grinding::{GrindingParams, ProcessVariation};
 use crate::model::robot::{FrictionModel, Scara};
 use crate::model::trajectory::Path;
 
+/// The thesis-friction rule of a digital implementation (`digital::thesis_friction_holds`):
+/// an error naming `robot.friction` when it is broken; nothing to check without one.
+pub(crate) fn friction_rule(cl: &ClosedLoop) -> Result<(), Invalid> {
+    let Some(imp) = &cl.implementation else {
+        return Ok(());
+    };
+    let model = imp.model.as_ref().unwrap_or(&cl.arm);
+    if !super::digital::thesis_friction_holds(cl, model) {
+        return Err(Invalid::new(
+            "robot.friction",
+            "thesis",
+            super::digital::THESIS_FRICTION_RULE,
+        ));
+    }
+    Ok(())
+}
+
 /// The rule that an online adaptation runs in the continuous loop only (docs/adaptive.md): an
 /// error naming `controller.adaptation` when a loop has both an adaptation and an
 /// implementation.
@@ -113,16 +130,7 @@ impl ClosedLoop {
     ) -> Result<Self, Invalid> {
         continuous_only(self.adaptation.is_some(), imp.is_some())?;
         self.implementation = imp;
-        if let Some(i) = &self.implementation {
-            let model = i.model.as_ref().unwrap_or(&self.arm);
-            if !super::digital::thesis_friction_holds(&self, model) {
-                return Err(Invalid::new(
-                    "robot.friction",
-                    "thesis",
-                    super::digital::THESIS_FRICTION_RULE,
-                ));
-            }
-        }
+        friction_rule(&self)?;
         Ok(self)
     }
 

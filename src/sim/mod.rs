@@ -4,7 +4,7 @@
 mod adaptive;
 mod closed_loop;
 mod loop_access;
-pub(crate) use loop_access::continuous_only;
+pub(crate) use loop_access::{continuous_only, friction_rule};
 pub mod digital;
 pub(crate) mod dopri5;
 mod method;

@@ -25,12 +25,7 @@ impl Builder<'_> {
                 "an adaptive F_d is a plan: give desired_force_plan (its depth of cut and speed)",
             ));
         };
-        crate::sim::continuous_only(true, implemented).map_err(|invalid| {
-            ScenarioError::Invalid {
-                origin: self.origin.to_string(),
-                invalid,
-            }
-        })?;
+        crate::sim::continuous_only(true, implemented).map_err(|e| self.in_file(e))?;
         let forgetting = a.forgetting.unwrap_or(1.0);
         self.positive("controller.adaptation.stock", a.stock)?;
         self.positive("controller.adaptation.forgetting", forgetting)?;

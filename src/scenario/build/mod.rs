@@ -87,6 +87,14 @@ impl Builder<'_> {
         )
     }
 
+    /// A value that breaks a rule, in this file.
+    fn in_file(&self, invalid: crate::error::Invalid) -> ScenarioError {
+        ScenarioError::Invalid {
+            origin: self.origin.to_string(),
+            invalid,
+        }
+    }
+
     fn section(&self, section: &str) -> impl Fn(ModelError) -> ScenarioError + '_ {
         let section = section.to_string();
         move |e| ScenarioError::in_section(self.origin, &section, e)
@@ -160,18 +168,7 @@ impl Builder<'_> {
     /// A digital loop under `friction = "thesis"` needs the inner loop to cancel the plant's
     /// own friction ([`crate::sim::digital::THESIS_FRICTION_RULE`]).
     fn check_friction(&self, cl: &ClosedLoop) -> Result<(), ScenarioError> {
-        let Some(imp) = &cl.implementation else {
-            return Ok(());
-        };
-        let model = imp.model.as_ref().unwrap_or(&cl.arm);
-        if !crate::sim::digital::thesis_friction_holds(cl, model) {
-            return Err(self.invalid(
-                "robot.friction",
-                "thesis",
-                crate::sim::digital::THESIS_FRICTION_RULE,
-            ));
-        }
-        Ok(())
+        crate::sim::friction_rule(cl).map_err(|e| self.in_file(e))
     }
 
     fn robot(&self, r: &RobotSpec) -> Result<Scara, ScenarioError> {
@@ -446,12 +443,21 @@ impl Builder<'_> {
     }
 
     fn solver(&self, s: &SolverSpec, duration: f64) -> Result<SolverOptions, ScenarioError> {
-        SolverOptions::new(s.method, s.rtol, duration, s.output_interval).map_err(|e| {
+        self.checked_options(s.method, s.rtol, duration, s.output_interval)
+    }
+
+    /// `SolverOptions::new`, its error named in the file: `duration` at the top level, the
+    /// rest in `[solver]`.
+    fn checked_options(
+        &self,
+        method: crate::sim::Method,
+        rtol: f64,
+        duration: f64,
+        output_interval: f64,
+    ) -> Result<SolverOptions, ScenarioError> {
+        SolverOptions::new(method, rtol, duration, output_interval).map_err(|e| {
             let section = if e.field == "duration" { "" } else { "solver" };
-            ScenarioError::Invalid {
-                origin: self.origin.to_string(),
-                invalid: e.within(section),
-            }
+            self.in_file(e.within(section))
         })
     }
 

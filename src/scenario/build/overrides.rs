@@ -68,14 +68,8 @@ impl Scenario {
         mut self,
         imp: Option<Implementation>,
     ) -> Result<Self, ScenarioError> {
-        self.closed_loop =
-            self.closed_loop
-                .clone()
-                .with_implementation(imp)
-                .map_err(|invalid| ScenarioError::Invalid {
-                    origin: self.origin.clone(),
-                    invalid,
-                })?;
+        let closed_loop = self.closed_loop.clone().with_implementation(imp);
+        self.closed_loop = closed_loop.map_err(|e| self.builder().in_file(e))?;
         Ok(self)
     }
 
@@ -92,19 +86,12 @@ impl Scenario {
     /// method's rtol range, the duration, the output interval); the budgets (`max_steps`,
     /// `max_events`, `max_wall_time_s`) and tolerance scales as given.
     pub fn with_solver(mut self, options: SolverOptions) -> Result<Self, ScenarioError> {
-        let checked = SolverOptions::new(
+        let checked = self.builder().checked_options(
             options.method,
             options.rtol,
             options.t_end,
             options.output_interval,
-        )
-        .map_err(|e| {
-            let section = if e.field == "duration" { "" } else { "solver" };
-            ScenarioError::Invalid {
-                origin: self.origin.clone(),
-                invalid: e.within(section),
-            }
-        })?;
+        )?;
         if options.max_steps == 0 || options.max_events == 0 {
             return Err(self.builder().invalid(
                 "solver.max_steps",
