@@ -246,10 +246,10 @@ fn analyse_mode(
     let (over, under) = model_error_margin(c, imp, op, at).map_err(singular)?;
     let report = SampledModeReport {
         name,
-        states: kept
-            .iter()
-            .map(|&k| sampled_names(&c.controller)[k])
-            .collect(),
+        states: {
+            let names = sampled_names(&c.controller);
+            kept.iter().map(|&k| names[k]).collect()
+        },
         a_d: (0..a.nrows())
             .map(|i| (0..a.ncols()).map(|j| a[(i, j)]).collect())
             .collect(),
