@@ -32,6 +32,7 @@ pub mod scenario;
 pub mod sim;
 pub mod study;
 pub mod sweep;
+pub mod tune;
 
 pub use error::ModelError;
 

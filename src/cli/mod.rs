@@ -8,6 +8,7 @@ mod reproduce;
 mod run;
 mod sensitivity;
 mod sweep;
+mod tune;
 
 use std::process::ExitCode;
 
@@ -47,6 +48,9 @@ enum Command {
     /// The ten simulations and the claims under each force-law variant beside the thesis' law
     /// (docs/model-sensitivity.md).
     Sensitivity(sensitivity::SensitivityArgs),
+    /// Certified gain tuning for an implementation: the gains that keep the sampled loop stable
+    /// along the path and over an uncertainty box, best in contour or force (docs/tuning.md).
+    Tune(tune::TuneArgs),
 }
 
 /// An error the CLI reports on stderr before exiting with its status (`CliError::exit_status`):
@@ -78,6 +82,8 @@ pub enum CliError {
     /// A bad command-line value (`field` the flag or argument).
     #[error(transparent)]
     Argument(deburr::error::Invalid),
+    #[error(transparent)]
+    Tune(deburr::tune::TuneError),
 }
 
 /// Runs the CLI with the process' arguments.
@@ -91,6 +97,7 @@ pub fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Sensitivity(args) => sensitivity::run(&args),
+        Command::Tune(args) => tune::run(&args),
     };
     match result {
         Ok(text) => {
@@ -116,6 +123,7 @@ impl CliError {
             CliError::Study(S::Simulation { .. } | S::Analysis { .. } | S::Missing { .. })
             | CliError::Study(S::Figure { .. })
             | CliError::Write { .. }
+            | CliError::Tune(_)
             | CliError::CheckFailed { .. }
             | CliError::Directory(deburr::sweep::directory::DirectoryError::Write { .. }) => 1,
             _ => EXIT_BAD_INPUT,

@@ -208,6 +208,10 @@ impl Law for Admittance {
         (v, [z[2], z[3], a[0], a[1]])
     }
 
+    fn desired_force(&self, _mode: usize) -> Vector2<f64> {
+        self.desired_force
+    }
+
     fn gain_mut(&mut self, _mode: usize, gain: Gain) -> Option<&mut f64> {
         let m = match gain.kind {
             Self::MASS => &mut self.mass,
@@ -219,6 +223,12 @@ impl Law for Admittance {
             _ => return None,
         };
         m.get_mut(gain.axis)
+    }
+
+    /// The table gives `velocity_damping` once for both axes: no per-axis key.
+    fn gain_key(_mode: usize, gain: Gain) -> Option<String> {
+        (gain.kind != Self::VELOCITY_DAMPING)
+            .then(|| format!("{}[{}]", gain.kind.name(), gain.axis))
     }
 
     fn with_desired_force(&self, fd: Vector2<f64>) -> Self {

@@ -79,6 +79,10 @@ impl Law for HybridImpedance {
         (v, [T::zero(); INTEGRATORS])
     }
 
+    fn desired_force(&self, _mode: usize) -> Vector2<f64> {
+        self.desired_force
+    }
+
     fn gain_mut(&mut self, _mode: usize, gain: Gain) -> Option<&mut f64> {
         let m = match gain.kind {
             Impedance::MASS => &mut self.mass,

@@ -99,6 +99,10 @@ impl Law for Impedance {
         m.get_mut(gain.axis)
     }
 
+    fn desired_force(&self, _mode: usize) -> Vector2<f64> {
+        self.desired_force
+    }
+
     fn with_desired_force(&self, fd: Vector2<f64>) -> Self {
         Impedance {
             desired_force: fd,

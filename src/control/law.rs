@@ -103,6 +103,12 @@ pub trait Law: Clone + PartialEq + std::fmt::Debug + Sized {
         self.clone()
     }
 
+    /// The desired force F_d (N, normal and tangential) of mode `mode`: (3.14), (3.19),
+    /// (3.21)'s; zero for a law without one.
+    fn desired_force(&self, _mode: usize) -> Vector2<f64> {
+        Vector2::zeros()
+    }
+
     /// The integrator state that absorbs a change of v on axis `axis` in mode `mode`, and
     /// ∂v_axis/∂z there: how a gain search keeps the operating point when it scales a gain
     /// (`analysis::stability::assess::gains::rebalanced`). `None`: no integrator on that axis.
@@ -121,6 +127,20 @@ pub trait Law: Clone + PartialEq + std::fmt::Debug + Sized {
         period: f64,
     ) -> [T; INTEGRATORS] {
         std::array::from_fn(|i| z[i] + crate::model::scalar::c::<T>(period) * zdot[i])
+    }
+
+    /// The gain's key in the scenario's `[controller]` table, as a dotted path below it
+    /// (`mass[0]`; `force.kfi[1]` for a controller with one table per mode): where `deburr tune`
+    /// writes a tuned value. `None`: the table holds no such entry (a gain the controller derives,
+    /// or one the table gives once for both axes). Default: the matrix's name and the axis, under
+    /// the mode's name when the law has several modes.
+    fn gain_key(mode: usize, gain: Gain) -> Option<String> {
+        let entry = format!("{}[{}]", gain.kind.name(), gain.axis);
+        Some(if Self::MODES.len() > 1 {
+            format!("{}.{entry}", Self::MODES[mode])
+        } else {
+            entry
+        })
     }
 
     /// A gain schedule's switching rule, for a controller that switches modes.

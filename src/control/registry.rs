@@ -105,6 +105,20 @@ macro_rules! controllers {
                 }
             }
 
+            /// F_d (N) of mode `mode` ([`Law::desired_force`]).
+            pub fn desired_force(&self, mode: usize) -> Vector2<f64> {
+                match self {
+                    $(Controller::$variant(c) => c.desired_force(mode),)+
+                }
+            }
+
+            /// The gain's key under the scenario's `[controller]` table ([`Law::gain_key`]).
+            pub fn gain_key(&self, mode: usize, gain: Gain) -> Option<String> {
+                match self {
+                    $(Controller::$variant(_) => <$law>::gain_key(mode, gain),)+
+                }
+            }
+
             fn acts(&self, gain: Gain) -> bool {
                 match self {
                     $(Controller::$variant(c) => c.acts(gain),)+
@@ -171,6 +185,16 @@ impl Controller {
             }
         }
         out
+    }
+
+    /// The controller with gain `gain` of mode `mode` set to `value` (unchanged if it has no such
+    /// gain).
+    pub fn with_gain(&self, mode: usize, gain: Gain, value: f64) -> Controller {
+        let mut c = self.clone();
+        if let Some(v) = c.gain_entry(mode, gain) {
+            *v = value;
+        }
+        c
     }
 
     /// The controller with gain `gain` of mode `mode` multiplied by `factor` (unchanged if it has

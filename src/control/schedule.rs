@@ -216,6 +216,10 @@ impl Law for GainSchedule {
         }
     }
 
+    fn desired_force(&self, mode: usize) -> Vector2<f64> {
+        self.mode(mode).desired_force
+    }
+
     fn absorber(&self, mode: usize, axis: usize) -> Option<(usize, f64)> {
         self.mode(mode).integrator(axis)
     }

@@ -163,6 +163,10 @@ impl Law for SimultaneousPF {
         self.law(r, m, z)
     }
 
+    fn desired_force(&self, _mode: usize) -> Vector2<f64> {
+        self.desired_force
+    }
+
     fn gain_mut(&mut self, _mode: usize, gain: Gain) -> Option<&mut f64> {
         self.entry(gain)
     }

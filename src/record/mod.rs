@@ -16,7 +16,7 @@ pub use analysis_json::{analysis_json, ANALYSIS_SCHEMA, ANALYSIS_UNITS};
 pub use chart::{figure_title, thesis_figure};
 pub use files::{check_target, check_writable, write_atomic, Batch};
 pub use geometry::{edge_profiles, reference_point, EdgeProfiles};
-pub use plots::{plot_errors, plot_estimates, plot_forces, plot_laws};
+pub use plots::{plot_compare, plot_errors, plot_estimates, plot_forces, plot_laws};
 pub use report::{reproduce_report, scenario_markdown};
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
 pub use sampled::{

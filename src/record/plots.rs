@@ -381,3 +381,34 @@ mod tests {
         );
     }
 }
+
+/// One quantity of several runs against time, e.g. e_n under the scenario's gains and under
+/// tuned ones (`deburr tune`): one series per (name, trace), `value` the sample's quantity in
+/// the unit `y_label` states.
+pub fn plot_compare(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &Trace)],
+    value: fn(&crate::sim::Sample) -> f64,
+) -> Result<String, String> {
+    let colors = [BLUE, RED, GREEN, MAGENTA];
+    TimeFigure {
+        title: title.into(),
+        y_label: y_label.into(),
+        lines: series
+            .iter()
+            .zip(colors.iter().cycle())
+            .map(|((name, tr), &c)| {
+                Line::solid(
+                    name,
+                    c,
+                    tr.samples.iter().map(|p| (p.t, value(p))).collect(),
+                )
+            })
+            .collect(),
+        t_end: series.iter().map(|(_, t)| t_end(t)).fold(1e-9, f64::max),
+        shade: Vec::new(),
+        shade_label: String::new(),
+    }
+    .render()
+}

@@ -184,6 +184,30 @@ pub fn sampled_verdict(a: &SampledAnalysis) -> String {
     )
 }
 
+/// The verdict along the path: the worst class over the instants, and each mode's worst instant.
+pub fn along_path_line(a: &SampledAnalysis) -> String {
+    let Some(p) = &a.along_path else {
+        return "  along the path: not assessed (the flat-edge run to its instants failed)\n"
+            .into();
+    };
+    let mut s = format!(
+        "  along the path ({}): {} while cutting, {} over every mode\n",
+        p.definition,
+        p.cutting.label(),
+        p.overall.label()
+    );
+    for m in &p.modes {
+        s += &format!(
+            "    {}: worst max |z| = {:.6} at t = {:.3} s ({})\n",
+            m.name,
+            m.worst_radius,
+            m.worst_t_s,
+            m.class.label()
+        );
+    }
+    s
+}
+
 /// The readable summary, verdict first.
 pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) -> String {
     let mut s = format!(
@@ -193,6 +217,7 @@ pub fn sampled_summary(a: &SampledAnalysis, simulated: Option<&SimulatedNoise>) 
         implementation_line(a),
         a.operating_point.t
     );
+    s += &along_path_line(a);
     let t = a.implementation.sample_period_s;
     for m in &a.modes {
         s += &format!(

@@ -38,4 +38,5 @@ mod sweep_spec;
 mod task_frames;
 mod thesis_claims;
 mod trajectories;
+mod tune_known_answer;
 mod wrist;

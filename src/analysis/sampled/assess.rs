@@ -84,7 +84,13 @@ pub struct SampledAnalysis {
     /// Robust stability over p̂ error ±[`BOX_MODEL_ERROR`] × Λm ×/÷ [`BOX_LAMBDA_FACTOR`], per
     /// gain mode and cutting branch.
     pub robust: Vec<RobustBox>,
+    /// Every mode at [`PATH_POINTS`] instants of the path, not only at the operating point
+    /// (`None` if the flat-edge run to them failed).
+    pub along_path: Option<super::path::AlongPath>,
 }
+
+/// The instants of the path the sampled assessment checks besides its operating point.
+pub const PATH_POINTS: usize = 21;
 
 /// The robust box's half-width in relative p̂ error.
 pub const BOX_MODEL_ERROR: f64 = 0.05;
@@ -191,6 +197,18 @@ pub fn assess_sampled(
         },
     );
     let analysed = analysed?;
+    let along_path = super::path::along_path(
+        cl,
+        imp,
+        opts,
+        x0,
+        &super::path::path_times(
+            super::path::default_path_start(opts.t_end),
+            opts.t_end,
+            PATH_POINTS,
+        ),
+    )
+    .ok();
     let mut modes = Vec::new();
     let mut certs = Vec::new();
     for (report, cert) in analysed {
@@ -206,6 +224,7 @@ pub fn assess_sampled(
             operating_point: op,
             modes,
             robust,
+            along_path,
         },
         certs,
     ))

@@ -258,11 +258,17 @@ pub fn stable_with(
     op: &OperatingPoint,
     at: ModeAt,
 ) -> Result<bool, SampledError> {
+    radius_with(cl, imp, op, at).map(is_stable)
+}
+
+/// max |z| of the implementation at the operating point in a mode (exponential route).
+pub fn radius_with(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    op: &OperatingPoint,
+    at: ModeAt,
+) -> Result<f64, SampledError> {
     let w0 = sampled_point(cl, imp, op, at)?;
     let parts = sampled_parts(cl, imp, op, &w0, at)?;
-    Ok(is_stable(radius(
-        &parts,
-        imp.sample_period,
-        imp.delay_samples,
-    )))
+    Ok(radius(&parts, imp.sample_period, imp.delay_samples))
 }

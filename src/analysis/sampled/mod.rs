@@ -17,6 +17,7 @@ mod limits;
 mod margin;
 mod noise;
 mod noise_check;
+mod path;
 mod period;
 mod poles;
 mod robust;
@@ -26,7 +27,7 @@ pub use crate::analysis::exact::{
 };
 pub use assess::{
     assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport, BOX_LAMBDA_FACTOR,
-    BOX_MODEL_ERROR,
+    BOX_MODEL_ERROR, PATH_POINTS,
 };
 pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
@@ -36,14 +37,18 @@ pub use layout::{
 };
 pub use limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
-    sampled_class, stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
+    radius_with, sampled_class, stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE,
+    STABLE_MARGIN,
 };
 pub use margin::{reference_implementation, sampling_margin};
-pub use noise::{discrete_lyapunov, noise_gain, output_rows, NoiseGain};
+pub use noise::{discrete_lyapunov, noise_at, noise_gain, output_rows, NoiseGain};
 pub use noise_check::{simulated_noise, SimulatedNoise};
+pub use path::{
+    along_path, default_path_start, mode_list, path_times, radii_along, AlongPath, PathMode,
+};
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
 pub use poles::{spectral_radius, z_poles, ZPole};
-pub use robust::{box_operating_points, robust_box, robust_box_at, RobustBox};
+pub use robust::{box_operating_points, robust_box, robust_box_at, robust_over_grid, RobustBox};
 
 /// Why the sampled loop could not be linearised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -154,3 +154,25 @@ pub fn noise_gain(
         e_n_per_velocity_m_per_rad_s: rms(a, b, &e_n, &velocity)?,
     })
 }
+
+/// The noise gains of the implementation `imp` at the operating point `op` in a mode, as the
+/// sampled assessment computes them (exponential route); `None` if the loop is not
+/// Schur-stable there or cannot be linearised.
+pub fn noise_at(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    op: &OperatingPoint,
+    at: super::layout::ModeAt,
+) -> Option<NoiseGain> {
+    let w0 = super::period::sampled_point(cl, imp, op, at).ok()?;
+    let parts = super::discretise::sampled_parts(cl, imp, op, &w0, at).ok()?;
+    let (a_full, b_full) =
+        super::discretise::discrete_model(&parts, imp.sample_period, imp.delay_samples);
+    let (kept, a) = super::limits::kept_matrix(&a_full);
+    if !super::limits::is_stable(super::poles::spectral_radius(&a)) {
+        return None;
+    }
+    let b = DMatrix::from_fn(kept.len(), b_full.ncols(), |i, j| b_full[(kept[i], j)]);
+    let rows = output_rows(cl, imp, op, &w0, at.branch).ok()?;
+    noise_gain(&a, &b, &kept, &rows, &imp.noise)
+}

@@ -147,6 +147,18 @@ pub fn robust_box_at(
             grid[il][ie] = a.ok();
         }
     }
+    robust_over_grid(branch.0.to_string(), model_error, lambda_factor, &grid)
+}
+
+/// The robust-box verdict of a 3 × 3 grid of kept A_d, `grid[Λm][ε]` with the nominal at
+/// [1][1] and the vertices at the corners (`None` where a point failed): a common P over the
+/// four vertices by the SDP, verified exactly at each and checked at the grid's other points.
+pub fn robust_over_grid(
+    mode: String,
+    model_error: f64,
+    lambda_factor: f64,
+    grid: &[Vec<Option<DMatrix<f64>>>],
+) -> RobustBox {
     let corners = [(0, 0), (0, 2), (2, 0), (2, 2)];
     let vertex: Vec<Option<&DMatrix<f64>>> =
         corners.iter().map(|&(l, e)| grid[l][e].as_ref()).collect();
@@ -155,7 +167,7 @@ pub fn robust_box_at(
         .map(|a| a.map_or(f64::NAN, spectral_radius))
         .collect();
     let mut out = RobustBox {
-        mode: branch.0.to_string(),
+        mode,
         model_error,
         lambda_factor,
         vertex_radii: vertex_radii.clone(),

@@ -71,28 +71,71 @@ pub fn operating_point(
     let last = trace.samples.last().ok_or_else(|| SimError::Setup {
         message: format!("the run to the operating point at t = {t} s output no sample"),
     })?;
+    let op = point_of(&flat, last);
+    Ok((flat, op))
+}
+
+/// The operating points along the path: the states of one run on the flat edge (as
+/// [`operating_point`]) at the output samples nearest each of `times` (s, ascending, within the
+/// run), each frozen at its instant; with the flat-edge loop and the run's trace.
+pub fn operating_points(
+    cl: &ClosedLoop,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    times: &[f64],
+    s_range: (f64, f64),
+) -> Result<(ClosedLoop, Vec<OperatingPoint>, crate::sim::Trace), SimError> {
+    let flat = flat_edge(cl, s_range)?;
+    let mut o = *opts;
+    o.t_end = times.iter().copied().fold(0.0, f64::max);
+    let (trace, _) = simulate(&flat, &o, x0, &mut |_| {})?;
+    let samples = &trace.samples;
+    if samples.is_empty() {
+        return Err(SimError::Setup {
+            message: format!(
+                "the run to the operating points up to t = {} s output no sample",
+                o.t_end
+            ),
+        });
+    }
+    let points = times
+        .iter()
+        .map(|&t| {
+            let k = samples.partition_point(|s| s.t < t).min(samples.len() - 1);
+            let k = if k > 0 && (t - samples[k - 1].t) < (samples[k].t - t) {
+                k - 1
+            } else {
+                k
+            };
+            point_of(&flat, &samples[k])
+        })
+        .collect();
+    Ok((flat, points, trace))
+}
+
+/// The operating point of the flat-edge run `flat` at its output sample `s`.
+fn point_of(flat: &ClosedLoop, s: &crate::sim::Sample) -> OperatingPoint {
     let mut state = vec![0.0; IMPULSE];
-    state[Q..QD].copy_from_slice(&last.q);
-    state[QD..Z].copy_from_slice(&last.qd);
-    state[Z..].copy_from_slice(&last.z);
-    let op = OperatingPoint {
-        t: last.t,
+    state[Q..QD].copy_from_slice(&s.q);
+    state[QD..Z].copy_from_slice(&s.qd);
+    state[Z..].copy_from_slice(&s.z);
+    OperatingPoint {
+        t: s.t,
         state,
         edge_layer: flat.edge.cut_layer,
-        depth: last.depth,
-        v_n: last.v_n,
-        v_t: last.v_t,
-        f_n: last.f_n,
-        f_t: last.f_t,
+        depth: s.depth,
+        v_n: s.v_n,
+        v_t: s.v_t,
+        f_n: s.f_n,
+        f_t: s.f_t,
         definition: format!(
             "the simulated state at t = {:.3} s of the scenario run on a flat edge at \
              h_c + mean burr height = {:.4} mm (the burrs taken as a disturbance), frozen at \
              that instant",
-            last.t,
+            s.t,
             flat.edge.cut_layer * 1e3
         ),
-    };
-    Ok((flat, op))
+    }
 }
 
 /// A linear model of one mode: ẋ = A x on the kept states.

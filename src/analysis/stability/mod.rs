@@ -33,8 +33,8 @@ pub use frozen::{
     FrozenReport, REPORT_RATIOS,
 };
 pub use linearise::{
-    flat_edge, joint_state, linearise, operating_point, reduce, state_names, task_point, task_rhs,
-    task_rhs_port, LinearModel, OperatingPoint,
+    flat_edge, joint_state, linearise, operating_point, operating_points, reduce, state_names,
+    task_point, task_rhs, task_rhs_port, LinearModel, OperatingPoint,
 };
 pub use passivity::{
     environment_passivity, impedance_floor, kyp, passivity, port_force_at, port_model, sweep,

@@ -1,0 +1,370 @@
+//! One candidate's constraints and predicted objective (docs/tuning.md, "Constraints"): the
+//! sampled loop of the implementation along the path, over the uncertainty box, in every contact
+//! and gain mode; the gain margin of every tuned gain; the contour error and force error the
+//! linear analysis predicts.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::confirm::saturated_after;
+use super::settings::{Objective, TuneSettings};
+use super::space::{Space, Target};
+use crate::analysis::sampled::{
+    is_stable, mode_list, noise_at, path_times, radii_along, radius_with, ModeAt,
+};
+use crate::analysis::stability::{grid_attempts, operating_points, rebalanced, OperatingPoint};
+use crate::control::Controller;
+use crate::scenario::Scenario;
+use crate::sim::{ClosedLoop, Implementation, Trace};
+
+/// A constraint at a candidate: its value, its limit and the margin (≥ 0: met).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Constraint {
+    /// `stability`, `gain_margin`, `force_limit`, `saturation`, `divergence`.
+    pub name: &'static str,
+    /// What it bounds, in words, with the limit's unit.
+    pub what: String,
+    pub value: f64,
+    pub limit: f64,
+    /// limit − value for an upper bound; ≥ 0 when met.
+    pub margin: f64,
+    /// The size of a unit of violation, in the value's unit: the search's penalty is the unmet
+    /// margin over it (for max |z|, ε: a mode on the unit circle is one unit).
+    pub scale: f64,
+    /// Where the value is worst (the point, the box corner, the mode, the gain).
+    pub worst_at: String,
+}
+
+impl Constraint {
+    /// Whether it is met.
+    pub fn met(&self) -> bool {
+        self.margin >= 0.0 && self.margin.is_finite()
+    }
+}
+
+/// The objective the linear analysis predicts: the flat-edge run's errors after the transient
+/// (the burrs' mean height, no burrs) with the stationary noise RMS of the sampled loop added in
+/// quadrature.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Prediction {
+    /// RMS e_n, m.
+    pub rms_e_n_m: f64,
+    /// RMS (F_n − F_d), N.
+    pub rms_force_error_n: f64,
+}
+
+impl Prediction {
+    /// The objective's value, relative to `reference` for the weighted sum.
+    pub fn objective(&self, objective: Objective, reference: &Prediction) -> f64 {
+        match objective {
+            Objective::Contour => self.rms_e_n_m,
+            Objective::Force => self.rms_force_error_n,
+            Objective::Weighted { contour_weight } => {
+                contour_weight * self.rms_e_n_m / reference.rms_e_n_m.max(1e-12)
+                    + (1.0 - contour_weight) * self.rms_force_error_n
+                        / reference.rms_force_error_n.max(1e-12)
+            }
+        }
+    }
+}
+
+/// A candidate's constraints and prediction; `failure` where no answer could be computed (a run
+/// to the operating points that failed), which counts as infeasible.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    pub values: Vec<f64>,
+    pub constraints: Vec<Constraint>,
+    pub prediction: Option<Prediction>,
+    pub failure: Option<String>,
+}
+
+impl Evaluation {
+    /// Every constraint met, and nothing failed.
+    pub fn feasible(&self) -> bool {
+        self.failure.is_none() && self.constraints.iter().all(Constraint::met)
+    }
+
+    /// The sum of the unmet margins, each over its scale, 0 when feasible.
+    pub fn violation(&self) -> f64 {
+        self.constraints
+            .iter()
+            .map(|c| {
+                if c.met() {
+                    0.0
+                } else if c.margin.is_finite() {
+                    -c.margin / c.scale
+                } else {
+                    1e3
+                }
+            })
+            .sum()
+    }
+}
+
+/// What a tune evaluates candidates of: the scenario, its implementation, the variables.
+pub struct Problem<'a> {
+    pub scenario: &'a Scenario,
+    pub implementation: &'a Implementation,
+    pub space: &'a Space,
+    pub settings: &'a TuneSettings,
+}
+
+/// One Λm of the box: the flat-edge loop and its operating points along the path.
+pub(super) struct Family {
+    pub lambda_factor: f64,
+    pub flat: ClosedLoop,
+    pub points: Vec<OperatingPoint>,
+    pub trace: Trace,
+}
+
+impl Problem<'_> {
+    /// The continuous closed loop and the implementation at `values`.
+    pub fn candidate(&self, values: &[f64]) -> (ClosedLoop, Implementation) {
+        let cl = self.scenario.closed_loop();
+        let (c, imp) = self
+            .space
+            .apply(cl.controller(), self.implementation, values);
+        let mut continuous = cl.clone().with_controller(c);
+        continuous.implementation = None;
+        (continuous, imp)
+    }
+
+    /// The box's Λm values' flat-edge runs with their operating points at `points` instants of
+    /// the path, in the order of the box's factors.
+    pub(super) fn families(&self, cl: &ClosedLoop, points: usize) -> Result<Vec<Family>, String> {
+        let opts = self.scenario.options();
+        let times = path_times(self.scenario.transient(), opts.t_end, points);
+        let s0 = cl.physics_map_start();
+        self.settings
+            .uncertainty
+            .lambda_factors()
+            .par_iter()
+            .map(|&f| {
+                let mut g = cl.grinding().clone();
+                g.removal_parameter *= f;
+                let c = cl.clone().with_grinding(g);
+                let mut last = String::new();
+                for o in grid_attempts(opts) {
+                    match operating_points(&c, &o, self.scenario.x0(), &times, (s0, s0 + 0.1)) {
+                        Ok((flat, points, trace)) => {
+                            return Ok(Family {
+                                lambda_factor: f,
+                                flat,
+                                points,
+                                trace,
+                            })
+                        }
+                        Err(e) => last = e.to_string(),
+                    }
+                }
+                Err(format!("the flat-edge run at Λm ×{f}: {last}"))
+            })
+            .collect()
+    }
+
+    /// The implementation with the inner loop's model p̂ scaled by `factor` on top of its own.
+    pub(super) fn with_model_factor(
+        &self,
+        cl: &ClosedLoop,
+        imp: &Implementation,
+        factor: f64,
+    ) -> Option<Implementation> {
+        if factor == 1.0 {
+            return Some(imp.clone());
+        }
+        let base = imp.model.clone().unwrap_or_else(|| cl.arm().clone());
+        let mut i = imp.clone();
+        i.model = Some(base.perturbed([factor - 1.0; 3], 0.0, 0.0).ok()?);
+        Some(i)
+    }
+
+    /// The candidate at `values` with a path family of `points` instants: every constraint the
+    /// linear analysis decides, and the prediction.
+    pub fn evaluate(&self, values: &[f64], points: usize) -> Evaluation {
+        let (cl, imp) = self.candidate(values);
+        let mut ev = Evaluation {
+            values: values.to_vec(),
+            constraints: Vec::new(),
+            prediction: None,
+            failure: None,
+        };
+        let families = match self.families(&cl, points) {
+            Ok(f) => f,
+            Err(e) => {
+                ev.failure = Some(e);
+                return ev;
+            }
+        };
+        let modes = mode_list(cl.controller().mode_names());
+        // Stability over the path × box × modes.
+        let mut worst = (f64::NEG_INFINITY, String::new());
+        for fam in &families {
+            for pf in self.settings.uncertainty.p_factors() {
+                let Some(i) = self.with_model_factor(&cl, &imp, pf) else {
+                    continue;
+                };
+                let radii = radii_along(&fam.flat, &i, &fam.points, &modes);
+                for ((name, _), r) in modes.iter().zip(&radii) {
+                    for (k, &rk) in r.iter().enumerate() {
+                        let rk = if rk.is_nan() { f64::INFINITY } else { rk };
+                        if rk > worst.0 {
+                            worst = (
+                                rk,
+                                format!(
+                                    "t = {:.2} s, Λm ×{}, p̂ ×{}, {name}",
+                                    fam.points[k].t, fam.lambda_factor, pf
+                                ),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        let limit = 1.0
+            - self
+                .settings
+                .margin_for(imp.sample_period, self.scenario.options().t_end);
+        ev.constraints.push(Constraint {
+            name: "stability",
+            what: format!(
+                "max |z| over {} instants of the path, the box's corners and every mode",
+                families.first().map_or(0, |f| f.points.len())
+            ),
+            value: worst.0,
+            limit,
+            margin: limit - worst.0,
+            scale: 1.0 - limit,
+            worst_at: worst.1,
+        });
+        // A torque at its limit on the flat edge opens the loop there: the linearisation would
+        // see a loop without feedback (poles at z = 1), not a stable one.
+        let t0 = self.scenario.transient();
+        let (saturated, at) = families
+            .iter()
+            .map(|f| (saturated_after(&f.trace, t0), f.lambda_factor))
+            .fold((0.0, 1.0), |a, b| if b.0 > a.0 { b } else { a });
+        ev.constraints.push(Constraint {
+            name: "flat_saturation",
+            what: "time at a torque limit after the transient on the flat edge, s".into(),
+            value: saturated,
+            limit: 0.0,
+            margin: -saturated,
+            scale: 0.01,
+            worst_at: format!("Λm ×{at}"),
+        });
+        let Some(nominal) = families.iter().find(|f| f.lambda_factor == 1.0) else {
+            ev.failure = Some("no nominal Λm in the box".into());
+            return ev;
+        };
+        ev.constraints
+            .push(self.gain_margin(&nominal.flat, &imp, &nominal.points, &modes));
+        ev.prediction = Some(self.predict(&nominal.flat, &imp, &nominal.points, &nominal.trace));
+        ev
+    }
+
+    /// Each tuned gain × and ÷ the margin factor alone, at the nominal box point, every instant
+    /// and mode: the largest max |z| (the operating point kept, its integrator rebalanced as the
+    /// critical-gain search does). Limit: Schur stability.
+    fn gain_margin(
+        &self,
+        flat: &ClosedLoop,
+        imp: &Implementation,
+        points: &[OperatingPoint],
+        modes: &[(String, ModeAt)],
+    ) -> Constraint {
+        let g = self.settings.gain_margin_factor();
+        let jobs: Vec<(usize, f64)> = self
+            .space
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| matches!(v.target, Target::Gain { .. }))
+            .flat_map(|(k, _)| [(k, g), (k, 1.0 / g)])
+            .collect();
+        let results: Vec<(f64, String)> = jobs
+            .par_iter()
+            .map(|&(k, factor)| {
+                let v = &self.space.variables[k];
+                let Target::Gain { mode, gain, .. } = v.target else {
+                    unreachable!("filtered to gains")
+                };
+                let scaled: Controller = flat.controller().with_gain_scaled(mode, gain, factor);
+                let changed = flat.clone().with_controller(scaled);
+                let mut worst = (f64::NEG_INFINITY, String::new());
+                for (name, at) in modes {
+                    for op in points {
+                        let op2 = rebalanced(flat, &changed, op, at.branch, at.gain_mode);
+                        let r = radius_with(&changed, imp, &op2, *at).unwrap_or(f64::INFINITY);
+                        if r > worst.0 {
+                            worst = (
+                                r,
+                                format!("{} ×{:.3}, t = {:.2} s, {name}", v.name, factor, op.t),
+                            );
+                        }
+                    }
+                }
+                worst
+            })
+            .collect();
+        let worst = results
+            .into_iter()
+            .fold((f64::NEG_INFINITY, String::new()), |a, b| {
+                if b.0 > a.0 {
+                    b
+                } else {
+                    a
+                }
+            });
+        let limit = 1.0 - crate::analysis::sampled::STABLE_MARGIN;
+        Constraint {
+            name: "gain_margin",
+            what: format!(
+                "max |z| with any one tuned gain ×/÷ {:.3} ({} dB), the path's instants, every mode",
+                g, self.settings.gain_margin_db
+            ),
+            value: worst.0,
+            limit,
+            margin: if is_stable(worst.0) { limit - worst.0 } else { (limit - worst.0).min(-1e-12) },
+            scale: self
+                .settings
+                .margin_for(imp.sample_period, self.scenario.options().t_end),
+            worst_at: worst.1,
+        }
+    }
+
+    /// RMS e_n and RMS (F_n − F_d) of the flat-edge run after the transient, with the sampled
+    /// loop's stationary noise RMS (the mean variance over the instants, while plunging) added in
+    /// quadrature.
+    fn predict(
+        &self,
+        flat: &ClosedLoop,
+        imp: &Implementation,
+        points: &[OperatingPoint],
+        trace: &Trace,
+    ) -> Prediction {
+        let t0 = self.scenario.transient();
+        let fd = flat.controller().desired_force(0)[0];
+        let window: Vec<_> = trace.samples.iter().filter(|s| s.t >= t0).collect();
+        let n = window.len().max(1) as f64;
+        let ms_e = window.iter().map(|s| s.e_n * s.e_n).sum::<f64>() / n;
+        let ms_f = window.iter().map(|s| (s.f_n - fd).powi(2)).sum::<f64>() / n;
+        let (mut ve, mut vf) = (0.0, 0.0);
+        if imp.noise.is_some() {
+            let at = ModeAt {
+                gain_mode: 0,
+                branch: crate::model::grinding::Branch::PLUNGING,
+            };
+            let gains: Vec<_> = points
+                .iter()
+                .filter_map(|op| noise_at(flat, imp, op, at))
+                .collect();
+            let m = gains.len().max(1) as f64;
+            ve = gains.iter().map(|g| g.e_n_rms_m.powi(2)).sum::<f64>() / m;
+            vf = gains.iter().map(|g| g.f_n_rms_n.powi(2)).sum::<f64>() / m;
+        }
+        Prediction {
+            rms_e_n_m: (ms_e + ve).sqrt(),
+            rms_force_error_n: (ms_f + vf).sqrt(),
+        }
+    }
+}

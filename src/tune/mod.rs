@@ -1,0 +1,259 @@
+//! Certified gain tuning, `deburr tune` (docs/tuning.md; proofs/sampled_force_feedback.md for
+//! what bounds the gains): the controller's named gains (and the sensor's cut-off) searched in
+//! log coordinates for the best contour accuracy or force regulation the implementation allows,
+//! subject to the sampled loop being stable with a margin along the whole path, over an
+//! uncertainty box of Λm and p̂, in every contact and gain mode, with a gain margin on every
+//! tuned gain; the best candidates then simulated through the digital loop over seeds, and the
+//! result certified with exact discrete Lyapunov certificates.
+//!
+//! Data flow: `space` (the variables) → `evaluate` (a candidate's linear constraints and
+//! prediction) → `search` (argmin's swarm and Nelder–Mead over the penalised cost) → `confirm`
+//! (the digital loop over seeds) → `certify` (exact certificates at the result).
+
+mod certify;
+mod confirm;
+mod evaluate;
+mod report;
+mod search;
+mod settings;
+mod space;
+
+use std::sync::Mutex;
+
+pub use certify::{Certification, PointCertificate};
+pub use confirm::{SeedRun, Simulated};
+pub use evaluate::{Constraint, Evaluation, Prediction, Problem};
+pub use report::{figures, markdown, tuned_file};
+pub use search::{boundary, evaluations_bound, minimise, Cost, Found, SearchSettings};
+pub use settings::{
+    parse_range, Objective, TuneSettings, UncertaintyBox, BOX_PARAMETERS, OBJECTIVES,
+};
+pub use space::{gain_name, sensor_cutoff, Space, Target, Variable};
+
+use crate::error::Invalid;
+use crate::scenario::Scenario;
+use crate::sim::Implementation;
+
+/// Why a tune could not be made (an infeasible search is not an error: it is the answer).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TuneError {
+    /// A setting or the scenario breaks a rule.
+    #[error(transparent)]
+    Invalid(#[from] Invalid),
+    /// The scenario's own gains could not be evaluated (its run to the operating points failed).
+    #[error("{scenario}: the scenario's own gains could not be evaluated: {reason}")]
+    Start { scenario: String, reason: String },
+    /// The optimiser failed.
+    #[error("{scenario}: the search failed: {reason}")]
+    Search { scenario: String, reason: String },
+}
+
+/// One candidate: its values, the linear analysis' constraints and prediction at the
+/// certificate's density, and its simulation over the seeds.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Candidate {
+    pub values: Vec<f64>,
+    pub evaluation: Evaluation,
+    pub simulated: Simulated,
+}
+
+impl Candidate {
+    /// Every constraint met, linear and simulated.
+    pub fn feasible(&self) -> bool {
+        self.evaluation.feasible() && self.simulated.feasible()
+    }
+}
+
+/// A tune's answer.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Tuning {
+    pub scenario: String,
+    pub settings: TuneSettings,
+    pub space: Space,
+    /// The scenario's own gains, assessed as the result is.
+    pub start: Candidate,
+    /// The tuned gains: the best candidate that met every constraint; `None` if none did.
+    pub result: Option<Candidate>,
+    /// The candidates confirmed and rejected, with the constraint that failed.
+    pub rejected: Vec<(Vec<f64>, String)>,
+    /// The result's certificate.
+    pub certification: Option<Certification>,
+    /// When no candidate met the linear constraints: the one that came closest, as the search
+    /// evaluated it.
+    pub closest: Option<Evaluation>,
+    /// The search's cost evaluations, and whether it stopped at its time budget.
+    pub evaluations: usize,
+    pub budget_reached: bool,
+}
+
+/// How far a tune has got: evaluations of the search (of at most `of`), then a stage's name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Progress {
+    Search { done: usize, of: usize },
+    Stage(&'static str),
+}
+
+/// The penalised cost of one evaluation: a failure 10⁶; an infeasible point 10³ (1 + its
+/// violation); a feasible one its objective relative to `reference` (the start's: ≈ 1).
+fn penalised(ev: &Evaluation, objective: Objective, reference: &Prediction) -> f64 {
+    match (&ev.failure, ev.prediction) {
+        (Some(_), _) | (None, None) => 1e6,
+        (None, Some(p)) if ev.feasible() => {
+            let own = reference.objective(objective, reference).max(1e-300);
+            p.objective(objective, reference) / own
+        }
+        _ => 1e3 * (1.0 + ev.violation()),
+    }
+}
+
+/// Candidates confirmed at most, best first, before a tune gives up.
+pub const CONFIRMED_CANDIDATES: usize = 4;
+
+/// Tunes the scenario `sc` for the implementation `imp` (docs/tuning.md). `progress` hears the
+/// search's evaluations and each later stage.
+pub fn tune(
+    sc: &Scenario,
+    imp: &Implementation,
+    settings: &TuneSettings,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Tuning, TuneError> {
+    settings.validate()?;
+    if sc.closed_loop().adaptation().is_some() {
+        return Err(Invalid::new(
+            "controller.adaptation",
+            "(present)",
+            "an adaptive plan runs in the continuous loop only: tune the scenario without it",
+        )
+        .into());
+    }
+    let space = Space::of(sc.closed_loop().controller(), imp, settings)?;
+    let problem = Problem {
+        scenario: sc,
+        implementation: imp,
+        space: &space,
+        settings,
+    };
+    let start_values = space.values(&space.start());
+    progress(Progress::Stage("the scenario's own gains"));
+    let start_eval = problem.evaluate(&start_values, settings.search_points);
+    let Some(reference) = start_eval.prediction else {
+        return Err(TuneError::Start {
+            scenario: sc.name().into(),
+            reason: start_eval.failure.unwrap_or_default(),
+        });
+    };
+    let seen: Mutex<Vec<(Vec<f64>, f64)>> = Mutex::new(Vec::new());
+    let cost = |x: &[f64]| {
+        let values = space.values(x);
+        let ev = problem.evaluate(&values, settings.search_points);
+        let c = penalised(&ev, settings.objective, &reference);
+        seen.lock().expect("not poisoned").push((values, c));
+        c
+    };
+    let search = SearchSettings {
+        particles: settings.particles,
+        iterations: settings.iterations as u64,
+        seed: settings.seed,
+        time_budget_s: settings.time_budget_s,
+    };
+    let of = evaluations_bound(&search, space.len());
+    let found = minimise(&cost, space.bounds(), &space.start(), &search, &|done| {
+        progress(Progress::Search { done, of })
+    })
+    .map_err(|reason| TuneError::Search {
+        scenario: sc.name().into(),
+        reason,
+    })?;
+    // The feasible points seen, best first; ties by value so that the order is the same
+    // whatever order the threads finished in.
+    let mut seen = seen.into_inner().expect("not poisoned");
+    seen.sort_by(|a, b| a.1.total_cmp(&b.1).then_with(|| cmp_values(&a.0, &b.0)));
+    seen.dedup_by(|a, b| a.0 == b.0);
+    let closest = seen
+        .first()
+        .filter(|(_, c)| *c >= 1e3)
+        .map(|(v, _)| problem.evaluate(v, settings.search_points));
+    seen.retain(|(_, c)| *c < 1e3);
+    progress(Progress::Stage("the scenario's own gains simulated"));
+    let start = Candidate {
+        values: start_values.clone(),
+        evaluation: problem.evaluate(&start_values, settings.certify_points),
+        simulated: problem.simulate(&start_values, settings.seeds),
+    };
+    let mut rejected = Vec::new();
+    let mut result = None;
+    for (values, _) in seen.into_iter().take(CONFIRMED_CANDIDATES) {
+        progress(Progress::Stage(
+            "a candidate confirmed along the dense path and simulated",
+        ));
+        let evaluation = problem.evaluate(&values, settings.certify_points);
+        if !evaluation.feasible() {
+            rejected.push((
+                values,
+                first_failure(&evaluation.constraints, &evaluation.failure),
+            ));
+            continue;
+        }
+        let simulated = problem.simulate(&values, settings.seeds);
+        if !simulated.feasible() {
+            rejected.push((values, first_failure(&simulated.constraints, &None)));
+            continue;
+        }
+        result = Some(Candidate {
+            values,
+            evaluation,
+            simulated,
+        });
+        break;
+    }
+    let certification = match &result {
+        Some(r) => {
+            progress(Progress::Stage("the result certified"));
+            Some(
+                problem
+                    .certify(&r.values, settings.certify_points)
+                    .map_err(|reason| TuneError::Start {
+                        scenario: sc.name().into(),
+                        reason,
+                    })?,
+            )
+        }
+        None => None,
+    };
+    Ok(Tuning {
+        scenario: sc.name().into(),
+        settings: settings.clone(),
+        space,
+        start,
+        result,
+        rejected,
+        certification,
+        closest,
+        evaluations: found.evaluations,
+        budget_reached: found.budget_reached,
+    })
+}
+
+fn cmp_values(a: &[f64], b: &[f64]) -> std::cmp::Ordering {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.total_cmp(y))
+        .find(|o| o.is_ne())
+        .unwrap_or(std::cmp::Ordering::Equal)
+}
+
+fn first_failure(constraints: &[Constraint], failure: &Option<String>) -> String {
+    if let Some(f) = failure {
+        return f.clone();
+    }
+    constraints
+        .iter()
+        .find(|c| !c.met())
+        .map(|c| {
+            format!(
+                "{}: {} = {} > {} ({})",
+                c.name, c.what, c.value, c.limit, c.worst_at
+            )
+        })
+        .unwrap_or_default()
+}
