@@ -34,8 +34,8 @@ pub struct TuneArgs {
     /// The default bounds: ×/÷ this factor around the scenario's value.
     #[arg(long, default_value_t = 100.0)]
     bound_factor: f64,
-    /// ε: every mode's max |z| ≤ 1 − ε along the path and over the box (default 1 − e^(−T/t_end):
-    /// every mode decays within the run's duration).
+    /// ε: every mode's max |z| ≤ 1 − ε along the path and over the box (default
+    /// 1 − e^(−T/(10 t_end)): every mode decays within ten times the run's duration).
     #[arg(long)]
     margin: Option<f64>,
     /// The gain margin each tuned gain keeps on both sides, dB.
@@ -72,6 +72,10 @@ pub struct TuneArgs {
     /// A wall-time budget for each search stage, s (the result then depends on the machine).
     #[arg(long)]
     time_budget: Option<f64>,
+    /// Give the tuned P/F controller the force integrators' anti-windup bleed with this time
+    /// constant, s (docs/controllers.md, "Anti-windup").
+    #[arg(long)]
+    anti_windup: Option<f64>,
     #[command(flatten)]
     implementation: ImplementationFlags,
 }
@@ -128,6 +132,7 @@ fn settings(args: &TuneArgs) -> Result<TuneSettings, CliError> {
         search_points: args.path_points,
         certify_points: args.certify_points,
         time_budget_s: args.time_budget,
+        anti_windup_time: args.anti_windup,
     };
     s.validate().map_err(CliError::Argument)?;
     Ok(s)
@@ -180,8 +185,15 @@ pub fn run(args: &TuneArgs) -> Result<String, CliError> {
             message: e,
         };
         if let Some(r) = &t.result {
-            let text = tune::tuned_file(&sc, &t.space, &r.values, &imp, &command)
-                .map_err(|e| write_error(&tuned_name, e))?;
+            let text = tune::tuned_file(
+                &sc,
+                &t.space,
+                &r.values,
+                &imp,
+                settings.anti_windup_time,
+                &command,
+            )
+            .map_err(|e| write_error(&tuned_name, e))?;
             files.add(&dir.join(&tuned_name), text.as_bytes())?;
         }
         let md = tune::markdown(&t, &imp_text, &command, &tuned_name);

@@ -143,6 +143,18 @@ pub trait Law: Clone + PartialEq + std::fmt::Debug + Sized {
         })
     }
 
+    /// The same controller with its force integrators' anti-windup bleed of time constant τ (s)
+    /// (docs/controllers.md, "Anti-windup"); `None` for a law without force integrators.
+    fn with_anti_windup(&self, _tau: f64) -> Option<Self> {
+        None
+    }
+
+    /// Where the scenario's `[controller]` table holds the anti-windup's τ, one key per gain
+    /// mode; empty for a law without it.
+    fn anti_windup_keys() -> &'static [&'static str] {
+        &[]
+    }
+
     /// A gain schedule's switching rule, for a controller that switches modes.
     fn schedule(&self) -> Option<&GainSchedule> {
         None

@@ -112,6 +112,21 @@ macro_rules! controllers {
                 }
             }
 
+            /// The controller with the anti-windup bleed τ (s), or `None` if it has no force
+            /// integrator ([`Law::with_anti_windup`]).
+            pub fn with_anti_windup(&self, tau: f64) -> Option<Controller> {
+                match self {
+                    $(Controller::$variant(c) => Law::with_anti_windup(c, tau).map(Controller::$variant),)+
+                }
+            }
+
+            /// The anti-windup's keys under `[controller]` ([`Law::anti_windup_keys`]).
+            pub fn anti_windup_keys(&self) -> &'static [&'static str] {
+                match self {
+                    $(Controller::$variant(_) => <$law>::anti_windup_keys(),)+
+                }
+            }
+
             /// The gain's key under the scenario's `[controller]` table ([`Law::gain_key`]).
             pub fn gain_key(&self, mode: usize, gain: Gain) -> Option<String> {
                 match self {

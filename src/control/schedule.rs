@@ -227,4 +227,15 @@ impl Law for GainSchedule {
     fn schedule(&self) -> Option<&GainSchedule> {
         Some(self)
     }
+
+    fn with_anti_windup(&self, tau: f64) -> Option<Self> {
+        let mut s = self.clone();
+        s.position = s.position.bleeding(tau);
+        s.force = s.force.bleeding(tau);
+        Some(s)
+    }
+
+    fn anti_windup_keys() -> &'static [&'static str] {
+        &["position.anti_windup_time", "force.anti_windup_time"]
+    }
 }

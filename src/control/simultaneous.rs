@@ -13,6 +13,13 @@ use crate::model::scalar::{c, Scalar};
 /// e_p = x_d − x, ė_p = ẋ_d − ẋ, e_f = F_d − F. Gains in the thesis' units: k_p 1/s², k_d 1/s,
 /// k_i 1/s³, k_f m/(s²·N), k_fi m/(s³·N); desired force F_d in N.
 /// Integrator states: z = [∫e_pn, ∫e_pt, ∫e_fn, ∫e_ft].
+///
+/// Anti-windup (not in the thesis; docs/controllers.md, "Anti-windup"): with
+/// `anti_windup_time` τ (s), while the measured normal force is not positive (out of contact)
+/// the force integrators bleed to zero, ż_f = −z_f/τ, instead of integrating e_f = F_d, which
+/// winds them up without bound (the continuous λ = 0 and the sampled z = 1 of the out-of-contact
+/// mode). A frozen integrator (ż_f = 0) would stop the wind-up but leave that pole on the unit
+/// circle; the bleed moves it to λ = −1/τ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimultaneousPF {
     pub kp: Vector2<f64>,
@@ -21,6 +28,8 @@ pub struct SimultaneousPF {
     pub kf: Vector2<f64>,
     pub kfi: Vector2<f64>,
     pub desired_force: Vector2<f64>,
+    /// τ of the anti-windup bleed, s; `None`: none (the thesis' law).
+    pub anti_windup_time: Option<f64>,
 }
 
 /// `kind = "simultaneous"`, and each gain mode of `kind = "scheduled"`: the gains of (3.21),
@@ -48,6 +57,9 @@ pub struct GainsTable {
     pub desired_force_plan: Option<ForcePlanTable>,
     /// Re-plan the set-point online from estimates of Λm and μ (needs `desired_force_plan`).
     pub adaptation: Option<AdaptationTable>,
+    /// s: out of contact the force integrators bleed to zero with this time constant
+    /// (anti-windup; none by default, as in the thesis).
+    pub anti_windup_time: Option<f64>,
 }
 
 impl SimultaneousPF {
@@ -94,10 +106,15 @@ impl SimultaneousPF {
             kf: law::pair("kf", t.kf, false)?,
             kfi: law::pair("kfi", t.kfi, false)?,
             desired_force,
+            anti_windup_time: t
+                .anti_windup_time
+                .map(|tau| crate::error::require_positive("anti_windup_time", tau))
+                .transpose()?,
         })
     }
 
-    /// (3.21): v and ż = [e_pn, e_pt, e_fn, e_ft].
+    /// (3.21): v and ż = [e_pn, e_pt, e_fn, e_ft] (the force rates −z_f/τ out of contact with
+    /// the anti-windup bleed).
     pub fn law<T: Scalar>(
         &self,
         r: &Reference<T>,
@@ -115,7 +132,22 @@ impl SimultaneousPF {
                 + c::<T>(self.kf[i]) * ef[i]
                 + c::<T>(self.kfi[i]) * z[2 + i]
         });
-        (v, [ep[0], ep[1], ef[0], ef[1]])
+        let zf = match self.anti_windup_time {
+            Some(tau) if crate::model::scalar::re(m.f[0]) <= 0.0 => {
+                let k = c::<T>(-1.0 / tau);
+                [k * z[2], k * z[3]]
+            }
+            _ => [ef[0], ef[1]],
+        };
+        (v, [ep[0], ep[1], zf[0], zf[1]])
+    }
+
+    /// The same gains with the anti-windup bleed's time constant τ (s) set.
+    pub fn bleeding(&self, tau: f64) -> Self {
+        SimultaneousPF {
+            anti_windup_time: Some(tau),
+            ..*self
+        }
     }
 
     /// The entry of a gain of (3.21), mutable.
@@ -148,6 +180,14 @@ impl Law for SimultaneousPF {
     const MODES: &'static [&'static str] = &["position_force"];
     const STATES: [StateInfo; INTEGRATORS] = PF_STATES;
     const GAINS: &'static [GainKind] = &[Self::KP, Self::KD, Self::KI, Self::KF, Self::KFI];
+
+    fn with_anti_windup(&self, tau: f64) -> Option<Self> {
+        Some(self.bleeding(tau))
+    }
+
+    fn anti_windup_keys() -> &'static [&'static str] {
+        &["anti_windup_time"]
+    }
 
     fn from_table(t: &GainsTable, at: &Setting) -> Result<Self, ModelError> {
         Self::from_gains(t, Some(at))

@@ -10,7 +10,7 @@ use super::confirm::saturated_after;
 use super::settings::{Objective, TuneSettings};
 use super::space::{Space, Target};
 use crate::analysis::sampled::{
-    is_stable, mode_list, noise_at, path_times, radii_along, radius_with, ModeAt,
+    is_stable, mode_list, noise_at, path_times, radius_saturation_with, saturation_along, ModeAt,
 };
 use crate::analysis::stability::{grid_attempts, operating_points, rebalanced, OperatingPoint};
 use crate::control::Controller;
@@ -39,6 +39,30 @@ impl Constraint {
     /// Whether it is met.
     pub fn met(&self) -> bool {
         self.margin >= 0.0 && self.margin.is_finite()
+    }
+
+    /// What the search pays for it: 0 when met. For a bound on max |z| (`stability`,
+    /// `gain_margin`, whose scale is the distance d₀ = 1 − limit asked from the unit circle), a
+    /// mode at distance d ∈ (0, d₀) costs ln(d₀/d), so that a slow mode is not nearly as good as
+    /// a fast one, and a mode on or outside the circle 30 + (|z| − 1)/d₀ more; any other, the
+    /// unmet margin over its scale.
+    pub fn penalty(&self) -> f64 {
+        if self.met() {
+            return 0.0;
+        }
+        if !self.margin.is_finite() {
+            return 1e6;
+        }
+        if matches!(self.name, "stability" | "gain_margin") {
+            let d = 1.0 - self.value;
+            let d0 = self.scale;
+            return if d > 0.0 {
+                (d0 / d).ln().max(0.0)
+            } else {
+                30.0 + (-d) / d0
+            };
+        }
+        -self.margin / self.scale
     }
 }
 
@@ -75,6 +99,8 @@ pub struct Evaluation {
     pub values: Vec<f64>,
     pub constraints: Vec<Constraint>,
     pub prediction: Option<Prediction>,
+    /// The largest |e_t| after the transient on the nominal flat edge, m.
+    pub lag_m: Option<f64>,
     pub failure: Option<String>,
 }
 
@@ -84,20 +110,9 @@ impl Evaluation {
         self.failure.is_none() && self.constraints.iter().all(Constraint::met)
     }
 
-    /// The sum of the unmet margins, each over its scale, 0 when feasible.
+    /// The sum of the constraints' penalties ([`Constraint::penalty`]), 0 when feasible.
     pub fn violation(&self) -> f64 {
-        self.constraints
-            .iter()
-            .map(|c| {
-                if c.met() {
-                    0.0
-                } else if c.margin.is_finite() {
-                    -c.margin / c.scale
-                } else {
-                    1e3
-                }
-            })
-            .sum()
+        self.constraints.iter().map(Constraint::penalty).sum()
     }
 }
 
@@ -107,6 +122,18 @@ pub struct Problem<'a> {
     pub implementation: &'a Implementation,
     pub space: &'a Space,
     pub settings: &'a TuneSettings,
+    /// The anti-windup bleed τ (s) every candidate gets; `None` for the scenario's own law.
+    pub anti_windup_time: Option<f64>,
+    /// The largest |e_t| (m) after the transient a candidate's flat-edge run may have: the
+    /// objective is one axis, and the tune must not buy it with the other ([`lag_limit`]);
+    /// `None` for the scenario's own gains, which set it.
+    pub lag_limit: Option<f64>,
+}
+
+/// The tangential lag allowed: twice the scenario's own gains' largest |e_t| on the flat edge
+/// after the transient, or 1 mm if that is more.
+pub fn lag_limit(own_lag: f64) -> f64 {
+    (2.0 * own_lag).max(1e-3)
 }
 
 /// One Λm of the box: the flat-edge loop and its operating points along the path.
@@ -121,9 +148,12 @@ impl Problem<'_> {
     /// The continuous closed loop and the implementation at `values`.
     pub fn candidate(&self, values: &[f64]) -> (ClosedLoop, Implementation) {
         let cl = self.scenario.closed_loop();
-        let (c, imp) = self
+        let (mut c, imp) = self
             .space
             .apply(cl.controller(), self.implementation, values);
+        if let Some(tau) = self.anti_windup_time {
+            c = c.with_anti_windup(tau).unwrap_or(c);
+        }
         let mut continuous = cl.clone().with_controller(c);
         continuous.implementation = None;
         (continuous, imp)
@@ -186,6 +216,7 @@ impl Problem<'_> {
             values: values.to_vec(),
             constraints: Vec::new(),
             prediction: None,
+            lag_m: None,
             failure: None,
         };
         let families = match self.families(&cl, points) {
@@ -198,15 +229,31 @@ impl Problem<'_> {
         let modes = mode_list(cl.controller().mode_names());
         // Stability over the path × box × modes.
         let mut worst = (f64::NEG_INFINITY, String::new());
+        let mut saturated_out = 0usize;
         for fam in &families {
             for pf in self.settings.uncertainty.p_factors() {
                 let Some(i) = self.with_model_factor(&cl, &imp, pf) else {
                     continue;
                 };
-                let radii = radii_along(&fam.flat, &i, &fam.points, &modes);
+                let radii = saturation_along(&fam.flat, &i, &fam.points, &modes);
                 for ((name, _), r) in modes.iter().zip(&radii) {
-                    for (k, &rk) in r.iter().enumerate() {
-                        let rk = if rk.is_nan() { f64::INFINITY } else { rk };
+                    let out_of_contact = name.ends_with("out_of_contact");
+                    for (k, &(rk, saturated)) in r.iter().enumerate() {
+                        // A held torque at its limit: no feedback through that joint, the
+                        // linearisation an open loop. Out of contact that is the approach at full
+                        // torque, which the simulated runs judge (saturation, divergence); while
+                        // cutting it fails, and counts as max |z| = 2 so the search moves away.
+                        if saturated && out_of_contact {
+                            saturated_out += 1;
+                            continue;
+                        }
+                        let rk = if saturated {
+                            rk.max(2.0)
+                        } else if rk.is_nan() {
+                            f64::INFINITY
+                        } else {
+                            rk
+                        };
                         if rk > worst.0 {
                             worst = (
                                 rk,
@@ -227,8 +274,16 @@ impl Problem<'_> {
         ev.constraints.push(Constraint {
             name: "stability",
             what: format!(
-                "max |z| over {} instants of the path, the box's corners and every mode",
-                families.first().map_or(0, |f| f.points.len())
+                "max |z| over {} instants of the path, the box's corners and every mode{}",
+                families.first().map_or(0, |f| f.points.len()),
+                if saturated_out > 0 {
+                    format!(
+                        " ({saturated_out} out-of-contact points at a torque limit left to the \
+                         simulation)"
+                    )
+                } else {
+                    String::new()
+                }
             ),
             value: worst.0,
             limit,
@@ -259,6 +314,25 @@ impl Problem<'_> {
         ev.constraints
             .push(self.gain_margin(&nominal.flat, &imp, &nominal.points, &modes));
         ev.prediction = Some(self.predict(&nominal.flat, &imp, &nominal.points, &nominal.trace));
+        let lag = nominal
+            .trace
+            .samples
+            .iter()
+            .filter(|s| s.t >= t0)
+            .map(|s| s.e_t.abs())
+            .fold(0.0, f64::max);
+        ev.lag_m = Some(lag);
+        if let Some(limit) = self.lag_limit {
+            ev.constraints.push(Constraint {
+                name: "tangential_lag",
+                what: "largest |e_t| after the transient on the flat edge, m".into(),
+                value: lag,
+                limit,
+                margin: limit - lag,
+                scale: limit,
+                worst_at: "Λm ×1".into(),
+            });
+        }
         ev
     }
 
@@ -294,7 +368,12 @@ impl Problem<'_> {
                 for (name, at) in modes {
                     for op in points {
                         let op2 = rebalanced(flat, &changed, op, at.branch, at.gain_mode);
-                        let r = radius_with(&changed, imp, &op2, *at).unwrap_or(f64::INFINITY);
+                        let r = match radius_saturation_with(&changed, imp, &op2, *at) {
+                            Ok((_, true)) if name.ends_with("out_of_contact") => continue,
+                            Ok((r, true)) => r.max(2.0),
+                            Ok((r, false)) => r,
+                            Err(_) => f64::INFINITY,
+                        };
                         if r > worst.0 {
                             worst = (
                                 r,

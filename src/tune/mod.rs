@@ -127,15 +127,41 @@ pub fn tune(
         .into());
     }
     let space = Space::of(sc.closed_loop().controller(), imp, settings)?;
-    let problem = Problem {
+    if let Some(tau) = settings.anti_windup_time {
+        if sc
+            .closed_loop()
+            .controller()
+            .with_anti_windup(tau)
+            .is_none()
+        {
+            return Err(Invalid::new(
+                "--anti-windup",
+                tau.to_string(),
+                format!(
+                    "the {} controller has no force integrator to bleed",
+                    sc.closed_loop().controller().kind()
+                ),
+            )
+            .into());
+        }
+    }
+    // The scenario's own gains as the scenario has them; the candidates with the anti-windup.
+    let own = Problem {
         scenario: sc,
         implementation: imp,
         space: &space,
         settings,
+        anti_windup_time: None,
+        lag_limit: None,
     };
     let start_values = space.values(&space.start());
     progress(Progress::Stage("the scenario's own gains"));
-    let start_eval = problem.evaluate(&start_values, settings.search_points);
+    let start_eval = own.evaluate(&start_values, settings.search_points);
+    let problem = Problem {
+        anti_windup_time: settings.anti_windup_time,
+        lag_limit: start_eval.lag_m.map(evaluate::lag_limit),
+        ..own
+    };
     let Some(reference) = start_eval.prediction else {
         return Err(TuneError::Start {
             scenario: sc.name().into(),
@@ -175,10 +201,14 @@ pub fn tune(
         .map(|(v, _)| problem.evaluate(v, settings.search_points));
     seen.retain(|(_, c)| *c < 1e3);
     progress(Progress::Stage("the scenario's own gains simulated"));
+    let own = Problem {
+        lag_limit: problem.lag_limit,
+        ..own
+    };
     let start = Candidate {
         values: start_values.clone(),
-        evaluation: problem.evaluate(&start_values, settings.certify_points),
-        simulated: problem.simulate(&start_values, settings.seeds),
+        evaluation: own.evaluate(&start_values, settings.certify_points),
+        simulated: own.simulate(&start_values, settings.seeds),
     };
     let mut rejected = Vec::new();
     let mut result = None;

@@ -92,6 +92,7 @@ pub fn tuned_file(
     space: &Space,
     values: &[f64],
     imp: &Implementation,
+    anti_windup_time: Option<f64>,
     command: &str,
 ) -> Result<String, String> {
     let mut doc: DocumentMut = sc
@@ -99,6 +100,15 @@ pub fn tuned_file(
         .parse()
         .map_err(|e| format!("the scenario's text does not parse: {e}"))?;
     let had_implementation = doc.get("implementation").is_some();
+    if let Some(tau) = anti_windup_time {
+        let c = doc
+            .get_mut("controller")
+            .and_then(Item::as_table_mut)
+            .ok_or("the scenario has no [controller] table")?;
+        for key in sc.closed_loop().controller().anti_windup_keys() {
+            set_entry(c, key, tau)?;
+        }
+    }
     for (v, &x) in space.variables.iter().zip(values) {
         match &v.target {
             Target::Gain { key, .. } => {

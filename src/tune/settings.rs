@@ -155,9 +155,9 @@ pub struct TuneSettings {
     /// Explicit bounds, (name, lo, hi) in the gain's unit.
     pub bounds: Vec<(String, f64, f64)>,
     pub uncertainty: UncertaintyBox,
-    /// ε: every mode's max |z| ≤ 1 − ε at every point of the family; `None`: 1 − e^(−T/t_end),
-    /// every mode decaying by e within the run's duration (the continuous verdict's "slower than
-    /// the task" line, docs/stability.md), about T/t_end.
+    /// ε: every mode's max |z| ≤ 1 − ε at every point of the family; `None`:
+    /// 1 − e^(−T/(10 t_end)), every mode decaying by e within ten times the run's duration
+    /// (about T/(10 t_end); the thesis' own loops have modes of 90 s to 1000 s, docs/tuning.md).
     pub radius_margin: Option<f64>,
     /// The gain margin each tuned gain must keep on both sides, dB.
     pub gain_margin_db: f64,
@@ -177,6 +177,9 @@ pub struct TuneSettings {
     pub certify_points: usize,
     /// A wall-time budget for the search, s (the result then depends on the machine's speed).
     pub time_budget_s: Option<f64>,
+    /// The force integrators' anti-windup bleed τ (s) the tuned controller gets
+    /// (docs/controllers.md, "Anti-windup"); `None`: the scenario's law as it is.
+    pub anti_windup_time: Option<f64>,
 }
 
 impl Default for TuneSettings {
@@ -197,6 +200,7 @@ impl Default for TuneSettings {
             search_points: 6,
             certify_points: 41,
             time_budget_s: None,
+            anti_windup_time: None,
         }
     }
 }
@@ -282,6 +286,14 @@ impl TuneSettings {
             self.certify_points.to_string(),
             "must be 1 … 10000",
         )?;
+        if let Some(t) = self.anti_windup_time {
+            rule(
+                t.is_finite() && t > 0.0,
+                "--anti-windup",
+                t.to_string(),
+                "must be finite and > 0 s (the bleed's time constant)",
+            )?;
+        }
         if let Some(b) = self.time_budget_s {
             rule(
                 b.is_finite() && b > 0.0,
@@ -296,7 +308,7 @@ impl TuneSettings {
     /// ε for a loop sampled at `period` (s) over a run of `t_end` s.
     pub fn margin_for(&self, period: f64, t_end: f64) -> f64 {
         self.radius_margin
-            .unwrap_or_else(|| -(-period / t_end).exp_m1())
+            .unwrap_or_else(|| -(-period / (10.0 * t_end)).exp_m1())
     }
 
     /// The gain factor of the gain margin, 10^(dB/20).

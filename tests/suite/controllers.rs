@@ -203,7 +203,7 @@ proptest! {
         ki in positive(0.0, 1.0), kf in positive(0.0, 0.1), kfi in positive(0.0, 1e-4),
         zp in pair(1e-3), zf in pair(10.0),
     ) {
-        let law = SimultaneousPF { kp, kd, ki, kf, kfi, desired_force: fd };
+        let law = SimultaneousPF { kp, kd, ki, kf, kfi, desired_force: fd, anti_windup_time: None };
         let r = Reference { x: xr, xd: xrd, xdd: xrdd, f_d: None };
         let z = [zp[0], zp[1], zf[0], zf[1]];
         let (v, zdot) = law.command(0, &r, &Measurement { x, xd, f }, &z);
@@ -229,6 +229,7 @@ fn gain_schedule_switching_dwell_and_return_rules() {
         kf: Vector2::zeros(),
         kfi: Vector2::zeros(),
         desired_force: Vector2::zeros(),
+        anti_windup_time: None,
     };
     let rule = ScheduleRule::spec(100.0);
     let s = GainSchedule::new(pf, pf, rule).unwrap();
@@ -290,6 +291,7 @@ fn named_gains_are_the_laws_entries_and_scale_alone() {
         kf: Vector2::new(kf, 0.0),
         kfi: Vector2::zeros(),
         desired_force: Vector2::zeros(),
+        anti_windup_time: None,
     };
     let s = Controller::Scheduled(
         GainSchedule::new(pf(0.0), pf(0.005), ScheduleRule::spec(100.0)).unwrap(),

@@ -261,6 +261,25 @@ pub fn stable_with(
     radius_with(cl, imp, op, at).map(is_stable)
 }
 
+/// max |z| of the implementation at the operating point in a mode, and whether its held torque
+/// is at a limit there (a joint whose column of the plant's B_p is zero: the actuator saturates,
+/// no feedback reaches the plant through it, and the linearisation sees an open loop whose
+/// poles sit at z = 1).
+pub fn radius_saturation_with(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    op: &OperatingPoint,
+    at: ModeAt,
+) -> Result<(f64, bool), SampledError> {
+    let w0 = sampled_point(cl, imp, op, at)?;
+    let parts = sampled_parts(cl, imp, op, &w0, at)?;
+    let saturated = (0..parts.b_p.ncols()).any(|j| parts.b_p.column(j).iter().all(|&b| b == 0.0));
+    Ok((
+        radius(&parts, imp.sample_period, imp.delay_samples),
+        saturated,
+    ))
+}
+
 /// max |z| of the implementation at the operating point in a mode (exponential route).
 pub fn radius_with(
     cl: &ClosedLoop,

@@ -37,14 +37,15 @@ pub use layout::{
 };
 pub use limits::{
     cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
-    radius_with, sampled_class, stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE,
-    STABLE_MARGIN,
+    radius_saturation_with, radius_with, sampled_class, stable_with, Band, Limit, CUTOFF_RANGE,
+    PERIOD_RANGE, STABLE_MARGIN,
 };
 pub use margin::{reference_implementation, sampling_margin};
 pub use noise::{discrete_lyapunov, noise_at, noise_gain, output_rows, NoiseGain};
 pub use noise_check::{simulated_noise, SimulatedNoise};
 pub use path::{
-    along_path, default_path_start, mode_list, path_times, radii_along, AlongPath, PathMode,
+    along_path, default_path_start, mode_list, path_times, radii_along, saturation_along,
+    AlongPath, PathMode,
 };
 pub use period::{linearise_period, model_of, period_map, sample_output, sampled_point};
 pub use poles::{spectral_radius, z_poles, ZPole};

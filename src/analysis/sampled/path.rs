@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::layout::ModeAt;
-use super::limits::{radius_with, sampled_class};
+use super::limits::sampled_class;
 use crate::analysis::stability::{operating_points, Class, OperatingPoint, CONTACT_MODES};
 use crate::analysis::AnalysisError;
 use crate::sim::{ClosedLoop, Implementation, SolverOptions, STATES};
@@ -89,12 +89,29 @@ pub fn radii_along(
     points: &[OperatingPoint],
     modes: &[(String, ModeAt)],
 ) -> Vec<Vec<f64>> {
+    saturation_along(flat, imp, points, modes)
+        .into_iter()
+        .map(|m| m.into_iter().map(|(r, _)| r).collect())
+        .collect()
+}
+
+/// [`radii_along`] with, per point, whether a held torque is at its limit there
+/// ([`super::limits::radius_saturation_with`]); a failed linearisation is (∞, false).
+pub fn saturation_along(
+    flat: &ClosedLoop,
+    imp: &Implementation,
+    points: &[OperatingPoint],
+    modes: &[(String, ModeAt)],
+) -> Vec<Vec<(f64, bool)>> {
     modes
         .par_iter()
         .map(|(_, at)| {
             points
                 .iter()
-                .map(|op| radius_with(flat, imp, op, *at).unwrap_or(f64::INFINITY))
+                .map(|op| {
+                    super::limits::radius_saturation_with(flat, imp, op, *at)
+                        .unwrap_or((f64::INFINITY, false))
+                })
                 .collect()
         })
         .collect()
