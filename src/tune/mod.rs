@@ -72,7 +72,8 @@ pub struct Tuning {
     pub space: Space,
     /// The scenario's own gains, assessed as the result is.
     pub start: Candidate,
-    /// The tuned gains: the best candidate that met every constraint; `None` if none did.
+    /// The tuned gains: of the [`CONFIRMED_CANDIDATES`] best by the prediction, the one with the
+    /// best simulated objective among those that met every constraint; `None` if none did.
     pub result: Option<Candidate>,
     /// The candidates confirmed and rejected, with the constraint that failed.
     pub rejected: Vec<(Vec<f64>, String)>,
@@ -210,8 +211,11 @@ pub fn tune(
         evaluation: own.evaluate(&start_values, settings.certify_points),
         simulated: own.simulate(&start_values, settings.seeds),
     };
+    // The best candidates by the prediction, each confirmed along the dense path and simulated;
+    // of those that pass, the best by the simulated objective (the prediction leaves the burrs
+    // out, the simulation has them).
     let mut rejected = Vec::new();
-    let mut result = None;
+    let mut confirmed: Vec<Candidate> = Vec::new();
     for (values, _) in seen.into_iter().take(CONFIRMED_CANDIDATES) {
         progress(Progress::Stage(
             "a candidate confirmed along the dense path and simulated",
@@ -229,13 +233,32 @@ pub fn tune(
             rejected.push((values, first_failure(&simulated.constraints, &None)));
             continue;
         }
-        result = Some(Candidate {
+        confirmed.push(Candidate {
             values,
             evaluation,
             simulated,
         });
-        break;
     }
+    let reference = Prediction {
+        rms_e_n_m: start.simulated.rms_e_n_m,
+        rms_force_error_n: start.simulated.rms_force_error_n,
+    };
+    let simulated_objective = |c: &Candidate| {
+        Prediction {
+            rms_e_n_m: c.simulated.rms_e_n_m,
+            rms_force_error_n: c.simulated.rms_force_error_n,
+        }
+        .objective(settings.objective, &reference)
+    };
+    let result = confirmed
+        .into_iter()
+        .enumerate()
+        .min_by(|(i, a), (j, b)| {
+            simulated_objective(a)
+                .total_cmp(&simulated_objective(b))
+                .then(i.cmp(j))
+        })
+        .map(|(_, c)| c);
     let certification = match &result {
         Some(r) => {
             progress(Progress::Stage("the result certified"));
@@ -262,6 +285,27 @@ pub fn tune(
         evaluations: found.evaluations,
         budget_reached: found.budget_reached,
     })
+}
+
+/// The scenario's own gains checked as a tune checks its result (every linear constraint at
+/// `settings.certify_points` instants, the tangential lag left out: it is relative to the gains a
+/// tune started from): how a tuned file is re-verified from disk.
+pub fn check(
+    sc: &Scenario,
+    imp: &Implementation,
+    settings: &TuneSettings,
+) -> Result<Evaluation, TuneError> {
+    settings.validate()?;
+    let space = Space::of(sc.closed_loop().controller(), imp, settings)?;
+    let problem = Problem {
+        scenario: sc,
+        implementation: imp,
+        space: &space,
+        settings,
+        anti_windup_time: None,
+        lag_limit: None,
+    };
+    Ok(problem.evaluate(&space.values(&space.start()), settings.certify_points))
 }
 
 fn cmp_values(a: &[f64], b: &[f64]) -> std::cmp::Ordering {

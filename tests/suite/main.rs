@@ -41,4 +41,5 @@ mod task_frames;
 mod thesis_claims;
 mod trajectories;
 mod tune_known_answer;
+mod tuning_files;
 mod wrist;
