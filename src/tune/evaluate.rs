@@ -144,6 +144,26 @@ pub(super) struct Family {
     pub trace: Trace,
 }
 
+impl<'a> Problem<'a> {
+    /// The problem of tuning `scenario` for `implementation` over `space`: the scenario's own law
+    /// (no anti-windup added), no lag limit.
+    pub fn new(
+        scenario: &'a Scenario,
+        implementation: &'a Implementation,
+        space: &'a Space,
+        settings: &'a TuneSettings,
+    ) -> Self {
+        Problem {
+            scenario,
+            implementation,
+            space,
+            settings,
+            anti_windup_time: None,
+            lag_limit: None,
+        }
+    }
+}
+
 impl Problem<'_> {
     /// The continuous closed loop and the implementation at `values`.
     pub fn candidate(&self, values: &[f64]) -> (ClosedLoop, Implementation) {

@@ -147,14 +147,7 @@ pub fn tune(
         }
     }
     // The scenario's own gains as the scenario has them; the candidates with the anti-windup.
-    let own = Problem {
-        scenario: sc,
-        implementation: imp,
-        space: &space,
-        settings,
-        anti_windup_time: None,
-        lag_limit: None,
-    };
+    let own = Problem::new(sc, imp, &space, settings);
     let start_values = space.values(&space.start());
     progress(Progress::Stage("the scenario's own gains"));
     let start_eval = own.evaluate(&start_values, settings.search_points);
@@ -297,14 +290,7 @@ pub fn check(
 ) -> Result<Evaluation, TuneError> {
     settings.validate()?;
     let space = Space::of(sc.closed_loop().controller(), imp, settings)?;
-    let problem = Problem {
-        scenario: sc,
-        implementation: imp,
-        space: &space,
-        settings,
-        anti_windup_time: None,
-        lag_limit: None,
-    };
+    let problem = Problem::new(sc, imp, &space, settings);
     Ok(problem.evaluate(&space.values(&space.start()), settings.certify_points))
 }
 
