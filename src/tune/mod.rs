@@ -30,6 +30,7 @@ pub use settings::{
 };
 pub use space::{gain_name, sensor_cutoff, Space, Target, Variable};
 
+use crate::analysis::sampled::{along_path, path_times, AlongPath, PATH_POINTS};
 use crate::error::Invalid;
 use crate::scenario::Scenario;
 use crate::sim::Implementation;
@@ -82,6 +83,10 @@ pub struct Tuning {
     /// When no candidate met the linear constraints: the one that came closest, as the search
     /// evaluated it.
     pub closest: Option<Evaluation>,
+    /// The sampled loop along the path (analyze's 21 instants), every mode's largest max |z|,
+    /// at the scenario's gains and at the tuned ones.
+    pub along_path_before: Option<AlongPath>,
+    pub along_path_after: Option<AlongPath>,
     /// The search's cost evaluations, and whether it stopped at its time budget.
     pub evaluations: usize,
     pub budget_reached: bool,
@@ -266,7 +271,23 @@ pub fn tune(
         }
         None => None,
     };
+    let path = |p: &Problem<'_>, values: &[f64]| {
+        let (cl, i) = p.candidate(values);
+        let t_end = sc.options().t_end;
+        along_path(
+            &cl,
+            &i,
+            sc.options(),
+            sc.x0(),
+            &path_times(sc.transient(), t_end, PATH_POINTS),
+        )
+        .ok()
+    };
+    let along_path_before = path(&own, &start_values);
+    let along_path_after = result.as_ref().and_then(|r| path(&problem, &r.values));
     Ok(Tuning {
+        along_path_before,
+        along_path_after,
         scenario: sc.name().into(),
         settings: settings.clone(),
         space,

@@ -290,6 +290,30 @@ pub fn markdown(t: &Tuning, imp_text: &str, command: &str, tuned_file: &str) -> 
     );
     s += "\nThe prediction leaves out the burrs (a flat edge at their mean height); the \
           simulation has them.\n";
+    if let Some(b) = &t.along_path_before {
+        s += "\n## The sampled loop along the path\n\nEvery mode's largest max |z| over the 21 \
+              instants `deburr analyze` checks (the full pole lists: `deburr analyze` of the \
+              scenario and of the tuned file).\n\n| mode | scenario's gains | tuned |\n|---|---|---|\n";
+        for m in &b.modes {
+            let after = t
+                .along_path_after
+                .as_ref()
+                .and_then(|a| a.modes.iter().find(|x| x.name == m.name));
+            s += &format!(
+                "| {} | {} at {} s ({}) | {} |\n",
+                m.name,
+                Sig(m.worst_radius, 7),
+                Sig(m.worst_t_s, 3),
+                m.class.label(),
+                after.map_or("—".into(), |a| format!(
+                    "{} at {} s ({})",
+                    Sig(a.worst_radius, 7),
+                    Sig(a.worst_t_s, 3),
+                    a.class.label()
+                ))
+            );
+        }
+    }
     if let Some(c) = &t.certification {
         s += &format!(
             "\n## Certificate\n\n{} of {} (instant, mode) pairs have every point of the box's \
