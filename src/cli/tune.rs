@@ -340,6 +340,17 @@ fn summary(t: &tune::Tuning, imp_text: &str) -> String {
             s += &format!("    failed: {f}\n");
         }
     }
+    if !t.gain_margins.is_empty() {
+        let db = |x: Option<f64>| x.map_or("> 40".to_string(), |d| Sig(d, 3).to_string());
+        s += &format!(
+            "  gain margins of the result, dB up / down: {}\n",
+            t.gain_margins
+                .iter()
+                .map(|g| format!("{} {} / {}", g.gain, db(g.up_db), db(g.down_db)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     s += &format!("  {} cost evaluations\n", t.evaluations);
     s
 }

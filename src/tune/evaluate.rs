@@ -17,6 +17,15 @@ use crate::control::Controller;
 use crate::scenario::Scenario;
 use crate::sim::{ClosedLoop, Implementation, Trace};
 
+/// A tuned gain's margins, dB: how far it can be scaled up and down alone before the sampled
+/// loop loses stability (`None`: beyond ×/÷ 100).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GainMarginDb {
+    pub gain: String,
+    pub up_db: Option<f64>,
+    pub down_db: Option<f64>,
+}
+
 /// A constraint at a candidate: its value, its limit and the margin (≥ 0: met).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Constraint {
@@ -356,6 +365,91 @@ impl Problem<'_> {
         ev
     }
 
+    /// The largest max |z| at the nominal box point over `points` and `modes` with gain `k` of
+    /// the space scaled by `factor` (the operating point kept, its integrator rebalanced), and
+    /// where; saturated out-of-contact points are left out as in the constraint.
+    fn scaled_radius(
+        &self,
+        flat: &ClosedLoop,
+        imp: &Implementation,
+        points: &[OperatingPoint],
+        modes: &[(String, ModeAt)],
+        k: usize,
+        factor: f64,
+    ) -> (f64, String) {
+        let v = &self.space.variables[k];
+        let Target::Gain { mode, gain, .. } = v.target else {
+            return (f64::NEG_INFINITY, String::new());
+        };
+        let scaled: Controller = flat.controller().with_gain_scaled(mode, gain, factor);
+        let changed = flat.clone().with_controller(scaled);
+        let mut worst = (f64::NEG_INFINITY, String::new());
+        for (name, at) in modes {
+            for op in points {
+                let op2 = rebalanced(flat, &changed, op, at.branch, at.gain_mode);
+                let r = match radius_saturation_with(&changed, imp, &op2, *at) {
+                    Ok((_, true)) if name.ends_with("out_of_contact") => continue,
+                    Ok((r, true)) => r.max(2.0),
+                    Ok((r, false)) => r,
+                    Err(_) => f64::INFINITY,
+                };
+                if r > worst.0 {
+                    worst = (
+                        r,
+                        format!("{} ×{:.3}, t = {:.2} s, {name}", v.name, factor, op.t),
+                    );
+                }
+            }
+        }
+        worst
+    }
+
+    /// Each tuned gain's margins at `values` (dB, up and down): the factor at which the sampled
+    /// loop at the nominal box point, over `points` instants and every mode, first loses Schur
+    /// stability, scaling that gain alone upwards and downwards (bisection to 1e-3 in the log,
+    /// searched to ×/÷ 100; `None`: stable to there).
+    pub fn gain_margins(&self, values: &[f64], points: usize) -> Vec<GainMarginDb> {
+        let (cl, imp) = self.candidate(values);
+        let Ok(families) = self.families(&cl, points) else {
+            return Vec::new();
+        };
+        let Some(nominal) = families.iter().find(|f| f.lambda_factor == 1.0) else {
+            return Vec::new();
+        };
+        let modes = mode_list(cl.controller().mode_names());
+        let gains: Vec<usize> = (0..self.space.len())
+            .filter(|&k| matches!(self.space.variables[k].target, Target::Gain { .. }))
+            .collect();
+        gains
+            .par_iter()
+            .map(|&k| {
+                let stable = |f: f64| {
+                    is_stable(
+                        self.scaled_radius(&nominal.flat, &imp, &nominal.points, &modes, k, f)
+                            .0,
+                    )
+                };
+                let side = |up: bool| {
+                    let end = if up { 100.0 } else { 0.01 };
+                    if !stable(1.0) {
+                        return Some(0.0);
+                    }
+                    if stable(end) {
+                        return None;
+                    }
+                    let f =
+                        super::search::boundary(&stable, 1.0, end, 1e-3 * std::f64::consts::LN_10);
+                    Some(20.0 * f.log10().abs())
+                };
+                GainMarginDb {
+                    gain: self.space.variables[k].name.clone(),
+                    up_db: side(true),
+                    down_db: side(false),
+                }
+            })
+            .collect()
+    }
+
     /// Each tuned gain × and ÷ the margin factor alone, at the nominal box point, every instant
     /// and mode: the largest max |z| (the operating point kept, its integrator rebalanced as the
     /// critical-gain search does). Limit: Schur stability.
@@ -377,33 +471,7 @@ impl Problem<'_> {
             .collect();
         let results: Vec<(f64, String)> = jobs
             .par_iter()
-            .map(|&(k, factor)| {
-                let v = &self.space.variables[k];
-                let Target::Gain { mode, gain, .. } = v.target else {
-                    unreachable!("filtered to gains")
-                };
-                let scaled: Controller = flat.controller().with_gain_scaled(mode, gain, factor);
-                let changed = flat.clone().with_controller(scaled);
-                let mut worst = (f64::NEG_INFINITY, String::new());
-                for (name, at) in modes {
-                    for op in points {
-                        let op2 = rebalanced(flat, &changed, op, at.branch, at.gain_mode);
-                        let r = match radius_saturation_with(&changed, imp, &op2, *at) {
-                            Ok((_, true)) if name.ends_with("out_of_contact") => continue,
-                            Ok((r, true)) => r.max(2.0),
-                            Ok((r, false)) => r,
-                            Err(_) => f64::INFINITY,
-                        };
-                        if r > worst.0 {
-                            worst = (
-                                r,
-                                format!("{} ×{:.3}, t = {:.2} s, {name}", v.name, factor, op.t),
-                            );
-                        }
-                    }
-                }
-                worst
-            })
+            .map(|&(k, factor)| self.scaled_radius(flat, imp, points, modes, k, factor))
             .collect();
         let worst = results
             .into_iter()

@@ -22,7 +22,7 @@ use std::sync::Mutex;
 
 pub use certify::{Certification, PointCertificate};
 pub use confirm::{SeedRun, Simulated};
-pub use evaluate::{Constraint, Evaluation, Prediction, Problem};
+pub use evaluate::{Constraint, Evaluation, GainMarginDb, Prediction, Problem};
 pub use report::{figures, markdown, tuned_file};
 pub use search::{boundary, evaluations_bound, minimise, Cost, Found, SearchSettings};
 pub use settings::{
@@ -87,6 +87,8 @@ pub struct Tuning {
     /// at the scenario's gains and at the tuned ones.
     pub along_path_before: Option<AlongPath>,
     pub along_path_after: Option<AlongPath>,
+    /// Each tuned gain's margins at the result, dB, scaled alone up and down to the boundary.
+    pub gain_margins: Vec<GainMarginDb>,
     /// The search's cost evaluations, and whether it stopped at its time budget.
     pub evaluations: usize,
     pub budget_reached: bool,
@@ -284,8 +286,16 @@ pub fn tune(
         .ok()
     };
     let along_path_before = path(&own, &start_values);
+    let gain_margins = match &result {
+        Some(r) => {
+            progress(Progress::Stage("the result's gain margins"));
+            problem.gain_margins(&r.values, settings.certify_points)
+        }
+        None => Vec::new(),
+    };
     let along_path_after = result.as_ref().and_then(|r| path(&problem, &r.values));
     Ok(Tuning {
+        gain_margins,
         along_path_before,
         along_path_after,
         scenario: sc.name().into(),

@@ -290,6 +290,16 @@ pub fn markdown(t: &Tuning, imp_text: &str, command: &str, tuned_file: &str) -> 
     );
     s += "\nThe prediction leaves out the burrs (a flat edge at their mean height); the \
           simulation has them.\n";
+    if !t.gain_margins.is_empty() {
+        s += "\n## Gain margins of the result\n\nEach tuned gain scaled alone until the sampled loop \
+              (nominal box point, every instant and mode) loses stability, searched to ×/÷ 100.\n\n\
+              | gain | up (dB) | down (dB) |\n|---|---|---|\n";
+        let db =
+            |x: Option<f64>| x.map_or("beyond 40 (×100)".to_string(), |d| Sig(d, 3).to_string());
+        for g in &t.gain_margins {
+            s += &format!("| {} | {} | {} |\n", g.gain, db(g.up_db), db(g.down_db));
+        }
+    }
     if let Some(b) = &t.along_path_before {
         s += "\n## The sampled loop along the path\n\nEvery mode's largest max |z| over the 21 \
               instants `deburr analyze` checks (the full pole lists: `deburr analyze` of the \
