@@ -11,6 +11,7 @@ mod rerun_file;
 mod sampled;
 mod stability;
 mod stability_files;
+mod zpoles;
 
 pub use analysis_json::{analysis_json, ANALYSIS_SCHEMA, ANALYSIS_UNITS};
 pub use chart::{figure_title, thesis_figure};
@@ -20,10 +21,10 @@ pub use plots::{plot_compare, plot_errors, plot_estimates, plot_forces, plot_law
 pub use report::{reproduce_report, scenario_markdown};
 pub use rerun_file::{entity, record_run, RecordError, RerunSink};
 pub use sampled::{
-    deployment_row, sampled_report, sampled_summary, sampled_verdict, z_pole_map_svg,
-    DEPLOYMENT_HEADER,
+    deployment_row, sampled_report, sampled_summary, sampled_verdict, DEPLOYMENT_HEADER,
 };
 pub use stability::{
     passivity_svg, pole_map_svg, robustness_svg, stability_report, stability_summary,
 };
 pub use stability_files::{certificate_files, sampled_files, stability_files, FileError};
+pub use zpoles::z_pole_map_svg;

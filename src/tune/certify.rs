@@ -9,10 +9,7 @@ use serde::Serialize;
 
 use super::evaluate::Problem;
 use crate::analysis::exact::{discrete_certificate, DiscreteCertificate};
-use crate::analysis::sampled::{
-    discrete_model, kept_matrix, mode_list, robust_over_grid, sampled_parts, sampled_point,
-    spectral_radius,
-};
+use crate::analysis::sampled::{kept_discrete, mode_list, robust_over_grid, spectral_radius};
 use crate::analysis::stability::OperatingPoint;
 use crate::sim::{ClosedLoop, Implementation};
 
@@ -47,17 +44,6 @@ pub struct Certification {
     pub nominal: Vec<(String, Vec<(f64, DiscreteCertificate)>)>,
 }
 
-fn kept_a(
-    flat: &ClosedLoop,
-    imp: &Implementation,
-    op: &OperatingPoint,
-    at: crate::analysis::sampled::ModeAt,
-) -> Option<DMatrix<f64>> {
-    let w0 = sampled_point(flat, imp, op, at).ok()?;
-    let parts = sampled_parts(flat, imp, op, &w0, at).ok()?;
-    Some(kept_matrix(&discrete_model(&parts, imp.sample_period, imp.delay_samples).0).1)
-}
-
 impl Problem<'_> {
     /// Certifies the candidate at `values` over `points` instants of the path and the box.
     pub fn certify(&self, values: &[f64], points: usize) -> Result<Certification, String> {
@@ -86,7 +72,10 @@ impl Problem<'_> {
                     .iter()
                     .map(|(flat, pts)| {
                         imps.iter()
-                            .map(|i| i.as_ref().and_then(|i| kept_a(flat, i, &pts[k], *at)))
+                            .map(|i| {
+                                i.as_ref()
+                                    .and_then(|i| kept_discrete(flat, i, &pts[k], *at).ok())
+                            })
                             .collect()
                     })
                     .collect();

@@ -139,6 +139,20 @@ pub struct Problem<'a> {
     pub lag_limit: Option<f64>,
 }
 
+/// The max |z| a bound on it counts for a point (`None`: not counted). A held torque at its
+/// limit leaves no feedback through that joint, the linearisation an open loop: out of contact
+/// that is the approach at full torque, which the simulated runs judge (saturation, divergence),
+/// so it is not counted; while cutting it fails, as max |z| = 2 at least, so the search moves
+/// away. A radius that could not be computed (NaN) counts as unstable.
+fn counted_radius(radius: f64, saturated: bool, out_of_contact: bool) -> Option<f64> {
+    match (saturated, out_of_contact) {
+        (true, true) => None,
+        (true, false) => Some(radius.max(2.0)),
+        _ if radius.is_nan() => Some(f64::INFINITY),
+        _ => Some(radius),
+    }
+}
+
 /// The tangential lag allowed: twice the scenario's own gains' largest |e_t| on the flat edge
 /// after the transient, or 1 mm if that is more.
 pub fn lag_limit(own_lag: f64) -> f64 {
@@ -268,20 +282,9 @@ impl Problem<'_> {
                 for ((name, _), r) in modes.iter().zip(&radii) {
                     let out_of_contact = name.ends_with("out_of_contact");
                     for (k, &(rk, saturated)) in r.iter().enumerate() {
-                        // A held torque at its limit: no feedback through that joint, the
-                        // linearisation an open loop. Out of contact that is the approach at full
-                        // torque, which the simulated runs judge (saturation, divergence); while
-                        // cutting it fails, and counts as max |z| = 2 so the search moves away.
-                        if saturated && out_of_contact {
+                        let Some(rk) = counted_radius(rk, saturated, out_of_contact) else {
                             saturated_out += 1;
                             continue;
-                        }
-                        let rk = if saturated {
-                            rk.max(2.0)
-                        } else if rk.is_nan() {
-                            f64::INFINITY
-                        } else {
-                            rk
                         };
                         if rk > worst.0 {
                             worst = (
@@ -387,11 +390,10 @@ impl Problem<'_> {
         for (name, at) in modes {
             for op in points {
                 let op2 = rebalanced(flat, &changed, op, at.branch, at.gain_mode);
-                let r = match radius_saturation_with(&changed, imp, &op2, *at) {
-                    Ok((_, true)) if name.ends_with("out_of_contact") => continue,
-                    Ok((r, true)) => r.max(2.0),
-                    Ok((r, false)) => r,
-                    Err(_) => f64::INFINITY,
+                let (r, saturated) = radius_saturation_with(&changed, imp, &op2, *at)
+                    .unwrap_or((f64::INFINITY, false));
+                let Some(r) = counted_radius(r, saturated, name.ends_with("out_of_contact")) else {
+                    continue;
                 };
                 if r > worst.0 {
                     worst = (

@@ -164,15 +164,8 @@ fn timed_out(reason: Option<&argmin::core::TerminationReason>) -> bool {
 }
 
 /// The boundary between a value where `stable` holds and one where it does not, by geometric
-/// bisection to a relative width `rel` (both > 0): the last value where it holds.
-pub fn boundary(stable: &dyn Fn(f64) -> bool, mut good: f64, mut bad: f64, rel: f64) -> f64 {
-    while (bad / good).ln().abs() > rel {
-        let mid = (good * bad).sqrt();
-        if stable(mid) {
-            good = mid;
-        } else {
-            bad = mid;
-        }
-    }
-    good
+/// bisection to a relative width `rel` (both > 0): the last value where it holds (the sampled
+/// analysis' own bisection, [`crate::analysis::sampled::bisect`]).
+pub fn boundary(stable: &dyn Fn(f64) -> bool, good: f64, bad: f64, rel: f64) -> f64 {
+    crate::analysis::sampled::bisect(&mut |x| stable(x), good, bad, rel)
 }

@@ -86,18 +86,23 @@ fn scan(start: f64, step: f64, n: usize, stable: &mut dyn FnMut(f64) -> bool) ->
             good = x;
             continue;
         }
-        let mut bad = x;
-        while (bad / good).ln().abs() > 1e-3 {
-            let mid = (good * bad).sqrt();
-            if stable(mid) {
-                good = mid;
-            } else {
-                bad = mid;
-            }
-        }
-        return Limit::Found(good);
+        return Limit::Found(bisect(stable, good, x, 1e-3));
     }
     Limit::BeyondRange(good)
+}
+
+/// The boundary between `good`, where `stable` holds, and `bad`, where it does not, by geometric
+/// bisection to a relative width `rel` (|ln(bad/good)| ≤ rel): the last value where it holds.
+pub fn bisect(stable: &mut dyn FnMut(f64) -> bool, mut good: f64, mut bad: f64, rel: f64) -> f64 {
+    while (bad / good).ln().abs() > rel {
+        let mid = (good * bad).sqrt();
+        if stable(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    good
 }
 
 /// The largest stable sample period (s) with `delay` samples of delay, scanned from 10 µs up
@@ -278,6 +283,19 @@ pub fn radius_saturation_with(
         radius(&parts, imp.sample_period, imp.delay_samples),
         saturated,
     ))
+}
+
+/// A_d of the implementation at the operating point in a mode, on its kept states
+/// (exponential route).
+pub fn kept_discrete(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    op: &OperatingPoint,
+    at: ModeAt,
+) -> Result<DMatrix<f64>, SampledError> {
+    let w0 = sampled_point(cl, imp, op, at)?;
+    let parts = sampled_parts(cl, imp, op, &w0, at)?;
+    Ok(kept_matrix(&discrete_model(&parts, imp.sample_period, imp.delay_samples).0).1)
 }
 
 /// max |z| of the implementation at the operating point in a mode (exponential route).

@@ -36,9 +36,9 @@ pub use layout::{
     sampled_names, ModeAt, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,
 };
 pub use limits::{
-    cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, radius,
-    radius_saturation_with, radius_with, sampled_class, stable_with, Band, Limit, CUTOFF_RANGE,
-    PERIOD_RANGE, STABLE_MARGIN,
+    bisect, cutoff_bands, is_stable, kept_discrete, kept_matrix, largest_period,
+    model_error_margin, period_bands, radius, radius_saturation_with, radius_with, sampled_class,
+    stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
 };
 pub use margin::{reference_implementation, sampling_margin};
 pub use noise::{discrete_lyapunov, noise_at, noise_gain, output_rows, NoiseGain};

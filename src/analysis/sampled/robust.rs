@@ -7,11 +7,9 @@ use nalgebra::DMatrix;
 use num_rational::BigRational;
 use serde::Serialize;
 
-use super::discretise::{discrete_model, sampled_parts};
 use super::layout::ModeAt;
-use super::limits::{is_stable, kept_matrix};
+use super::limits::{is_stable, kept_discrete};
 use super::noise::discrete_lyapunov;
-use super::period::sampled_point;
 use super::poles::spectral_radius;
 use crate::analysis::exact::{decreases, DiscreteCertificate};
 use crate::analysis::exact::{rat, rat_rows, round_bits};
@@ -138,13 +136,7 @@ pub fn robust_box_at(
                 gain_mode,
                 branch: branch.1,
             };
-            let a = sampled_point(flat, &trial, op, at).and_then(|w0| {
-                sampled_parts(flat, &trial, op, &w0, at).map(|parts| {
-                    kept_matrix(&discrete_model(&parts, trial.sample_period, trial.delay_samples).0)
-                        .1
-                })
-            });
-            grid[il][ie] = a.ok();
+            grid[il][ie] = kept_discrete(flat, &trial, op, at).ok();
         }
     }
     robust_over_grid(branch.0.to_string(), model_error, lambda_factor, &grid)
