@@ -4,8 +4,9 @@
 
 use super::StudyError;
 use crate::analysis::sampled::{
-    assess_sampled, reference_implementation, sampling_margin, simulated_noise,
-    DiscreteCertificate, SampledAnalysis, SimulatedNoise,
+    along_path, assess_sampled, default_path_start, path_times, reference_implementation,
+    sampling_margin, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
+    PATH_POINTS,
 };
 use crate::analysis::stability::{assess, Analysis, Certificates};
 use crate::analysis::AnalysisError;
@@ -46,9 +47,18 @@ pub fn analyze_sampled(
     imp: &Implementation,
     t: f64,
 ) -> Result<SampledResult, StudyError> {
-    let (analysis, certificates) =
+    let (mut analysis, certificates) =
         assess_sampled(sc.name(), sc.closed_loop(), imp, sc.options(), sc.x0(), t)
             .map_err(analysis_error(sc))?;
+    let t_end = sc.options().t_end;
+    analysis.along_path = along_path(
+        sc.closed_loop(),
+        imp,
+        sc.options(),
+        sc.x0(),
+        &path_times(default_path_start(t_end), t_end, PATH_POINTS),
+    )
+    .ok();
     let cutting_stable = analysis
         .modes
         .iter()

@@ -84,8 +84,9 @@ pub struct SampledAnalysis {
     /// Robust stability over p̂ error ±[`BOX_MODEL_ERROR`] × Λm ×/÷ [`BOX_LAMBDA_FACTOR`], per
     /// gain mode and cutting branch.
     pub robust: Vec<RobustBox>,
-    /// Every mode at [`PATH_POINTS`] instants of the path, not only at the operating point
-    /// (`None` if the flat-edge run to them failed).
+    /// Every mode at [`PATH_POINTS`] instants of the path, not only at the operating point:
+    /// filled by `deburr analyze` (`study::analyze_sampled`, [`super::along_path`]); `None` where
+    /// not asked for (the verdict's sampling margin) or the flat-edge run to them failed.
     pub along_path: Option<super::path::AlongPath>,
 }
 
@@ -197,18 +198,6 @@ pub fn assess_sampled(
         },
     );
     let analysed = analysed?;
-    let along_path = super::path::along_path(
-        cl,
-        imp,
-        opts,
-        x0,
-        &super::path::path_times(
-            super::path::default_path_start(opts.t_end),
-            opts.t_end,
-            PATH_POINTS,
-        ),
-    )
-    .ok();
     let mut modes = Vec::new();
     let mut certs = Vec::new();
     for (report, cert) in analysed {
@@ -224,7 +213,7 @@ pub fn assess_sampled(
             operating_point: op,
             modes,
             robust,
-            along_path,
+            along_path: None,
         },
         certs,
     ))
