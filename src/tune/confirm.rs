@@ -57,7 +57,7 @@ impl Simulated {
     }
 }
 
-fn rms_about(trace: &Trace, t0: f64, f: impl Fn(&crate::sim::Sample) -> f64) -> f64 {
+pub(super) fn rms_after(trace: &Trace, t0: f64, f: impl Fn(&crate::sim::Sample) -> f64) -> f64 {
     let w: Vec<f64> = trace.samples.iter().filter(|s| s.t >= t0).map(f).collect();
     (w.iter().map(|x| x * x).sum::<f64>() / w.len().max(1) as f64).sqrt()
 }
@@ -131,7 +131,7 @@ impl Problem<'_> {
                         seed,
                         rms_e_n_m: s.e_n.rms,
                         mean_e_n_m: s.e_n.mean,
-                        rms_force_error_n: rms_about(&trace, sc.transient(), |x| x.f_n - fd),
+                        rms_force_error_n: rms_after(&trace, sc.transient(), |x| x.f_n - fd),
                         mean_f_n_n: s.f_n.mean,
                         peak_f_n_n: s.f_n.max,
                         peak_torque_use,

@@ -6,11 +6,12 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::confirm::saturated_after;
-use super::settings::{Objective, TuneSettings};
+use super::confirm::{rms_after, saturated_after};
+use super::predict::Prediction;
+use super::settings::TuneSettings;
 use super::space::{Space, Target};
 use crate::analysis::sampled::{
-    is_stable, mode_list, noise_at, path_times, radius_saturation_with, saturation_along, ModeAt,
+    is_stable, mode_list, path_times, radius_saturation_with, saturation_along, ModeAt,
 };
 use crate::analysis::stability::{grid_attempts, operating_points, rebalanced, OperatingPoint};
 use crate::control::Controller;
@@ -75,30 +76,12 @@ impl Constraint {
     }
 }
 
-/// The objective the linear analysis predicts: the flat-edge run's errors after the transient
-/// (the burrs' mean height, no burrs) with the stationary noise RMS of the sampled loop added in
-/// quadrature.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Prediction {
-    /// RMS e_n, m.
-    pub rms_e_n_m: f64,
-    /// RMS (F_n − F_d), N.
-    pub rms_force_error_n: f64,
-}
-
-impl Prediction {
-    /// The objective's value, relative to `reference` for the weighted sum.
-    pub fn objective(&self, objective: Objective, reference: &Prediction) -> f64 {
-        match objective {
-            Objective::Contour => self.rms_e_n_m,
-            Objective::Force => self.rms_force_error_n,
-            Objective::Weighted { contour_weight } => {
-                contour_weight * self.rms_e_n_m / reference.rms_e_n_m.max(1e-12)
-                    + (1.0 - contour_weight) * self.rms_force_error_n
-                        / reference.rms_force_error_n.max(1e-12)
-            }
-        }
-    }
+/// When [`Problem::evaluate_with`] predicts the objective (a digital run and the burrs'
+/// response, the dearest part of an evaluation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Predict {
+    Always,
+    WhereFeasible,
 }
 
 /// A candidate's constraints and prediction; `failure` where no answer could be computed (a run
@@ -110,6 +93,9 @@ pub struct Evaluation {
     pub prediction: Option<Prediction>,
     /// The largest |e_t| after the transient on the nominal flat edge, m.
     pub lag_m: Option<f64>,
+    /// RMS e_n (m) and RMS (F_n − F_d) (N) after the transient of the continuous loop on the
+    /// nominal flat edge: the objective's scale where the prediction could not be made.
+    pub continuous_errors: Option<(f64, f64)>,
     pub failure: Option<String>,
 }
 
@@ -137,6 +123,9 @@ pub struct Problem<'a> {
     /// objective is one axis, and the tune must not buy it with the other ([`lag_limit`]);
     /// `None` for the scenario's own gains, which set it.
     pub lag_limit: Option<f64>,
+    /// The edges of the burr seeds the prediction and the confirmation run
+    /// ([`super::predict::seed_edges`]).
+    pub edges: Vec<crate::model::edge::Edge>,
 }
 
 /// The max |z| a bound on it counts for a point (`None`: not counted). A held torque at its
@@ -183,6 +172,7 @@ impl<'a> Problem<'a> {
             settings,
             anti_windup_time: None,
             lag_limit: None,
+            edges: super::predict::seed_edges(scenario, settings.seeds),
         }
     }
 }
@@ -252,14 +242,22 @@ impl Problem<'_> {
     }
 
     /// The candidate at `values` with a path family of `points` instants: every constraint the
-    /// linear analysis decides, and the prediction.
+    /// linear analysis decides, and the prediction where they are all met (the search's cost of
+    /// an infeasible candidate is its violation alone).
     pub fn evaluate(&self, values: &[f64], points: usize) -> Evaluation {
+        self.evaluate_with(values, points, Predict::WhereFeasible)
+    }
+
+    /// [`Problem::evaluate`], predicting the objective always or only where the linear
+    /// constraints are met.
+    pub fn evaluate_with(&self, values: &[f64], points: usize, predict: Predict) -> Evaluation {
         let (cl, imp) = self.candidate(values);
         let mut ev = Evaluation {
             values: values.to_vec(),
             constraints: Vec::new(),
             prediction: None,
             lag_m: None,
+            continuous_errors: None,
             failure: None,
         };
         let families = match self.families(&cl, points) {
@@ -345,7 +343,17 @@ impl Problem<'_> {
         };
         ev.constraints
             .push(self.gain_margin(&nominal.flat, &imp, &nominal.points, &modes));
-        ev.prediction = Some(self.predict(&nominal.flat, &imp, &nominal.points, &nominal.trace));
+        let fd = cl.controller().desired_force(0)[0];
+        ev.continuous_errors = Some((
+            rms_after(&nominal.trace, t0, |s| s.e_n),
+            rms_after(&nominal.trace, t0, |s| s.f_n - fd),
+        ));
+        if predict == Predict::Always || ev.constraints.iter().all(Constraint::met) {
+            match self.predict(&nominal.flat, &imp, &nominal.points, &nominal.trace) {
+                Ok(p) => ev.prediction = Some(p),
+                Err(e) => ev.failure = Some(format!("the prediction: {e}")),
+            }
+        }
         let lag = nominal
             .trace
             .samples
@@ -498,42 +506,6 @@ impl Problem<'_> {
                 .settings
                 .margin_for(imp.sample_period, self.scenario.options().t_end),
             worst_at: worst.1,
-        }
-    }
-
-    /// RMS e_n and RMS (F_n − F_d) of the flat-edge run after the transient, with the sampled
-    /// loop's stationary noise RMS (the mean variance over the instants, while plunging) added in
-    /// quadrature.
-    fn predict(
-        &self,
-        flat: &ClosedLoop,
-        imp: &Implementation,
-        points: &[OperatingPoint],
-        trace: &Trace,
-    ) -> Prediction {
-        let t0 = self.scenario.transient();
-        let fd = flat.controller().desired_force(0)[0];
-        let window: Vec<_> = trace.samples.iter().filter(|s| s.t >= t0).collect();
-        let n = window.len().max(1) as f64;
-        let ms_e = window.iter().map(|s| s.e_n * s.e_n).sum::<f64>() / n;
-        let ms_f = window.iter().map(|s| (s.f_n - fd).powi(2)).sum::<f64>() / n;
-        let (mut ve, mut vf) = (0.0, 0.0);
-        if imp.noise.is_some() {
-            let at = ModeAt {
-                gain_mode: 0,
-                branch: crate::model::grinding::Branch::PLUNGING,
-            };
-            let gains: Vec<_> = points
-                .iter()
-                .filter_map(|op| noise_at(flat, imp, op, at))
-                .collect();
-            let m = gains.len().max(1) as f64;
-            ve = gains.iter().map(|g| g.e_n_rms_m.powi(2)).sum::<f64>() / m;
-            vf = gains.iter().map(|g| g.f_n_rms_n.powi(2)).sum::<f64>() / m;
-        }
-        Prediction {
-            rms_e_n_m: (ms_e + ve).sqrt(),
-            rms_force_error_n: (ms_f + vf).sqrt(),
         }
     }
 }

@@ -13,6 +13,7 @@
 mod certify;
 mod confirm;
 mod evaluate;
+mod predict;
 mod report;
 mod search;
 mod settings;
@@ -22,7 +23,8 @@ use std::sync::Mutex;
 
 pub use certify::{Certification, PointCertificate};
 pub use confirm::{SeedRun, Simulated};
-pub use evaluate::{Constraint, Evaluation, GainMarginDb, Prediction, Problem};
+pub use evaluate::{Constraint, Evaluation, GainMarginDb, Predict, Problem};
+pub use predict::{objective_of, seed_edges, Prediction};
 pub use report::{figures, markdown, tuned_file};
 pub use search::{boundary, evaluations_bound, minimise, Cost, Found, SearchSettings};
 pub use settings::{
@@ -103,13 +105,16 @@ pub enum Progress {
 
 /// The penalised cost of one evaluation: a failure 10⁶; an infeasible point 10³ (1 + its
 /// violation); a feasible one its objective relative to `reference` (the start's: ≈ 1).
-fn penalised(ev: &Evaluation, objective: Objective, reference: &Prediction) -> f64 {
-    match (&ev.failure, ev.prediction) {
-        (Some(_), _) | (None, None) => 1e6,
-        (None, Some(p)) if ev.feasible() => {
-            let own = reference.objective(objective, reference).max(1e-300);
-            p.objective(objective, reference) / own
+fn penalised(ev: &Evaluation, objective: Objective, reference: (f64, f64)) -> f64 {
+    if ev.failure.is_some() {
+        return 1e6;
+    }
+    match ev.prediction {
+        Some(p) if ev.feasible() => {
+            let own = objective_of(objective, reference, reference).max(1e-300);
+            objective_of(objective, (p.rms_e_n_m, p.rms_force_error_n), reference) / own
         }
+        _ if ev.feasible() => 1e6,
         _ => 1e3 * (1.0 + ev.violation()),
     }
 }
@@ -157,23 +162,31 @@ pub fn tune(
     let own = Problem::new(sc, imp, &space, settings);
     let start_values = space.values(&space.start());
     progress(Progress::Stage("the scenario's own gains"));
-    let start_eval = own.evaluate(&start_values, settings.search_points);
+    let start_eval = own.evaluate_with(&start_values, settings.search_points, Predict::Always);
     let problem = Problem {
         anti_windup_time: settings.anti_windup_time,
         lag_limit: start_eval.lag_m.map(evaluate::lag_limit),
+        edges: own.edges.clone(),
         ..own
     };
-    let Some(reference) = start_eval.prediction else {
-        return Err(TuneError::Start {
-            scenario: sc.name().into(),
-            reason: start_eval.failure.unwrap_or_default(),
-        });
+    // The objective's scale: the own gains' prediction, or where their digital run fails (gains
+    // that do not survive the implementation, the reason to tune) their continuous flat-edge
+    // errors.
+    let reference = match (start_eval.prediction, start_eval.continuous_errors) {
+        (Some(p), _) => (p.rms_e_n_m, p.rms_force_error_n),
+        (None, Some(c)) => c,
+        (None, None) => {
+            return Err(TuneError::Start {
+                scenario: sc.name().into(),
+                reason: start_eval.failure.unwrap_or_default(),
+            })
+        }
     };
     let seen: Mutex<Vec<(Vec<f64>, f64)>> = Mutex::new(Vec::new());
     let cost = |x: &[f64]| {
         let values = space.values(x);
         let ev = problem.evaluate(&values, settings.search_points);
-        let c = penalised(&ev, settings.objective, &reference);
+        let c = penalised(&ev, settings.objective, reference);
         seen.lock().expect("not poisoned").push((values, c));
         c
     };
@@ -208,7 +221,7 @@ pub fn tune(
     };
     let start = Candidate {
         values: start_values.clone(),
-        evaluation: own.evaluate(&start_values, settings.certify_points),
+        evaluation: own.evaluate_with(&start_values, settings.certify_points, Predict::Always),
         simulated: own.simulate(&start_values, settings.seeds),
     };
     // The best candidates by the prediction, each confirmed along the dense path and simulated;
@@ -239,16 +252,13 @@ pub fn tune(
             simulated,
         });
     }
-    let reference = Prediction {
-        rms_e_n_m: start.simulated.rms_e_n_m,
-        rms_force_error_n: start.simulated.rms_force_error_n,
-    };
+    let simulated_reference = (start.simulated.rms_e_n_m, start.simulated.rms_force_error_n);
     let simulated_objective = |c: &Candidate| {
-        Prediction {
-            rms_e_n_m: c.simulated.rms_e_n_m,
-            rms_force_error_n: c.simulated.rms_force_error_n,
-        }
-        .objective(settings.objective, &reference)
+        objective_of(
+            settings.objective,
+            (c.simulated.rms_e_n_m, c.simulated.rms_force_error_n),
+            simulated_reference,
+        )
     };
     let result = confirmed
         .into_iter()

@@ -140,7 +140,11 @@ pub fn tuned_file(
     Ok(header + &doc.to_string())
 }
 
+/// x (m) in µm; "—" where there is no value (a prediction that could not be made).
 fn um(x: f64) -> String {
+    if x.is_nan() {
+        return "—".into();
+    }
     format!("{} µm", Sig(x * 1e6, 4))
 }
 
@@ -254,9 +258,21 @@ pub fn markdown(t: &Tuning, imp_text: &str, command: &str, tuned_file: &str) -> 
     };
     let r = t.result.as_ref();
     s += &format!(
-        "| RMS e_n, predicted (flat edge + noise) | {} | {} |\n",
+        "| RMS e_n, predicted | {} | {} |\n",
         um(p(&t.start, |x| x.rms_e_n_m)),
         r.map_or("—".into(), |r| um(p(r, |x| x.rms_e_n_m)))
+    );
+    s += &format!(
+        "| … of which: flat edge (digital) / burrs / noise | {} / {} / {} | {} |\n",
+        um(p(&t.start, |x| x.flat_rms_e_n_m)),
+        um(p(&t.start, |x| x.burr_rms_e_n_m)),
+        um(p(&t.start, |x| x.noise_rms_e_n_m)),
+        r.map_or("—".into(), |r| format!(
+            "{} / {} / {}",
+            um(p(r, |x| x.flat_rms_e_n_m)),
+            um(p(r, |x| x.burr_rms_e_n_m)),
+            um(p(r, |x| x.noise_rms_e_n_m))
+        ))
     );
     s += &format!(
         "| RMS e_n, simulated (mean over seeds) | {} | {} |\n",
@@ -288,8 +304,14 @@ pub fn markdown(t: &Tuning, imp_text: &str, command: &str, tuned_file: &str) -> 
             Sig(r.simulated.peak_f_n_n / KGF, 4)
         ))
     );
-    s += "\nThe prediction leaves out the burrs (a flat edge at their mean height); the \
-          simulation has them.\n";
+    if let Some(why) = t.start.evaluation.failure.as_deref() {
+        s += &format!("\nThe scenario's gains could not be predicted: {why}.\n");
+    }
+    s += "\nThe prediction: the digital loop on the flat edge without noise, plus the burrs' \
+          response through the sampled loop linearised along the path (the plunge damper's \
+          describing function and its rectified mean), plus the noise's stationary RMS \
+          (docs/tuning.md, \"Objective\"). The simulation is the digital loop on each seed's \
+          rough edge with noise.\n";
     if !t.gain_margins.is_empty() {
         s += "\n## Gain margins of the result\n\nEach tuned gain scaled alone until the sampled loop \
               (nominal box point, every instant and mode) loses stability, searched to ×/÷ 100.\n\n\

@@ -16,6 +16,7 @@ mod closed_loop;
 mod controllers;
 mod deployment_table;
 mod digital_loop;
+mod edge_response;
 mod estimation;
 mod force_law_variants;
 mod friction_models;

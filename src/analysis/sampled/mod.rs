@@ -12,6 +12,7 @@
 
 mod assess;
 mod discretise;
+mod edge_response;
 mod layout;
 mod limits;
 mod margin;
@@ -31,6 +32,10 @@ pub use assess::{
 };
 pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
+};
+pub use edge_response::{
+    burr_response, edge_model, edge_model_mixed, edge_place, edge_response, BranchModel, EdgeModel,
+    EdgeResponse, HEIGHT_STEP,
 };
 pub use layout::{
     sampled_names, ModeAt, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,

@@ -47,6 +47,43 @@ pub fn discrete_lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Option<DMatrix<f
     }))
 }
 
+/// F_n of (2.17) (N) at time t (s) and the joint state (q, q̇) (rad, rad/s) under zero torque,
+/// on `branch`: the rigid tool's, or with a wrist the wheel's at the offset (δ, δ̇) beyond the
+/// flange (m, m/s, reference frame).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn normal_force<T: crate::model::scalar::Scalar>(
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    t: f64,
+    q: &Vector2<T>,
+    qd: &Vector2<T>,
+    d: &Vector2<T>,
+    dd: &Vector2<T>,
+    branch: crate::model::grinding::Branch,
+) -> T {
+    match &imp.wrist {
+        None => {
+            cl.plant_response(t, q, qd, &Vector2::zeros(), [false; 2], Some(branch))
+                .f[0]
+        }
+        Some(wr) => {
+            cl.plant_response_wrist(
+                t,
+                wr,
+                q,
+                qd,
+                d,
+                dd,
+                &Vector2::zeros(),
+                [false; 2],
+                Some(branch),
+            )
+            .0
+            .f[0]
+        }
+    }
+}
+
 /// The output rows on w: e_n = n_d − n of the tool, so ∂e_n/∂w = −e_(W_X) (with a wrist, the
 /// wheel's n, δ beyond the flange, by dual numbers); F_n of (2.17) at the sample, by dual numbers through the plant's response at
 /// the joint state of (X, Ẋ) (with a wrist, at the wheel's offset (δ, δ̇)).
@@ -78,27 +115,7 @@ pub fn output_rows(
     );
     let (q, qd) =
         joint_state(cl, [op.state[0], op.state[1]], &x, &xd).map_err(|_| SampledError::Singular)?;
-    let f = match &imp.wrist {
-        None => {
-            cl.plant_response(op.t, &q, &qd, &Vector2::zeros(), [false; 2], Some(branch))
-                .f[0]
-        }
-        Some(wr) => {
-            cl.plant_response_wrist(
-                op.t,
-                wr,
-                &q,
-                &qd,
-                &d,
-                &dd,
-                &Vector2::zeros(),
-                [false; 2],
-                Some(branch),
-            )
-            .0
-            .f[0]
-        }
-    };
+    let f = normal_force(cl, imp, op.t, &q, &qd, &d, &dd, branch);
     let mut f_n = DVector::zeros(SAMPLED);
     let cols = [W_X, W_X + 1, W_XD, W_XD + 1, W_D, W_D + 1, W_D + 2, W_D + 3];
     for (j, &col) in cols.iter().enumerate() {
