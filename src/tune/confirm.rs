@@ -1,6 +1,6 @@
 //! The final candidates simulated (docs/tuning.md, "Confirmation"): the digital loop of the
 //! implementation on the scenario's own rough edge, over burr seeds 1…N with the noise seeded
-//! alike; the objective as simulated, and the constraints only a run decides (the force limit,
+//! alike (the edges the prediction uses); the objective as simulated, and the constraints only a run decides (the force limit,
 //! saturation, divergence).
 
 use rayon::prelude::*;
@@ -9,9 +9,7 @@ use serde::Serialize;
 use super::evaluate::{Constraint, Problem};
 use crate::analysis::Summary;
 use crate::model::robot::Manipulator;
-use crate::scenario::Scenario;
 use crate::sim::{simulate, Trace};
-use crate::sweep::seeds::with_burr_seed;
 
 /// One seed's run through the digital loop.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -79,8 +77,7 @@ impl Problem<'_> {
     pub fn simulate(&self, values: &[f64], seeds: usize) -> Simulated {
         let sc = self.scenario;
         let (cl, imp) = self.candidate(values);
-        let text = sc.source_text();
-        let random = with_burr_seed(text, 1).is_some() || imp.noise.is_some();
+        let random = self.edges.len() > 1 || imp.noise.is_some();
         let seeds: Vec<u64> = (1..=if random { seeds as u64 } else { 1 }).collect();
         let limits = cl.arm().torque_limits();
         let fd = cl.controller().desired_force(0)[0];
@@ -103,11 +100,10 @@ impl Problem<'_> {
                         None,
                     )
                 };
-                let edge = match with_burr_seed(text, seed) {
-                    Some(t) => match Scenario::from_toml(&t, sc.origin(), sc.dir()) {
-                        Ok(s) => s.closed_loop().edge().clone(),
-                        Err(e) => return failed(e.to_string()),
-                    },
+                // Seed k's edge ([`super::predict::seed_edges`]); a scenario without random
+                // burrs has its own edge for every noise seed.
+                let edge = match self.edges.get(seed as usize - 1).or(self.edges.first()) {
+                    Some(e) => e.clone(),
                     None => cl.edge().clone(),
                 };
                 let mut i = imp.clone();

@@ -76,6 +76,9 @@ impl Constraint {
     }
 }
 
+/// Steps a side of the gain-margin grid at the result ([`Problem::gain_margin`]).
+pub const GAIN_MARGIN_STEPS: usize = 4;
+
 /// When [`Problem::evaluate_with`] predicts the objective (a digital run and the burrs'
 /// response, the dearest part of an evaluation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -268,6 +271,13 @@ impl Problem<'_> {
             }
         };
         let modes = mode_list(cl.controller().mode_names());
+        // The gain margin on a grid inside its range at the result's density, at its ends in
+        // the search ([`Problem::gain_margin`]).
+        let steps = if points >= self.settings.certify_points {
+            GAIN_MARGIN_STEPS
+        } else {
+            1
+        };
         // Stability over the path × box × modes.
         let mut worst = (f64::NEG_INFINITY, String::new());
         let mut saturated_out = 0usize;
@@ -342,7 +352,7 @@ impl Problem<'_> {
             return ev;
         };
         ev.constraints
-            .push(self.gain_margin(&nominal.flat, &imp, &nominal.points, &modes));
+            .push(self.gain_margin(&nominal.flat, &imp, &nominal.points, &modes, steps));
         let fd = cl.controller().desired_force(0)[0];
         ev.continuous_errors = Some((
             rms_after(&nominal.trace, t0, |s| s.e_n),
@@ -460,15 +470,19 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Each tuned gain × and ÷ the margin factor alone, at the nominal box point, every instant
-    /// and mode: the largest max |z| (the operating point kept, its integrator rebalanced as the
-    /// critical-gain search does). Limit: Schur stability.
+    /// Each tuned gain scaled alone by g^(j/steps) and g^(−j/steps), j = 1…`steps`, g the margin
+    /// factor, at the nominal box point, every instant and mode: the largest max |z| (the
+    /// operating point kept, its integrator rebalanced as the critical-gain search does). Limit:
+    /// Schur stability. The search checks the ends (`steps` 1); the result the whole range on
+    /// a grid of four steps a side (`steps` 4: 1.5 dB apart at 6 dB), so that a band of
+    /// instability inside the range is not missed.
     fn gain_margin(
         &self,
         flat: &ClosedLoop,
         imp: &Implementation,
         points: &[OperatingPoint],
         modes: &[(String, ModeAt)],
+        steps: usize,
     ) -> Constraint {
         let g = self.settings.gain_margin_factor();
         let jobs: Vec<(usize, f64)> = self
@@ -477,7 +491,12 @@ impl Problem<'_> {
             .iter()
             .enumerate()
             .filter(|(_, v)| matches!(v.target, Target::Gain { .. }))
-            .flat_map(|(k, _)| [(k, g), (k, 1.0 / g)])
+            .flat_map(|(k, _)| {
+                (1..=steps).flat_map(move |j| {
+                    let f = g.powf(j as f64 / steps as f64);
+                    [(k, f), (k, 1.0 / f)]
+                })
+            })
             .collect();
         let results: Vec<(f64, String)> = jobs
             .par_iter()
@@ -496,12 +515,23 @@ impl Problem<'_> {
         Constraint {
             name: "gain_margin",
             what: format!(
-                "max |z| with any one tuned gain ×/÷ {:.3} ({} dB), the path's instants, every mode",
-                g, self.settings.gain_margin_db
+                "max |z| with any one tuned gain scaled within ×/÷ {:.3} ({} dB{}), the path's \
+                 instants, every mode",
+                g,
+                self.settings.gain_margin_db,
+                if steps > 1 {
+                    format!(", {steps} steps a side")
+                } else {
+                    ", at the ends".to_string()
+                }
             ),
             value: worst.0,
             limit,
-            margin: if is_stable(worst.0) { limit - worst.0 } else { (limit - worst.0).min(-1e-12) },
+            margin: if is_stable(worst.0) {
+                limit - worst.0
+            } else {
+                (limit - worst.0).min(-1e-12)
+            },
             scale: self
                 .settings
                 .margin_for(imp.sample_period, self.scenario.options().t_end),

@@ -152,9 +152,17 @@ impl Space {
                 "has no tunable gain (every gain is zero or derived)",
             ));
         }
+        // A sensor's filter is the loop's anti-aliasing filter: above the Nyquist frequency
+        // 1/(2T) it filters nothing the sampling would alias, and its fast poles make every
+        // digital run stiff. Its default upper bound is the lower of ×bound_factor and Nyquist
+        // (or the scenario's own cut-off, if that is above it); `--bound` may say otherwise.
+        let nyquist = 0.5 / imp.sample_period;
         for v in &mut variables {
             v.lo = v.start / settings.bound_factor;
             v.hi = v.start * settings.bound_factor;
+            if v.target == Target::SensorCutoff {
+                v.hi = v.hi.min(nyquist.max(v.start));
+            }
         }
         for (name, lo, hi) in &settings.bounds {
             let Some(v) = variables.iter_mut().find(|v| &v.name == name) else {
