@@ -27,6 +27,10 @@ pub struct Prediction {
     pub burr_rms_e_n_m: f64,
     /// The noise's stationary RMS of e_n, m.
     pub noise_rms_e_n_m: f64,
+    /// The path's instants whose describing-function loop is not stable, where the plunging
+    /// branch's linearisation stood in for the burrs' response, of `points`.
+    pub plunging_points: usize,
+    pub points: usize,
 }
 
 impl Prediction {
@@ -188,6 +192,8 @@ impl Problem<'_> {
             flat_rms_e_n_m: flat_ms_e.sqrt(),
             burr_rms_e_n_m: burr_e.iter().sum::<f64>() / k,
             noise_rms_e_n_m: ve.sqrt(),
+            plunging_points: models.iter().filter(|m| !m.describing).count(),
+            points: models.len(),
         })
     }
 }

@@ -7,6 +7,8 @@
 use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::discretise::{discrete_model, plant_task_rates, sampled_parts, van_loan, SampledParts};
+use super::limits::{is_stable, kept_matrix};
+use super::poles::spectral_radius;
 use super::layout::{ModeAt, PLANT_PART, SAMPLED, W_D, W_U, W_X, W_XD};
 use super::noise::{normal_force, output_rows};
 use super::period::sampled_point;
@@ -54,6 +56,10 @@ pub struct EdgeModel {
     /// The plunge damping b = ∂F_n/∂ṅ on the plunging branch less the retracting one's, N·s/m:
     /// the one-sided damper σ_n l b/Λm of (2.17).
     pub plunge_damping: f64,
+    /// Whether `model` is the describing function; `false` where that linear loop is not
+    /// Schur-stable (a mix of two stable loops need not be) and `model` is the plunging
+    /// branch's, the one the stability constraint certifies.
+    pub describing: bool,
 }
 
 /// The flat-edge loop `cl` with its layer raised by `dh` (m): more stock everywhere, as a burr
@@ -173,7 +179,8 @@ pub fn edge_model_mixed(
 /// linearisations, mixed in continuous time (proofs/sampled_edge_response.md). Switching
 /// between the two discrete branch models at the samples instead is not a model of the loop:
 /// the plunge damping's time constant (m/b ≈ 0.1 ms on the thesis' arm) is shorter than a
-/// sample, and the switched recursion diverges where the loop does not.
+/// sample, and the switched recursion diverges where the loop does not. Where the describing
+/// function's loop is not stable itself, the plunging branch stands in ([`EdgeModel::describing`]).
 pub fn edge_model(
     cl: &ClosedLoop,
     imp: &Implementation,
@@ -187,10 +194,21 @@ pub fn edge_model(
         gain_mode,
         &[(Branch::PLUNGING, 0.5), (Branch::RETRACTING, 0.5)],
     )?;
+    let plunge_damping = rows[0][W_XD] - rows[1][W_XD];
+    if is_stable(spectral_radius(&kept_matrix(&model.a).1)) {
+        return Ok(EdgeModel {
+            t: op.t,
+            model,
+            plunge_damping,
+            describing: true,
+        });
+    }
+    let (model, _) = edge_model_mixed(cl, imp, op, gain_mode, &[(Branch::PLUNGING, 1.0)])?;
     Ok(EdgeModel {
         t: op.t,
         model,
-        plunge_damping: rows[0][W_XD] - rows[1][W_XD],
+        plunge_damping,
+        describing: false,
     })
 }
 
