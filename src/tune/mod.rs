@@ -103,19 +103,26 @@ pub enum Progress {
     Stage(&'static str),
 }
 
-/// The penalised cost of one evaluation: a failure 10⁶; an infeasible point 10³ (1 + its
-/// violation); a feasible one its objective relative to `reference` (the start's: ≈ 1).
+/// The cost of a candidate that could not be evaluated (a run failed): above every infeasible
+/// one's, so that the search moves from failures toward violations and from those toward
+/// feasible points. (When failures cost less than a large violation, sim1 with a 200 Hz sensor
+/// drew the whole swarm into gains whose flat-edge runs fail.)
+pub const FAILED_COST: f64 = 1e15;
+
+/// The penalised cost of one evaluation: a failure [`FAILED_COST`]; an infeasible point
+/// 10³ (1 + its violation), at most FAILED_COST/10; a feasible one its objective relative to
+/// `reference` (the start's: ≈ 1).
 fn penalised(ev: &Evaluation, objective: Objective, reference: (f64, f64)) -> f64 {
     if ev.failure.is_some() {
-        return 1e6;
+        return FAILED_COST;
     }
     match ev.prediction {
         Some(p) if ev.feasible() => {
             let own = objective_of(objective, reference, reference).max(1e-300);
             objective_of(objective, (p.rms_e_n_m, p.rms_force_error_n), reference) / own
         }
-        _ if ev.feasible() => 1e6,
-        _ => 1e3 * (1.0 + ev.violation()),
+        _ if ev.feasible() => FAILED_COST,
+        _ => (1e3 * (1.0 + ev.violation())).min(0.1 * FAILED_COST),
     }
 }
 

@@ -7,11 +7,11 @@
 use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::discretise::{discrete_model, plant_task_rates, sampled_parts, van_loan, SampledParts};
-use super::limits::{is_stable, kept_matrix};
-use super::poles::spectral_radius;
 use super::layout::{ModeAt, PLANT_PART, SAMPLED, W_D, W_U, W_X, W_XD};
+use super::limits::{is_stable, kept_matrix};
 use super::noise::{normal_force, output_rows};
 use super::period::sampled_point;
+use super::poles::spectral_radius;
 use super::SampledError;
 use crate::analysis::stability::{joint_state, OperatingPoint};
 use crate::model::edge::Edge;
