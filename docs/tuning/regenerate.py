@@ -12,6 +12,7 @@ figures too); the table's rows go to stdout. Uses only the standard library.
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -50,9 +51,19 @@ def worst_radius(candidate):
     return float("nan"), "—"
 
 
+def tidy(text):
+    """A rejection's reason as `name = value > limit` (its description dropped), numbers to 6
+    significant digits, pipes escaped for the table."""
+    m = re.match(r"^(\w+): .*? = (-?[\d.e+-]+ > -?[\d.e+-]+)(.*)$", text)
+    if m:
+        text = f"{m.group(1)} = {m.group(2)}{m.group(3)}"
+    text = re.sub(r"-?\d+\.\d{7,}(e-?\d+)?", lambda m: f"{float(m.group(0)):.6g}", text)
+    return text.replace(" ()", "").replace("|", "\\|")
+
+
 def first_failure(rejected, closest):
     if rejected:
-        return rejected[0][1] if isinstance(rejected[0], list) else str(rejected[0])
+        return tidy(rejected[0][1] if isinstance(rejected[0], list) else str(rejected[0]))
     if closest:
         for c in closest["constraints"]:
             if c["margin"] < 0:
@@ -88,7 +99,7 @@ def row(name, label, d, seconds):
         ]
     else:
         cells += ["**none found**", "—", "—",
-                  "rejected: " + first_failure(d.get("rejected"), d.get("closest"))[:120]]
+                  "rejected: " + first_failure(d.get("rejected"), d.get("closest"))]
     cells.append(f"{seconds:.0f}")
     return "| " + " | ".join(cells) + " |"
 
@@ -107,7 +118,7 @@ def main():
                 )
                 seconds = time.monotonic() - t
                 d = json.loads((out / "tune.json").read_text())
-                md = (out / "tune.md").read_text()
+                md = (out / "tune.md").read_text().replace(str(out), "DIR")
                 if name == "sim1" and key == "ideal":
                     md = md.replace("(tune_e_n.svg)", "(sim1-ideal_e_n.svg)")
                     md = md.replace("(tune_f_n.svg)", "(sim1-ideal_f_n.svg)")
@@ -120,7 +131,7 @@ def main():
                 tuned = out / f"{name}-tuned.toml"
                 target = HERE / f"{name}-{key}.toml"
                 if tuned.exists():
-                    shutil.copy(tuned, target)
+                    target.write_text(tuned.read_text().replace(str(out), "DIR"))
                 elif target.exists():
                     target.unlink()
                 if name == "sim1" and key == "ideal":
