@@ -232,8 +232,8 @@ pub fn tune(
         simulated: own.simulate(&start_values, settings.seeds),
     };
     // The best candidates by the prediction, each confirmed along the dense path and simulated;
-    // of those that pass, the best by the simulated objective (the prediction leaves the burrs
-    // out, the simulation has them).
+    // of those that pass, the best by the simulated objective (the prediction's burrs are a
+    // describing function, the simulation has the loop itself).
     let mut rejected = Vec::new();
     let mut confirmed: Vec<Candidate> = Vec::new();
     for (values, _) in seen.into_iter().take(CONFIRMED_CANDIDATES) {
