@@ -11,6 +11,7 @@ figures too); the table's rows go to stdout. Uses only the standard library.
 """
 
 import json
+import math
 import os
 import re
 import shutil
@@ -89,7 +90,7 @@ def row(name, label, d, seconds):
         pred = res["evaluation"].get("prediction") or {}
         moved = sorted(
             zip(d["space"]["variables"], res["values"]),
-            key=lambda vv: -abs(__import__("math").log(vv[1] / vv[0]["start"])),
+            key=lambda vv: -abs(math.log(vv[1] / vv[0]["start"])),
         )[:3]
         cells += [
             f"{r1:.6f}",

@@ -133,6 +133,17 @@ impl Trace {
         }
     }
 
+    /// The sample nearest time t (s), the earlier of two equally near; `None` for an empty trace.
+    pub fn nearest(&self, t: f64) -> Option<&Sample> {
+        let s = &self.samples;
+        let k = s.partition_point(|x| x.t < t).min(s.len().checked_sub(1)?);
+        Some(if k > 0 && (t - s[k - 1].t) < (s[k].t - t) {
+            &s[k - 1]
+        } else {
+            &s[k]
+        })
+    }
+
     /// Each CSV column's (name, unit, meaning), in the order of [`Trace::to_csv`]'s fields
     /// (docs/recordings.md); the header is their names.
     pub const CSV_COLUMNS: [(&'static str, &'static str, &'static str); 22] = [

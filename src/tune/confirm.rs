@@ -1,7 +1,7 @@
 //! The final candidates simulated (docs/tuning.md, "Confirmation"): the digital loop of the
 //! implementation on the scenario's own rough edge, over burr seeds 1…N with the noise seeded
-//! alike (the edges the prediction uses); the objective as simulated, and the constraints only a run decides (the force limit,
-//! saturation, divergence).
+//! alike (the edges the prediction uses); the objective as simulated, and the constraints only a
+//! run decides (the force limit, saturation, divergence).
 
 use rayon::prelude::*;
 use serde::Serialize;

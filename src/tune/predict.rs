@@ -5,6 +5,7 @@
 
 use serde::Serialize;
 
+use super::confirm::rms_after;
 use super::evaluate::Problem;
 use super::settings::Objective;
 use crate::analysis::sampled::{burr_response, edge_model, edge_place, noise_at, ModeAt};
@@ -80,17 +81,6 @@ pub fn seed_edges(scenario: &Scenario, seeds: usize) -> Vec<Edge> {
     }
 }
 
-/// The sample of `trace` nearest time t (s).
-fn nearest(trace: &Trace, t: f64) -> &crate::sim::Sample {
-    let s = &trace.samples;
-    let k = s.partition_point(|x| x.t < t).min(s.len() - 1);
-    if k > 0 && (t - s[k - 1].t) < (s[k].t - t) {
-        &s[k - 1]
-    } else {
-        &s[k]
-    }
-}
-
 impl Problem<'_> {
     /// The prediction for the candidate whose flat-edge loop is `flat` (continuous, the burrs
     /// at their mean height) with its operating points `points` along the path and `trace`:
@@ -130,15 +120,16 @@ impl Problem<'_> {
         let models: Vec<_> = points
             .iter()
             .filter_map(|op| {
-                let mode = nearest(trace, op.t).mode.min(gain_modes - 1);
+                let mode = trace
+                    .nearest(op.t)
+                    .map_or(0, |s| s.mode)
+                    .min(gain_modes - 1);
                 edge_model(flat, imp, op, mode).ok()
             })
             .collect();
         let place = edge_place(flat, trace);
-        let window: Vec<&crate::sim::Sample> = run.samples.iter().filter(|s| s.t >= t0).collect();
-        let n = window.len().max(1) as f64;
-        let flat_ms_e = window.iter().map(|s| s.e_n * s.e_n).sum::<f64>() / n;
-        let flat_ms_f = window.iter().map(|s| (s.f_n - fd).powi(2)).sum::<f64>() / n;
+        let flat_ms_e = rms_after(&run, t0, |s| s.e_n).powi(2);
+        let flat_ms_f = rms_after(&run, t0, |s| s.f_n - fd).powi(2);
         let (mut ms_e, mut ms_f, mut burr_e) = (Vec::new(), Vec::new(), Vec::new());
         for edge in &self.edges {
             // The flat edge's layer is the scenario's h_c plus its burrs' mean: the height
@@ -159,7 +150,7 @@ impl Problem<'_> {
             let m = response.len() as f64;
             let (mut se, mut sf, mut sb) = (0.0, 0.0, 0.0);
             for r in &response {
-                let s = nearest(&run, r.t);
+                let Some(s) = run.nearest(r.t) else { continue };
                 se += (s.e_n + r.e_n).powi(2);
                 sf += (s.f_n + r.f_n - fd).powi(2);
                 sb += r.e_n * r.e_n;

@@ -100,15 +100,8 @@ pub fn operating_points(
     }
     let points = times
         .iter()
-        .map(|&t| {
-            let k = samples.partition_point(|s| s.t < t).min(samples.len() - 1);
-            let k = if k > 0 && (t - samples[k - 1].t) < (samples[k].t - t) {
-                k - 1
-            } else {
-                k
-            };
-            point_of(&flat, &samples[k])
-        })
+        .filter_map(|&t| trace.nearest(t))
+        .map(|sample| point_of(&flat, sample))
         .collect();
     Ok((flat, points, trace))
 }
