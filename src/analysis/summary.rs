@@ -140,6 +140,16 @@ impl Summary {
                 l * KGF
             );
         }
+        if let Some(r) = &self.solver.inertia {
+            let (e, sd) = (&r.estimate, &r.standard_deviation);
+            s += &format!(
+                "inner loop's model identified at the end: p̂1 = {:.4} ± {:.4}, p̂2 = {:.4} ± {:.4}, \
+                 p̂3 = {:.4} ± {:.4} kg·m²; tĥ1 = {:.3} ± {:.3}, tĥ2 = {:.3} ± {:.3} N·m \
+                 ({} samples used, {} refused at the bound)\n",
+                e[0], sd[0], e[1], sd[1], e[2], sd[2], e[3], sd[3], e[4], sd[4], r.updates,
+                r.rejected
+            );
+        }
         s
     }
 }

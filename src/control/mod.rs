@@ -15,6 +15,7 @@ mod forward_dynamics;
 mod gain;
 mod hybrid_impedance;
 mod impedance;
+mod inertia_estimator;
 mod inner_loop;
 pub mod law;
 mod parallel;
@@ -33,6 +34,10 @@ pub use forward_dynamics::{ForwardDynamics, ForwardDynamicsTable, VIRTUAL_DAMPIN
 pub use gain::{Gain, GainKind};
 pub use hybrid_impedance::{HybridImpedance, HybridImpedanceTable};
 pub use impedance::{Impedance, ImpedanceTable};
+pub use inertia_estimator::{
+    coriolis_transpose_regressor, dynamics_regressor, inertia_is_physical, momentum_regressor,
+    payload_change, InertiaEstimation, InertiaEstimator, InertiaVector, INERTIA_PARAMETERS,
+};
 pub use inner_loop::{computed_torque, jacobian_transpose};
 pub use law::{Actuation, Law, Setting, StateInfo};
 pub use parallel::{Parallel, ParallelTable};

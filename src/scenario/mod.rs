@@ -48,6 +48,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "sim5-deployed",
         include_str!("../../scenarios/sim5-deployed.toml"),
     ),
+    (
+        "sim5-wrong-tool",
+        include_str!("../../scenarios/sim5-wrong-tool.toml"),
+    ),
+    (
+        "sim5-wrong-tool-adaptive",
+        include_str!("../../scenarios/sim5-wrong-tool-adaptive.toml"),
+    ),
     ("sim6", include_str!("../../scenarios/sim6.toml")),
     (
         "sim6-sharp-wheel",

@@ -52,6 +52,47 @@ pub struct ImplementationSpec {
     pub noise: Option<NoiseSpec>,
     pub model_error: Option<ModelErrorSpec>,
     pub wrist: Option<WristSpec>,
+    pub inertia_estimation: Option<InertiaEstimationSpec>,
+}
+
+/// The inner loop's online estimation of p1…p3 and the friction magnitudes
+/// (docs/controllers.md, "Inertial adaptation"); every key optional.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaEstimationSpec {
+    /// Cut-off of the regression's low-pass, Hz (default 2).
+    #[serde(default = "two")]
+    pub filter_hz: f64,
+    /// Forgetting time constant, s (default none: the constants do not change in a run).
+    pub forgetting: Option<f64>,
+    /// The prior's standard deviation relative to the model's values (default 1).
+    #[serde(default = "one_f64")]
+    pub prior_relative: f64,
+    /// The filtered torque residual's standard deviation, N·m (default 0.5).
+    #[serde(default = "half")]
+    pub torque_noise: f64,
+    /// The slowest joint speed a sample is used at, rad/s (default 1e-3).
+    #[serde(default = "milli")]
+    pub min_speed: f64,
+    /// How many prior standard deviations an estimate may move (default 3).
+    #[serde(default = "three")]
+    pub bound: f64,
+}
+
+fn two() -> f64 {
+    2.0
+}
+fn one_f64() -> f64 {
+    1.0
+}
+fn half() -> f64 {
+    0.5
+}
+fn milli() -> f64 {
+    1e-3
+}
+fn three() -> f64 {
+    3.0
 }
 
 /// A compliant wrist (tool holder) between the flange and the wheel.

@@ -22,6 +22,7 @@ pub use digital::{Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use method::UnknownMethod;
 pub use solver::{
-    simulate, simulate_held, Method, SimError, SolverOptions, SolverStats, MAX_OUTPUT_SAMPLES,
+    simulate, simulate_held, InertiaReport, Method, SimError, SolverOptions, SolverStats,
+    MAX_OUTPUT_SAMPLES,
 };
 pub use trace::{Sample, Trace};

@@ -134,6 +134,22 @@ pub struct SolverStats {
     /// Digital loop: the samples at which the controller's torque-step limit held a joint's
     /// command back (`control::Law::torque_step_limit`).
     pub torque_step_limited: usize,
+    /// Digital loop with inertia estimation: the inner loop's identified model at the end.
+    pub inertia: Option<InertiaReport>,
+}
+
+/// The inner loop's identified arm model at the end of a digital run
+/// (`control::InertiaEstimator`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct InertiaReport {
+    /// θ̂ = [p̂1, p̂2, p̂3 (kg·m²), tĥ1, tĥ2 (N·m)].
+    pub estimate: [f64; 5],
+    /// √P_ii, in θ's units.
+    pub standard_deviation: [f64; 5],
+    /// Samples whose regression updated θ̂.
+    pub updates: usize,
+    /// Updates refused at the bound or for an indefinite M̂.
+    pub rejected: usize,
 }
 
 /// A run that could not be completed.

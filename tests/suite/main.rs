@@ -25,6 +25,7 @@ mod forward_dynamics;
 mod friction_models;
 mod fuzz_scenarios;
 mod grinding_force;
+mod inertia_estimation;
 mod malformed_inputs;
 mod model_sensitivity;
 mod parallel;

@@ -17,6 +17,7 @@ pub fn reference_implementation() -> Implementation {
         encoder_counts: None,
         model: None,
         wrist: None,
+        inertia_estimation: None,
     }
 }
 

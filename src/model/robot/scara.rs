@@ -89,6 +89,16 @@ impl Scara {
         })
     }
 
+    /// The same arm with the lumped constants p1, p2, p3 (kg·m²) and the friction magnitudes
+    /// th1, th2 (N·m) replaced by estimates θ̂ = [p̂1, p̂2, p̂3, tĥ1, tĥ2], in place (an inner
+    /// loop's identified model, `control::InertiaEstimator`). The masses and inertias of
+    /// [`Scara::params`] are left as they were: p1…p3 no longer follow from them.
+    pub fn set_identified(&mut self, theta: [f64; 5]) {
+        (self.p1, self.p2, self.p3) = (theta[0], theta[1], theta[2]);
+        self.params.friction.th1 = theta[3];
+        self.params.friction.th2 = theta[4];
+    }
+
     /// The parameters this arm was built from.
     pub fn params(&self) -> &ScaraParams {
         &self.params

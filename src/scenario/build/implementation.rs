@@ -79,12 +79,13 @@ impl Builder<'_> {
                 || spec.encoder_counts_per_rev.is_some()
                 || spec.delay_samples != 0
                 || spec.wrist.is_some()
+                || spec.inertia_estimation.is_some()
             {
                 return Err(self.invalid(
                     "implementation.sample_period",
                     "absent",
-                    "a force sensor, noise, quantisation, delay or compliant wrist belongs to \
-                     the digital loop: give its sample period (s)",
+                    "a force sensor, noise, quantisation, delay, compliant wrist or inertia \
+                     estimation belongs to the digital loop: give its sample period (s)",
                 ));
             }
             // Continuous control with a model error: the continuous loop has no such field yet.
@@ -160,9 +161,32 @@ impl Builder<'_> {
             model,
         )
         .map_err(self.section("implementation"))?;
-        Ok(Some(match wrist {
+        let imp = match wrist {
             Some(w) => imp.with_wrist(w),
             None => imp,
+        };
+        Ok(Some(match &spec.inertia_estimation {
+            None => imp,
+            Some(e) => {
+                if f.robot.friction != crate::model::robot::FrictionModel::StickSlip {
+                    return Err(self.invalid(
+                        "robot.friction",
+                        "thesis",
+                        "inertia estimation fits the joints' Coulomb friction, which the \
+                         thesis' friction cancels exactly: choose robot.friction = \"stick_slip\"",
+                    ));
+                }
+                let settings = crate::control::InertiaEstimation::new(
+                    e.filter_hz,
+                    e.forgetting,
+                    e.prior_relative,
+                    e.torque_noise,
+                    e.min_speed,
+                    e.bound,
+                )
+                .map_err(self.section("implementation.inertia_estimation"))?;
+                imp.with_inertia_estimation(settings)
+            }
         }))
     }
 }

@@ -142,6 +142,7 @@ impl Builder<'_> {
         };
         self.check_workspace(&closed_loop, duration)?;
         self.check_friction(&closed_loop)?;
+        self.check_inertia_estimation(&closed_loop)?;
         let x0 = self.initial_state(&closed_loop, &f.initial)?;
         let transient = f.outputs.transient;
         if !(transient.is_finite() && (0.0..duration).contains(&transient)) {
@@ -165,6 +166,24 @@ impl Builder<'_> {
             transient,
             force_limit,
         })
+    }
+
+    /// Inertia estimation identifies the model of the computed-torque inner loop (3.4): a law
+    /// that does not use that loop has nothing for it to adapt.
+    fn check_inertia_estimation(&self, cl: &ClosedLoop) -> Result<(), ScenarioError> {
+        let estimates = cl
+            .implementation
+            .as_ref()
+            .is_some_and(|i| i.inertia_estimation.is_some());
+        if estimates && cl.controller.actuation() != crate::control::Actuation::ComputedTorque {
+            return Err(self.invalid(
+                "implementation.inertia_estimation",
+                cl.controller.kind(),
+                "adapts the computed-torque inner loop's arm model (3.4); this controller \
+                 does not use that loop",
+            ));
+        }
+        Ok(())
     }
 
     /// A digital loop under `friction = "thesis"` needs the inner loop to cancel the plant's

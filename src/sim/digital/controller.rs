@@ -44,8 +44,7 @@ pub(crate) fn sample_command_at<T: Scalar>(
     z: &[T; INTEGRATORS],
     mode: usize,
 ) -> Result<Command<T>, RhsError> {
-    let (nc, tc) = cl.control_map.frame(&meas.y);
-    let contact_torque = meas.j_c.transpose() * (nc * fm[0] + tc * fm[1]);
+    let contact_torque = measured_contact_torque(cl, meas, fm);
     let m_hat = model.mass_matrix(qm);
     let c_hat = model.coriolis(qm, qdm);
     cl.command(
@@ -62,4 +61,16 @@ pub(crate) fn sample_command_at<T: Scalar>(
         mode,
         None,
     )
+}
+
+/// The joint torque of the measured contact force, J_cᵀ(n̂ F_n + t̂ F_t) (N·m), through the
+/// model's kinematics at the measured task state `meas`, for the force reading `fm` (N, in the
+/// controller's frame): the Jᵀ F of (3.4) the inner loop compensates.
+pub(crate) fn measured_contact_torque<T: Scalar>(
+    cl: &ClosedLoop,
+    meas: &TaskState<T>,
+    fm: &Vector2<T>,
+) -> Vector2<T> {
+    let (nc, tc) = cl.control_map.frame(&meas.y);
+    meas.j_c.transpose() * (nc * fm[0] + tc * fm[1])
 }

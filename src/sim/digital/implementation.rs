@@ -2,6 +2,7 @@
 //! control with a zero-order hold and a computation delay, force-sensor dynamics, measurement
 //! noise, encoder quantisation and an inner loop whose arm model differs from the plant.
 
+use crate::control::InertiaEstimation;
 use crate::error::{require_non_negative, require_positive, ModelError};
 use crate::model::robot::Scara;
 use crate::model::sensor::SensorFilter;
@@ -57,6 +58,9 @@ pub struct Implementation {
     pub model: Option<Scara>,
     /// A compliant wrist between the flange and the wheel (model::wrist); `None`, a rigid one.
     pub wrist: Option<Wrist>,
+    /// The inner loop's online estimation of its arm model's p1…p3 and friction
+    /// (`control::InertiaEstimator`); `None`, the model stays as given.
+    pub inertia_estimation: Option<InertiaEstimation>,
 }
 
 /// The shortest sample period a scenario or `--sample-rate` may ask for, s (1 MHz): faster
@@ -102,12 +106,19 @@ impl Implementation {
             encoder_counts,
             model,
             wrist: None,
+            inertia_estimation: None,
         })
     }
 
     /// The same implementation with a compliant wrist.
     pub fn with_wrist(mut self, wrist: Wrist) -> Self {
         self.wrist = Some(wrist);
+        self
+    }
+
+    /// The same implementation with the inner loop's arm model estimated online.
+    pub fn with_inertia_estimation(mut self, estimation: InertiaEstimation) -> Self {
+        self.inertia_estimation = Some(estimation);
         self
     }
 

@@ -6,11 +6,12 @@ use std::time::Instant;
 
 use nalgebra::Vector2;
 
-use super::controller::sample_command_at;
+use super::controller::{measured_contact_torque, sample_command_at};
 use super::integrate::{integrate, StepControl, StepFailure, StepOutcome, StepStats};
 use super::noise::{quantise, NoiseSource};
 use super::plant::{plant_rates, PLANT, PLANT_IMPULSE, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
 use super::Implementation;
+use crate::control::InertiaEstimator;
 use crate::model::contour::task_state;
 use crate::model::grinding::Branch;
 use crate::model::robot::{FrictionModel, Manipulator};
@@ -56,8 +57,22 @@ pub fn simulate_digital(
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), SimError> {
     let started = Instant::now();
-    let model = imp.model.as_ref().unwrap_or(&cl.arm);
-    if !thesis_friction_holds(cl, model) {
+    // The inner loop's arm model, identified online where the implementation says so.
+    let mut model = imp.model.as_ref().unwrap_or(&cl.arm).clone();
+    let mut estimator = match imp.inertia_estimation {
+        None => None,
+        Some(settings) => {
+            let (p1, p2, p3) = model.p();
+            let th = model.params().friction;
+            Some(
+                InertiaEstimator::new(settings, imp.sample_period, [p1, p2, p3, th.th1, th.th2])
+                    .map_err(|e| SimError::Setup {
+                        message: e.to_string(),
+                    })?,
+            )
+        }
+    };
+    if !thesis_friction_holds(cl, &model) {
         return Err(SimError::Setup {
             message: THESIS_FRICTION_RULE.into(),
         });
@@ -89,6 +104,8 @@ pub fn simulate_digital(
     let mut pending: Option<Drive<f64>> = None;
     // The torque sent before the first sample: none (the arm at rest, unpowered).
     let mut last_sent = Vector2::<f64>::zeros();
+    // The torque the actuators held over the last sample interval: none before t = 0.
+    let mut applied = Vector2::<f64>::zeros();
 
     let ctl = StepControl {
         rtol: opts.rtol,
@@ -136,7 +153,15 @@ pub fn simulate_digital(
             None => contact_reading(cl, tk, wrist, &p, held),
         };
         let fm = reading + Vector2::new(n[4], n[5]);
-        let meas = task_state(model, &cl.control_map, &qm, &qdm);
+        let meas = task_state(&model, &cl.control_map, &qm, &qdm);
+
+        // Inertia estimation: the interval just ended, then the inner loop's model from θ̂.
+        if let Some(e) = estimator.as_mut() {
+            let contact = measured_contact_torque(cl, &meas, &fm);
+            if e.update(&qm, &qdm, &applied, &contact) {
+                model.set_identified(e.estimate());
+            }
+        }
 
         // The gain schedule decides on what it measures, at samples.
         if let Some(s) = cl.controller.schedule() {
@@ -152,7 +177,7 @@ pub fn simulate_digital(
         }
 
         // Command: the outer loop and the inner loop (3.4) with the controller's model.
-        let mut cmd = sample_command_at(cl, model, tk, &qm, &qdm, &meas, &fm, &z, mode)
+        let mut cmd = sample_command_at(cl, &model, tk, &qm, &qdm, &meas, &fm, &z, mode)
             .map_err(|_| SimError::Singular { t: tk })?;
         // A torque-step limit holds the command, without the friction compensation (the
         // joints' own, which acts at every instant under the thesis' friction), within Δτ_max
@@ -179,6 +204,9 @@ pub fn simulate_digital(
         } else {
             now
         };
+        if let Drive::Held(tau) = drive {
+            applied = tau;
+        }
 
         // The plant under the held τ, with outputs on the output grid.
         let mut t = tk;
@@ -225,6 +253,12 @@ pub fn simulate_digital(
     stats.rejected_steps = st.rejected;
     stats.rhs_evaluations = st.rhs_evaluations;
     stats.wall_time_s = started.elapsed().as_secs_f64();
+    stats.inertia = estimator.map(|e| crate::sim::InertiaReport {
+        estimate: e.estimate(),
+        standard_deviation: e.standard_deviations(),
+        updates: e.updates,
+        rejected: e.rejected,
+    });
     Ok((Trace::new(&cl.controller, samples), stats))
 }
 
