@@ -12,6 +12,7 @@ mod cartesian_impedance;
 mod estimator;
 mod force_tracking;
 mod forward_dynamics;
+mod fuzzy_supervisor;
 mod gain;
 mod hybrid_impedance;
 mod impedance;
@@ -31,6 +32,9 @@ pub use estimator::{
 };
 pub use force_tracking::{ForceTracking, ForceTrackingTable};
 pub use forward_dynamics::{ForwardDynamics, ForwardDynamicsTable, VIRTUAL_DAMPING};
+pub use fuzzy_supervisor::{
+    Consequent, FuzzySupervisor, FuzzySupervisorTable, RuleTable, SetTable, Trapezoid,
+};
 pub use gain::{Gain, GainKind};
 pub use hybrid_impedance::{HybridImpedance, HybridImpedanceTable};
 pub use impedance::{Impedance, ImpedanceTable};

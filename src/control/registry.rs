@@ -7,8 +7,9 @@ use nalgebra::Vector2;
 
 use super::law::{Actuation, AdaptationTable, ForcePlanTable, Law, Setting, StateInfo};
 use super::{
-    Admittance, CartesianImpedance, ForceTracking, ForwardDynamics, Gain, GainKind, GainSchedule,
-    HybridImpedance, Impedance, Measurement, Parallel, Reference, SimultaneousPF, INTEGRATORS,
+    Admittance, CartesianImpedance, ForceTracking, ForwardDynamics, FuzzySupervisor, Gain,
+    GainKind, GainSchedule, HybridImpedance, Impedance, Measurement, Parallel, Reference,
+    SimultaneousPF, INTEGRATORS,
 };
 use crate::error::ModelError;
 use crate::model::scalar::Scalar;
@@ -214,6 +215,9 @@ controllers! {
     ForceTracking(ForceTracking) = "force_tracking",
     /// Parallel force/position control (Chiaverini and Sciavicco 1993; docs/controllers.md).
     Parallel(Parallel) = "parallel",
+    /// A fuzzy supervisor planning (3.21)'s desired contour and force (thesis ch. V,
+    /// recommendation 4; docs/controllers.md).
+    FuzzySupervisor(FuzzySupervisor) = "fuzzy_supervisor",
 }
 
 impl Controller {

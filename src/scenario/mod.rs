@@ -94,6 +94,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../scenarios/force_tracking5.toml"),
     ),
     ("parallel5", include_str!("../../scenarios/parallel5.toml")),
+    ("fuzzy8", include_str!("../../scenarios/fuzzy8.toml")),
 ];
 
 /// The ten simulations of chapter IV, in order.

@@ -24,6 +24,7 @@ mod force_tracking;
 mod forward_dynamics;
 mod friction_models;
 mod fuzz_scenarios;
+mod fuzzy_supervisor;
 mod grinding_force;
 mod inertia_estimation;
 mod malformed_inputs;
