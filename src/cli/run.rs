@@ -236,5 +236,7 @@ pub fn list() -> Result<String, CliError> {
             sc.file().title
         );
     }
+    out += "\nCTRL@TASK runs one built-in's controller on another's task, e.g. parallel5@sim8 \
+            (docs/scenarios.md, \"A controller on another task\").\n";
     Ok(out)
 }

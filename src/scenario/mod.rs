@@ -2,11 +2,13 @@
 //! in (`scenarios/sim1.toml` … `scenarios/sim10.toml` and variants).
 
 mod build;
+mod compose;
 mod error;
 pub mod schema;
 mod tagged;
 
 pub use build::Scenario;
+pub use compose::composed;
 pub use error::ScenarioError;
 
 /// The scenarios shipped in `scenarios/`, by name, with their text.
@@ -102,6 +104,15 @@ pub const THESIS_SCENARIOS: [&str; 10] = [
     "sim1", "sim2", "sim3", "sim4", "sim5", "sim6", "sim7", "sim8", "sim9", "sim10",
 ];
 
+/// The built-in scenarios' names, comma-separated, for messages.
+pub(crate) fn builtin_names() -> String {
+    BUILTIN
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A built-in scenario by name, or a scenario file by path.
 pub fn load(name_or_path: &str) -> Result<Scenario, ScenarioError> {
     let (text, origin, dir) = source(name_or_path, std::path::Path::new(""))?;
@@ -114,19 +125,26 @@ pub fn source(
     name_or_path: &str,
     dir: &std::path::Path,
 ) -> Result<(String, String, std::path::PathBuf), ScenarioError> {
+    let sdir = || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
-        let sdir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-        return Ok((text.to_string(), format!("scenarios/{name}.toml"), sdir));
+        return Ok((text.to_string(), format!("scenarios/{name}.toml"), sdir()));
+    }
+    // CTRL@TASK: a controller's built-in scenario on another built-in scenario's task.
+    if let Some((ctrl, task)) = name_or_path.split_once('@') {
+        if !std::path::Path::new(name_or_path).exists() {
+            let text = composed(ctrl, task)?;
+            return Ok((
+                text,
+                format!("scenarios/{ctrl}.toml on scenarios/{task}.toml"),
+                sdir(),
+            ));
+        }
     }
     let path = dir.join(name_or_path);
     let text = std::fs::read_to_string(&path).map_err(|e| ScenarioError::NotFound {
         message: format!(
             "{name_or_path}: neither a built-in scenario ({}) nor a readable file: {e}",
-            BUILTIN
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", ")
+            builtin_names()
         ),
     })?;
     let parent = path

@@ -15,6 +15,7 @@ mod cli_model;
 mod cli_tune;
 mod closed_loop;
 mod controllers;
+mod controllers_on_tasks;
 mod deployment_table;
 mod digital_loop;
 mod edge_response;

@@ -40,6 +40,17 @@ pub struct AlongPath {
     pub definition: String,
 }
 
+impl AlongPath {
+    /// The largest max |z| of the cutting modes (plunging, retracting) over the family.
+    pub fn worst_cutting_radius(&self) -> f64 {
+        self.modes
+            .iter()
+            .filter(|m| !m.name.ends_with("out_of_contact"))
+            .map(|m| m.worst_radius)
+            .fold(0.0, f64::max)
+    }
+}
+
 /// `n` instants evenly from `t0` (the end of the start-up transient, s) to `t_end` (s); one
 /// instant, `t_end`, if `n` is 1 or `t0` is not before `t_end`.
 pub fn path_times(t0: f64, t_end: f64, n: usize) -> Vec<f64> {
