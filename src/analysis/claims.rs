@@ -11,6 +11,10 @@ use crate::sim::{SolverStats, Trace};
 /// The claims file shipped with the crate.
 pub const CLAIMS_TOML: &str = include_str!("../../reference-data/thesis_claims.toml");
 
+/// The claims of the outside controllers' sources and of the thesis' recommendations 3 and 4.
+pub const CONTROLLER_CLAIMS_TOML: &str =
+    include_str!("../../reference-data/controller_claims.toml");
+
 /// All claims.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -22,6 +26,13 @@ impl ClaimSet {
     /// The shipped claims.
     pub fn thesis() -> Self {
         toml::from_str(CLAIMS_TOML).expect("reference-data/thesis_claims.toml parses")
+    }
+
+    /// The claims of the controllers from outside the thesis (their sources' and the thesis'
+    /// recommendations 3 and 4), docs/controllers.md.
+    pub fn controllers() -> Self {
+        toml::from_str(CONTROLLER_CLAIMS_TOML)
+            .expect("reference-data/controller_claims.toml parses")
     }
 
     /// The scenarios the claims need, after `first` (in order, each once): each claim's own

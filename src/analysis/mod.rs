@@ -12,7 +12,7 @@ mod summary;
 
 pub use claims::{
     evaluate_claims, evaluate_claims_with_facts, Check, Claim, ClaimSet, ClaimVerdict, Outcome,
-    Tally, CLAIMS_TOML,
+    Tally, CLAIMS_TOML, CONTROLLER_CLAIMS_TOML,
 };
 pub use convergence::{compare_traces, ColumnDifference};
 pub use error::AnalysisError;

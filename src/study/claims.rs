@@ -48,7 +48,8 @@ pub fn claim_assessments(
 }
 
 /// The facts of [`claim_facts`] read from the scenarios' assessments, keyed
-/// `NAME/MODE/abscissa` (1/s), `NAME/MODE/critical:GAIN` (the gain's unit),
+/// `NAME/MODE/abscissa` (1/s), `NAME/MODE/least_damping` (the least damping ratio of its
+/// oscillatory poles, where it has one), `NAME/MODE/critical:GAIN` (the gain's unit),
 /// `NAME/environment/BRANCH/floor_10`, `NAME/port-GAINMODE/passivity_index` ((m/s)/N) and the
 /// sampled facts of [`sampled_facts`].
 pub(super) fn facts_of(
@@ -67,6 +68,15 @@ pub(super) fn facts_of(
                 .map(|p| p.re)
                 .fold(f64::NEG_INFINITY, f64::max);
             facts.insert(format!("{name}/{}/abscissa", m.name), abscissa);
+            let least_damping = m
+                .poles
+                .iter()
+                .filter(|p| p.im != 0.0)
+                .filter_map(|p| p.damping)
+                .fold(f64::INFINITY, f64::min);
+            if least_damping.is_finite() {
+                facts.insert(format!("{name}/{}/least_damping", m.name), least_damping);
+            }
             for g in &m.critical_gains {
                 if let Some(v) = g.critical_value {
                     facts.insert(format!("{name}/{}/critical:{}", m.name, g.gain), v);

@@ -7,9 +7,8 @@ use deburr::analysis::{evaluate_claims_with_facts, Check, ClaimSet, ClaimVerdict
 use deburr::scenario;
 use deburr::sim::simulate;
 
-#[test]
-fn claims_verdicts_hold() {
-    let claims = ClaimSet::thesis();
+/// Every claim of `claims` decided on fresh runs of the scenarios it names.
+fn decided(claims: &ClaimSet) -> Vec<deburr::analysis::Outcome> {
     let mut names: Vec<String> = claims.claim.iter().map(|c| c.scenario.clone()).collect();
     for c in &claims.claim {
         if let Check::Compare {
@@ -30,8 +29,30 @@ fn claims_verdicts_hold() {
             .map_err(|e| e.to_string());
         runs.insert(n.clone(), r);
     }
-    let facts = deburr::study::claim_facts(&claims).unwrap();
-    let outcomes = evaluate_claims_with_facts(&claims, &runs, &facts);
+    let facts = deburr::study::claim_facts(claims).unwrap();
+    evaluate_claims_with_facts(claims, &runs, &facts)
+}
+
+/// The verdict of every claim of the controllers' sources and the thesis' recommendations 3
+/// and 4 (reference-data/controller_claims.toml) is the one the file stands behind.
+#[test]
+fn controller_claims_verdicts_hold() {
+    let outcomes = decided(&ClaimSet::controllers());
+    assert_eq!(outcomes.len(), 8);
+    for o in &outcomes {
+        eprintln!("{}: {:?} — {}", o.id, o.verdict, o.measured);
+        assert_eq!(
+            o.verdict, o.expected,
+            "{}: {} — {}",
+            o.id, o.text, o.measured
+        );
+    }
+}
+
+#[test]
+fn claims_verdicts_hold() {
+    let claims = ClaimSet::thesis();
+    let outcomes = decided(&claims);
     assert!(outcomes.len() >= 20);
     for o in &outcomes {
         assert_eq!(
