@@ -18,7 +18,7 @@ pub(crate) use closed_loop::Command;
 pub use closed_loop::{
     Aux, ClosedLoop, Drive, Eval, PlantResponse, RhsError, StateView, IMPULSE, Q, QD, STATES, Z,
 };
-pub use digital::{Implementation, Noise};
+pub use digital::{GainChange, Implementation, Noise};
 pub use dopri5::dopri5_tableau;
 pub use method::UnknownMethod;
 pub use solver::{

@@ -26,6 +26,7 @@ mod forward_dynamics;
 mod friction_models;
 mod fuzz_scenarios;
 mod fuzzy_supervisor;
+mod gain_change;
 mod grinding_force;
 mod inertia_estimation;
 mod malformed_inputs;

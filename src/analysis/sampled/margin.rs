@@ -18,6 +18,7 @@ pub fn reference_implementation() -> Implementation {
         model: None,
         wrist: None,
         inertia_estimation: None,
+        gain_change: None,
     }
 }
 

@@ -11,6 +11,7 @@
 //! which the limits' bisections use because it is cheap.
 
 mod assess;
+mod common;
 mod discretise;
 mod edge_response;
 mod layout;
@@ -30,6 +31,7 @@ pub use assess::{
     assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport, BOX_LAMBDA_FACTOR,
     BOX_MODEL_ERROR, PATH_POINTS,
 };
+pub use common::{common_certificate, verifies, CommonOutcome};
 pub use discretise::{
     discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
 };

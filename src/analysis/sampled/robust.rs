@@ -4,18 +4,13 @@
 //! (proofs/sampled_data.md).
 
 use nalgebra::DMatrix;
-use num_rational::BigRational;
 use serde::Serialize;
 
+use super::common::{common_certificate, verifies, CommonOutcome};
 use super::layout::ModeAt;
 use super::limits::{is_stable, kept_discrete};
-use super::noise::discrete_lyapunov;
 use super::poles::spectral_radius;
-use crate::analysis::exact::{decreases, DiscreteCertificate};
-use crate::analysis::exact::{rat, rat_rows, round_bits};
-use crate::analysis::stability::{
-    common_discrete_lyapunov, grid_operating_point, Common, OperatingPoint, OperatingPointSpec,
-};
+use crate::analysis::stability::{grid_operating_point, OperatingPoint, OperatingPointSpec};
 use crate::model::grinding::Branch;
 use crate::sim::{ClosedLoop, Implementation};
 
@@ -35,32 +30,6 @@ pub struct RobustBox {
     pub grid_verified: usize,
     pub grid_points: usize,
     pub note: String,
-}
-
-/// The common P as rationals, symmetrised, each entry rounded to `bits` significant bits (52:
-/// as it is). Any P that verifies is a certificate; short entries keep the exact checks' integers
-/// short.
-fn rational(p: &DMatrix<f64>, bits: i32) -> Option<Vec<Vec<BigRational>>> {
-    let n = p.nrows();
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| rat(round_bits(0.5 * (p[(i, j)] + p[(j, i)]), bits)))
-                .collect()
-        })
-        .collect()
-}
-
-fn verifies(p: &[Vec<BigRational>], a: &DMatrix<f64>) -> bool {
-    let Some(a_rat) = rat_rows(a) else {
-        return false;
-    };
-    let c = DiscreteCertificate {
-        a: a_rat,
-        p: p.to_vec(),
-        rho: BigRational::from_integer(1.into()),
-    };
-    p.len() == a.nrows() && decreases(&c).is_ok()
 }
 
 /// The robust box of the implementation `imp` of the loop `cl` (the scenario's, not flattened)
@@ -185,27 +154,14 @@ pub fn robust_over_grid(
         );
         return out;
     }
-    // Coordinates in which the nominal loop's own Lyapunov function is |v|²: v = Lᵀ w with
-    // P₀ = L Lᵀ solving A₀ᵀP₀A₀ − P₀ = −I, A' = Lᵀ A L⁻ᵀ. The states' scales (m, m/s, N, N·m)
-    // differ by ten orders of magnitude; in these the SDP is well conditioned.
     let nominal = grid[1][1].as_ref().unwrap_or(&mats[0]);
-    let Some(l) = discrete_lyapunov(
-        &nominal.transpose(),
-        &DMatrix::identity(nominal.nrows(), nominal.nrows()),
-    )
-    .and_then(|p0| p0.cholesky())
-    .map(|c| c.l()) else {
-        out.note = "the nominal loop's Lyapunov equation has no positive definite solution".into();
-        return out;
-    };
-    let Some(l_inv_t) = l.transpose().try_inverse() else {
-        out.note = "the nominal Lyapunov function is singular".into();
-        return out;
-    };
-    let scaled: Vec<DMatrix<f64>> = mats.iter().map(|a| l.transpose() * a * &l_inv_t).collect();
-    let p = match common_discrete_lyapunov(&scaled) {
-        Common::Found(p) => &l * p * l.transpose(),
-        Common::Infeasible => {
+    let (pr, at_vertex) = match common_certificate(nominal, &mats) {
+        CommonOutcome::Verified(p) => {
+            let n = mats.len();
+            (p, vec![true; n])
+        }
+        CommonOutcome::NotVerified(p, at) => (p, at),
+        CommonOutcome::Infeasible => {
             let closest = vertex_radii.iter().fold(0.0f64, |m, r| m.max(*r));
             out.note = if 1.0 - closest < 1e-4 {
                 format!(
@@ -221,22 +177,11 @@ pub fn robust_over_grid(
             };
             return out;
         }
-        Common::Unresolved(s) => {
-            out.note = format!("the SDP did not resolve ({s})");
+        other => {
+            out.note = other.describe();
             return out;
         }
     };
-    // P rounded to 30 bits first, as found if that does not verify at every vertex.
-    let (Some(p30), Some(p52)) = (rational(&p, 30), rational(&p, 52)) else {
-        out.note = "the SDP's P is not finite: no common certificate".into();
-        return out;
-    };
-    let mut pr = p30;
-    let mut at_vertex: Vec<bool> = mats.iter().map(|a| verifies(&pr, a)).collect();
-    if at_vertex.contains(&false) {
-        pr = p52;
-        at_vertex = mats.iter().map(|a| verifies(&pr, a)).collect();
-    }
     out.common_verified = !at_vertex.contains(&false);
     // The vertices are grid points: counted from the check above, not checked twice.
     let interior = (0..3)

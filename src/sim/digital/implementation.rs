@@ -61,6 +61,56 @@ pub struct Implementation {
     /// The inner loop's online estimation of its arm model's p1…p3 and friction
     /// (`control::InertiaEstimator`); `None`, the model stays as given.
     pub inertia_estimation: Option<InertiaEstimation>,
+    /// An online change of the controller's gains during the run; `None`, none.
+    pub gain_change: Option<GainChange>,
+}
+
+/// An online change of the controller's gains, as a parameter update of a running controller
+/// makes it (ros2_controllers' `enable_parameter_update_without_reactivation`; docs/controllers/
+/// gain_change.md): from the first sample at or after `at` (s) every gain of every mode moves
+/// linearly from the loop's controller's value to `to`'s over `ramp` (s; 0, a step), and at the
+/// ramp's end the controller is `to` (its other parameters change there). The integrator states
+/// carry over: `to` must be the same law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GainChange {
+    pub at: f64,
+    pub ramp: f64,
+    pub to: crate::control::Controller,
+}
+
+impl GainChange {
+    /// The controller at sample time t (s), changing from `from`; `None` before the change.
+    pub fn controller_at(
+        &self,
+        from: &crate::control::Controller,
+        t: f64,
+    ) -> Option<crate::control::Controller> {
+        if t < self.at {
+            return None;
+        }
+        let s = if self.ramp > 0.0 {
+            (t - self.at) / self.ramp
+        } else {
+            1.0
+        };
+        if s >= 1.0 {
+            return Some(self.to.clone());
+        }
+        let mut c = from.clone();
+        for mode in 0..from.mode_names().len() {
+            for &kind in from.gain_kinds() {
+                for axis in 0..2 {
+                    let g = crate::control::Gain { kind, axis };
+                    if let (Some(a), Some(b)) =
+                        (from.gain_value(mode, g), self.to.gain_value(mode, g))
+                    {
+                        c = c.with_gain(mode, g, a + s * (b - a));
+                    }
+                }
+            }
+        }
+        Some(c)
+    }
 }
 
 /// The shortest sample period a scenario or `--sample-rate` may ask for, s (1 MHz): faster
@@ -107,6 +157,7 @@ impl Implementation {
             model,
             wrist: None,
             inertia_estimation: None,
+            gain_change: None,
         })
     }
 
@@ -120,6 +171,14 @@ impl Implementation {
     pub fn with_inertia_estimation(mut self, estimation: InertiaEstimation) -> Self {
         self.inertia_estimation = Some(estimation);
         self
+    }
+
+    /// The same implementation with an online gain change: `at` and `ramp` finite and ≥ 0.
+    pub fn with_gain_change(mut self, change: GainChange) -> Result<Self, ModelError> {
+        require_non_negative("gain_change.at", change.at)?;
+        require_non_negative("gain_change.ramp", change.ramp)?;
+        self.gain_change = Some(change);
+        Ok(self)
     }
 
     /// Sampling alone: a zero-order hold at period T with an ideal sensor, no noise, no delay

@@ -15,5 +15,5 @@ pub mod plant;
 pub mod run;
 mod wrist;
 
-pub use implementation::{Implementation, Noise, MIN_SAMPLE_PERIOD};
+pub use implementation::{GainChange, Implementation, Noise, MIN_SAMPLE_PERIOD};
 pub use run::{simulate_digital, thesis_friction_holds, DIVERGENCE_BOUND, THESIS_FRICTION_RULE};

@@ -134,9 +134,31 @@ pub fn simulate_digital(
         },
     };
 
+    // The loop whose controller commands: the scenario's, or after an online gain change the
+    // changed one (the plant's side is the scenario's throughout).
+    let mut cl_now = std::borrow::Cow::Borrowed(cl);
+    if let Some(g) = &imp.gain_change {
+        if g.to.kind() != cl.controller.kind() {
+            return Err(SimError::Setup {
+                message: format!(
+                    "a gain change must keep the law: the loop runs `{}`, the change gives `{}`",
+                    cl.controller.kind(),
+                    g.to.kind()
+                ),
+            });
+        }
+    }
+
     let mut k = 0usize;
     loop {
         let tk = k as f64 * period;
+        if let Some(g) = &imp.gain_change {
+            if tk >= g.at && tk <= g.at + g.ramp + period {
+                if let Some(c) = g.controller_at(&cl.controller, tk) {
+                    cl_now.to_mut().controller = c;
+                }
+            }
+        }
         if let Some(budget_s) = opts.max_wall_time_s {
             if k % 64 == 0 && started.elapsed().as_secs_f64() > budget_s {
                 return Err(SimError::Budget { t: tk, budget_s });
@@ -164,7 +186,7 @@ pub fn simulate_digital(
         }
 
         // The gain schedule decides on what it measures, at samples.
-        if let Some(s) = cl.controller.schedule() {
+        if let Some(s) = cl_now.controller.schedule() {
             let e_n = cl.reference::<f64>(tk).x[0] - meas.x[0];
             if let Some(m) = s.next_mode(mode, tk - mode_since, fm[0], e_n) {
                 mode = m;
@@ -177,12 +199,12 @@ pub fn simulate_digital(
         }
 
         // Command: the outer loop and the inner loop (3.4) with the controller's model.
-        let mut cmd = sample_command_at(cl, &model, tk, &qm, &qdm, &meas, &fm, &z, mode)
+        let mut cmd = sample_command_at(&cl_now, &model, tk, &qm, &qdm, &meas, &fm, &z, mode)
             .map_err(|_| SimError::Singular { t: tk })?;
         // A torque-step limit holds the command, without the friction compensation (the
         // joints' own, which acts at every instant under the thesis' friction), within Δτ_max
         // of the last one sent.
-        if let Some(step) = cl.controller.torque_step_limit() {
+        if let Some(step) = cl_now.controller.torque_step_limit() {
             let law = cmd.tau_cmd - cmd.friction;
             let limited = step_limited(&law, &last_sent, step);
             if limited != law {
@@ -239,7 +261,7 @@ pub fn simulate_digital(
         }
         // The controller's integrators over the sample: its own rule (the rectangle rule
         // z += T ż unless it says otherwise, control::Law::step).
-        z = cl.controller.step(&z, &cmd.zdot, t_next - tk);
+        z = cl_now.controller.step(&z, &cmd.zdot, t_next - tk);
         if t_next - last_progress >= 0.1 {
             progress(t_next);
             last_progress = t_next;
