@@ -36,8 +36,11 @@ proptest! {
     fn momentum_regressor_is_the_rigid_body_momentum(q in joint_angles(), qd in joint_rates()) {
         let arm = Scara::berkeley();
         let w = momentum_regressor(&q, &qd) * lumped(&arm);
-        let m = rigid_body::mass_matrix(arm.params(), &q) * qd;
-        assert_rel(w.as_slice(), m.as_slice(), 1e-12, 1e-12, "W p against M q̇");
+        let mm = rigid_body::mass_matrix(arm.params(), &q);
+        let m = mm * qd;
+        // Relative to the terms' scale |M| |q̇|: an entry's terms may cancel.
+        let scale = mm.norm() * qd.norm();
+        assert_rel(w.as_slice(), m.as_slice(), 1e-12, scale, "W p against M q̇");
     }
 
     /// V(q, q̇) p = Cᵀ q̇ with the rigid body's Christoffel C, and d/dt(M q̇) − Cᵀ q̇ = M q̈ + C q̇
@@ -51,11 +54,17 @@ proptest! {
         let c = rigid_body::coriolis(p, &q, &qd);
         let v = coriolis_transpose_regressor(&q, &qd) * lumped(&arm);
         let ct = c.transpose() * qd;
-        assert_rel(v.as_slice(), ct.as_slice(), 1e-12, 1e-12, "V p against Cᵀ q̇");
+        // Relative to the terms' scale |C| |q̇|: Cᵀ q̇'s first entry is h q̇2 q̇1 − h q̇1 q̇2 = 0,
+        // and the second may be small against its terms.
+        let scale = c.norm() * qd.norm();
+        assert_rel(v.as_slice(), ct.as_slice(), 1e-12, scale, "V p against Cᵀ q̇");
         let dmomentum = mdot(p, &q, &qd) * qd + rigid_body::mass_matrix(p, &q) * qdd;
         let lhs = dmomentum - ct;
         let rhs = rigid_body::mass_matrix(p, &q) * qdd + c * qd;
-        assert_rel(lhs.as_slice(), rhs.as_slice(), 1e-7, 1e-9, "d/dt(M q̇) − Cᵀ q̇");
+        // The difference quotient's error (about 4e-9 N·m here, from `mdot`) against the terms'
+        // scale |M| |q̈| + |C| |q̇|, not the sum's, whose entries may cancel.
+        let scale = rigid_body::mass_matrix(p, &q).norm() * qdd.norm() + c.norm() * qd.norm();
+        assert_rel(lhs.as_slice(), rhs.as_slice(), 1e-7, scale, "d/dt(M q̇) − Cᵀ q̇");
     }
 
     /// Y(q, q̇, q̈) p = M q̈ + C q̇ of (2.31), against the rigid-body model.
@@ -66,8 +75,11 @@ proptest! {
         let arm = Scara::berkeley();
         let p = arm.params();
         let y = dynamics_regressor(&q, &qd, &qdd) * lumped(&arm);
-        let tau = rigid_body::mass_matrix(p, &q) * qdd + rigid_body::coriolis(p, &q, &qd) * qd;
-        assert_rel(y.as_slice(), tau.as_slice(), 1e-12, 1e-12, "Y p against M q̈ + C q̇");
+        let (mm, cc) = (rigid_body::mass_matrix(p, &q), rigid_body::coriolis(p, &q, &qd));
+        let tau = mm * qdd + cc * qd;
+        // Relative to the terms' scale |M| |q̈| + |C| |q̇|.
+        let scale = mm.norm() * qdd.norm() + cc.norm() * qd.norm();
+        assert_rel(y.as_slice(), tau.as_slice(), 1e-12, scale, "Y p against M q̈ + C q̇");
     }
 }
 

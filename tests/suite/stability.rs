@@ -549,3 +549,34 @@ fn eigen_analysis_of_a_non_finite_matrix_is_an_error() {
     let ok = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -2.0]);
     assert_eq!(spectral_abscissa(&ok), -1.0);
 }
+
+/// Simulation 8's schedule across its gain modes (proofs/switching_with_resets.md): per cutting
+/// contact mode, multiple Lyapunov functions with the reset's jump conditions, verified exactly.
+/// The force mode's slowest decay (5.0e-4 1/s, its tangential integral) makes the dwell they
+/// need about ln(μ_pf μ_fp)/(2 α_force): tens of thousands of seconds against the rule's 0.1 s,
+/// which the report says is not shown enough.
+#[test]
+fn schedule_switching_is_assessed_with_resets() {
+    let sc = scenario::load("sim8").unwrap();
+    let a = deburr::study::analyze_scenario(&sc, "sim8", 5.0, 0, None, &|| {})
+        .unwrap()
+        .analysis;
+    let note = &a.common_lyapunov_note;
+    for contact in ["plunging", "retracting"] {
+        let part = note
+            .split("; ")
+            .find(|p| p.starts_with(&format!("across gain modes, {contact}: multiple Lyapunov")))
+            .unwrap_or_else(|| panic!("no {contact} part in: {note}"));
+        assert!(
+            part.contains("verified exactly") && part.contains("not shown"),
+            "{part}"
+        );
+        let needed: f64 = part
+            .split("only with ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no dwell in: {part}"));
+        assert!((1e3..1e6).contains(&needed), "{contact}: {needed} s");
+    }
+}

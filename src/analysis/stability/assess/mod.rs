@@ -8,6 +8,7 @@ use serde::Serialize;
 
 mod gains;
 mod modes;
+mod resets;
 mod switching;
 mod table;
 
@@ -151,6 +152,9 @@ pub fn assess(
              gain modes have different state spaces: no common function is sought across them"
                 .to_string(),
         );
+        if let Some(s) = cl.controller.schedule() {
+            note.extend(resets::across_gain_modes(&table, s));
+        }
     }
     let environment: Vec<EnvironmentPassivity> = [
         ("plunging", Branch::PLUNGING),
