@@ -216,6 +216,13 @@ pub fn simulate(
     x0: [f64; STATES],
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Trace, SolverStats), SimError> {
+    // A loop built by hand (the scenario builder refuses it) whose controller commands joint
+    // positions on an arm without a servo: said as it is, not as a singular Jacobian.
+    if cl.controller.actuation() == crate::control::Actuation::JointServo && cl.servo.is_none() {
+        return Err(SimError::Setup {
+            message: super::RhsError::NoServo.to_string(),
+        });
+    }
     if let Some(imp) = &cl.implementation {
         if cl.adaptation.is_some() {
             return Err(SimError::Setup {

@@ -157,3 +157,28 @@ fn forward_dynamics_digital_loop_converges_to_the_continuous_loop() {
     let failures = divergence(NAME, FrictionModel::Thesis);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A loop built in the library with a joint-position law on an arm without a servo (the
+/// scenario builder refuses it) is refused before any time passes, saying so, continuous and
+/// digital alike; not reported as a singular Jacobian.
+#[test]
+fn a_joint_position_law_without_a_servo_is_refused_as_such() {
+    let fzi = scenario::load(NAME).unwrap();
+    let sc = scenario::load("sim5").unwrap();
+    let cl = sc
+        .closed_loop()
+        .clone()
+        .with_controller(fzi.closed_loop().controller().clone());
+    let digital = cl
+        .clone()
+        .with_implementation(Some(deburr::sim::Implementation::sampled(2e-3).unwrap()))
+        .unwrap();
+    for cl in [cl, digital] {
+        match deburr::sim::simulate(&cl, sc.options(), sc.x0(), &mut |_| {}) {
+            Err(deburr::sim::SimError::Setup { message }) => {
+                assert!(message.contains("joint servo"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
