@@ -56,43 +56,37 @@ pub struct ImplementationSpec {
 }
 
 /// The inner loop's online estimation of p1…p3 and the friction magnitudes
-/// (docs/controllers.md, "Inertial adaptation"); every key optional.
+/// (docs/controllers.md, "Inertial adaptation"); every key optional, its default in
+/// [`InertiaEstimationSpec::default`].
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct InertiaEstimationSpec {
-    /// Cut-off of the regression's low-pass, Hz (default 2).
-    #[serde(default = "two")]
+    /// Cut-off of the regression's low-pass, Hz.
     pub filter_hz: f64,
-    /// Forgetting time constant, s (default none: the constants do not change in a run).
+    /// Forgetting time constant, s (none: the constants do not change in a run).
     pub forgetting: Option<f64>,
-    /// The prior's standard deviation relative to the model's values (default 1).
-    #[serde(default = "one_f64")]
+    /// The prior's standard deviation relative to the model's values.
     pub prior_relative: f64,
-    /// The filtered torque residual's standard deviation, N·m (default 0.5).
-    #[serde(default = "half")]
+    /// The filtered torque residual's standard deviation, N·m.
     pub torque_noise: f64,
-    /// The slowest joint speed a sample is used at, rad/s (default 1e-3).
-    #[serde(default = "milli")]
+    /// The slowest joint speed a sample is used at, rad/s.
     pub min_speed: f64,
-    /// How many prior standard deviations an estimate may move (default 3).
-    #[serde(default = "three")]
+    /// How many prior standard deviations an estimate may move.
     pub bound: f64,
 }
 
-fn two() -> f64 {
-    2.0
-}
-fn one_f64() -> f64 {
-    1.0
-}
-fn half() -> f64 {
-    0.5
-}
-fn milli() -> f64 {
-    1e-3
-}
-fn three() -> f64 {
-    3.0
+impl Default for InertiaEstimationSpec {
+    /// 2 Hz, no forgetting, the prior σ the model's values, 0.5 N·m, 1 mrad/s, 3 σ.
+    fn default() -> Self {
+        InertiaEstimationSpec {
+            filter_hz: 2.0,
+            forgetting: None,
+            prior_relative: 1.0,
+            torque_noise: 0.5,
+            min_speed: 1e-3,
+            bound: 3.0,
+        }
+    }
 }
 
 /// A compliant wrist (tool holder) between the flange and the wheel.

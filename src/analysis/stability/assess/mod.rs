@@ -153,7 +153,7 @@ pub fn assess(
                 .to_string(),
         );
         if let Some(s) = cl.controller.schedule() {
-            note.extend(resets::across_gain_modes(&table, s));
+            note.extend(resets::across_gain_modes(&table, &certs.lyapunov, s));
         }
     }
     let environment: Vec<EnvironmentPassivity> = [

@@ -13,8 +13,8 @@ use num_rational::BigRational;
 use num_traits::ToPrimitive;
 
 use super::table::Entry;
+use crate::analysis::exact::Certificate;
 use crate::analysis::exact::{first_nonpositive_pivot, rat, round_bits};
-use crate::analysis::stability::lyapunov_certificate;
 use crate::control::GainSchedule;
 
 fn to_f64(p: &[Vec<BigRational>]) -> DMatrix<f64> {
@@ -91,8 +91,18 @@ fn jump_holds(
 }
 
 /// The certificate across the schedule's gain-mode switches in each cutting contact mode, as
-/// one note per mode; the table's rows of gain modes 0 (position) and 1 (force).
-pub(super) fn across_gain_modes(table: &[Entry], schedule: &GainSchedule) -> Vec<String> {
+/// one note per mode; the table's rows of gain modes 0 (position) and 1 (force), with the
+/// modes' own certificates as the assessment found them (`certs`, by the row's name with `/`
+/// as `-`).
+pub(super) fn across_gain_modes(
+    table: &[Entry],
+    certs: &[(String, Certificate)],
+    schedule: &GainSchedule,
+) -> Vec<String> {
+    let cert_of = |e: &Entry| {
+        let name = e.name.replace('/', "-");
+        certs.iter().find(|(n, _)| *n == name).map(|(_, c)| c)
+    };
     let rule = &schedule.rule;
     let mut notes = Vec::new();
     for contact in ["plunging", "retracting"] {
@@ -105,10 +115,7 @@ pub(super) fn across_gain_modes(table: &[Entry], schedule: &GainSchedule) -> Vec
             continue;
         };
         let names = &p.lin.names[..];
-        let (Some(cp), Some(cf)) = (
-            lyapunov_certificate(&p.lin.a),
-            lyapunov_certificate(&f.lin.a),
-        ) else {
+        let (Some(cp), Some(cf)) = (cert_of(p), cert_of(f)) else {
             notes.push(format!(
                 "across gain modes, {contact}: a gain mode is not asymptotically stable there, \
                  so no multiple Lyapunov functions"
