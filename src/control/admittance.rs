@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 use serde::Deserialize;
 
-use super::law::{self, Law, Setting, StateInfo};
+use super::law::{self, Actuation, Law, Setting, StateInfo};
 use super::{Gain, GainKind, Measurement, Reference, INTEGRATORS};
 use crate::error::{require_non_negative, ModelError};
 use crate::model::scalar::{c, Scalar};
@@ -21,9 +21,11 @@ use crate::model::scalar::{c, Scalar};
 /// axis and 0 elsewhere, x the measured position, x_r the reference and c_v the velocity
 /// damping (ros2_control's `joint_damping`, applied there in joint space, here on the task
 /// axis). States z = [p_n, p_t, w_n, w_t]: the admittance offset p (m) and its rate w (m/s),
-/// ż = [w, a]. The offset reference x_c = x_r + p, ẋ_c = ẋ_r + w, ẍ_c = ẍ_r + a is tracked by
-/// the position servo v = ẍ_c + k_p (x_c − x) + k_d (ẋ_c − ẋ) on the computed-torque loop (3.5),
-/// which stands for the position-controlled arm ros2_control commands.
+/// ż = [w, a]. The offset reference x_c = x_r + p, ẋ_c = ẋ_r + w, ẍ_c = ẍ_r + a goes, by
+/// [`AdmittanceOutput`], to a task-space position servo v = ẍ_c + k_p (x_c − x) + k_d (ẋ_c − ẋ)
+/// on the computed-torque loop (3.5), or, as ros2_control sends it, as a joint position and
+/// velocity reference to the arm's joint servo. The force F the law reads is, in the digital
+/// loop, the reading after ros2_control's exponential smoothing ([`Law::force_filter`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Admittance {
     /// M, kg.
@@ -41,6 +43,23 @@ pub struct Admittance {
     /// The position servo's k_p (1/s²) and k_d (1/s).
     pub servo_kp: Vector2<f64>,
     pub servo_kd: Vector2<f64>,
+    /// Where the offset reference goes.
+    pub output: AdmittanceOutput,
+    /// α of the force reading's exponential smoothing at each sample, in (0, 1]; 1, none.
+    pub filter_coefficient: f64,
+}
+
+/// Where the admittance's offset reference x_c goes (`output` in the table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdmittanceOutput {
+    /// A task-space PD (`servo_kp`, `servo_kd`) on the thesis' computed-torque inner loop
+    /// (3.5), (3.4) (the default).
+    ComputedTorque,
+    /// ros2_control's: a joint position and velocity reference, q_c = q + J⁻¹ (x_c − x),
+    /// q̇_c = J⁻¹ ẋ_c, for the arm's joint servo (`[robot.servo]`, docs/controllers.md, "Joint
+    /// servo").
+    JointServo,
 }
 
 /// `kind = "admittance"`: ros2_control's admittance parameters on the two task axes (n, t),
@@ -68,6 +87,19 @@ pub struct AdmittanceTable {
     pub servo_kp: [f64; 2],
     #[serde(default = "servo_kd")]
     pub servo_kd: [f64; 2],
+    /// `output`: "computed_torque" (default) or "joint_servo" (ros2_control's).
+    #[serde(default = "computed_torque")]
+    pub output: AdmittanceOutput,
+    /// `ft_sensor.filter_coefficient` α, in (0, 1] (ros2_control's default 0.05; 1, no filter).
+    #[serde(default = "filter_coefficient")]
+    pub filter_coefficient: f64,
+}
+
+fn computed_torque() -> AdmittanceOutput {
+    AdmittanceOutput::ComputedTorque
+}
+fn filter_coefficient() -> f64 {
+    0.05
 }
 
 fn both() -> [bool; 2] {
@@ -105,6 +137,31 @@ impl Admittance {
         Vector2::from_fn(|i, _| {
             2.0 * self.damping_ratio[i] * (self.mass[i] * self.stiffness[i]).sqrt()
         })
+    }
+
+    /// The joint commands of [`AdmittanceOutput::JointServo`]: q_c = q + J⁻¹ (x_c − x) (rad),
+    /// the first Newton step of the inverse kinematics of x_c = x_r + p from the measured q, and
+    /// q̇_c = J⁻¹ (ẋ_r + w) (rad/s), with J = ∂X/∂q the task Jacobian at the measured q (m/rad).
+    /// **Reading:** ros2_control integrates the offset in joint space and adds it to the
+    /// reference's joint positions; to first order in the offset the two agree, and at rest
+    /// (x = x_c) q_c = q exactly.
+    pub fn joint_commands<T: Scalar>(
+        &self,
+        r: &Reference<T>,
+        m: &Measurement<T>,
+        z: &[T; INTEGRATORS],
+    ) -> (Vector2<T>, Vector2<T>) {
+        let j = &m.j;
+        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+        let solve = |b: Vector2<T>| {
+            Vector2::new(
+                (j[(1, 1)] * b[0] - j[(0, 1)] * b[1]) / det,
+                (j[(0, 0)] * b[1] - j[(1, 0)] * b[0]) / det,
+            )
+        };
+        let dx = Vector2::new(r.x[0] + z[0] - m.x[0], r.x[1] + z[1] - m.x[1]);
+        let xd_c = Vector2::new(r.xd[0] + z[2], r.xd[1] + z[3]);
+        (m.q + solve(dx), solve(xd_c))
     }
 
     /// The admittance's acceleration a (m/s²) from the reference, the measurement and the
@@ -177,6 +234,14 @@ impl Law for Admittance {
             }
         }
         let c_v = require_non_negative("velocity_damping", t.velocity_damping)?;
+        let alpha = t.filter_coefficient;
+        if !(alpha > 0.0 && alpha <= 1.0) {
+            return Err(ModelError::invalid(
+                "filter_coefficient",
+                alpha,
+                "must lie in (0, 1]: the weight of the new reading (1, no filter)",
+            ));
+        }
         Ok(Admittance {
             mass,
             damping_ratio: law::pair("damping_ratio", t.damping_ratio, false)?,
@@ -186,10 +251,24 @@ impl Law for Admittance {
             desired_force: law::force_pair("desired_force", t.desired_force_kgf, t.desired_force)?,
             servo_kp: law::pair("servo_kp", t.servo_kp, true)?,
             servo_kd: law::pair("servo_kd", t.servo_kd, true)?,
+            output: t.output,
+            filter_coefficient: alpha,
         })
     }
 
-    /// The servo's v on the offset reference, and ż = [w, a].
+    fn actuation(&self) -> Actuation {
+        match self.output {
+            AdmittanceOutput::ComputedTorque => Actuation::ComputedTorque,
+            AdmittanceOutput::JointServo => Actuation::JointServo,
+        }
+    }
+
+    fn force_filter(&self) -> Option<f64> {
+        (self.filter_coefficient < 1.0).then_some(self.filter_coefficient)
+    }
+
+    /// The output u and ż = [w, a]: u the servo's v on the offset reference, or the joint
+    /// position command q_c ([`Admittance::joint_commands`]).
     fn command<T: Scalar>(
         &self,
         _mode: usize,
@@ -198,6 +277,10 @@ impl Law for Admittance {
         z: &[T; INTEGRATORS],
     ) -> (Vector2<T>, [T; INTEGRATORS]) {
         let a = self.acceleration(r, m, z);
+        let zdot = [z[2], z[3], a[0], a[1]];
+        if self.output == AdmittanceOutput::JointServo {
+            return (self.joint_commands(r, m, z).0, zdot);
+        }
         let v = Vector2::from_fn(|i, _| {
             let (p, w) = (z[i], z[2 + i]);
             r.xdd[i]
@@ -205,7 +288,18 @@ impl Law for Admittance {
                 + c::<T>(self.servo_kp[i]) * (r.x[i] + p - m.x[i])
                 + c::<T>(self.servo_kd[i]) * (r.xd[i] + w - m.xd[i])
         });
-        (v, [z[2], z[3], a[0], a[1]])
+        (v, zdot)
+    }
+
+    /// q̇_c of [`AdmittanceOutput::JointServo`].
+    fn joint_velocity_command<T: Scalar>(
+        &self,
+        _mode: usize,
+        r: &Reference<T>,
+        m: &Measurement<T>,
+        z: &[T; INTEGRATORS],
+    ) -> Vector2<T> {
+        self.joint_commands(r, m, z).1
     }
 
     fn desired_force(&self, _mode: usize) -> Vector2<f64> {
@@ -225,9 +319,12 @@ impl Law for Admittance {
         m.get_mut(gain.axis)
     }
 
-    /// ζ does not act on an axis without stiffness: D = 2ζ√(MK) = 0 there whatever ζ is.
+    /// ζ does not act on an axis without stiffness: D = 2ζ√(MK) = 0 there whatever ζ is; the
+    /// task servo's gains do not act when the output goes to the joint servo.
     fn acts(&self, gain: Gain) -> bool {
-        !(gain.kind == Self::DAMPING_RATIO && self.stiffness[gain.axis] == 0.0)
+        let servo = gain.kind == Self::SERVO_KP || gain.kind == Self::SERVO_KD;
+        !(gain.kind == Self::DAMPING_RATIO && self.stiffness[gain.axis] == 0.0
+            || servo && self.output == AdmittanceOutput::JointServo)
     }
 
     /// The table gives `velocity_damping` once for both axes: no per-axis key.
@@ -243,9 +340,10 @@ impl Law for Admittance {
         }
     }
 
-    /// The offset p absorbs a change of the servo's v: ∂v/∂p = k_p.
+    /// The offset p absorbs a change of the servo's v: ∂v/∂p = k_p; none on the joint servo,
+    /// whose command is not a task acceleration.
     fn absorber(&self, _mode: usize, axis: usize) -> Option<(usize, f64)> {
-        Some((axis, self.servo_kp[axis]))
+        (self.output == AdmittanceOutput::ComputedTorque).then(|| (axis, self.servo_kp[axis]))
     }
 
     /// ros2_control's semi-implicit Euler over one period T: w ← w + T a, then p ← p + T w

@@ -195,6 +195,21 @@ pub trait Law: Clone + PartialEq + std::fmt::Debug + Sized {
         Vector2::zeros()
     }
 
+    /// How this controller's output reaches the joints: [`Law::ACTUATION`] unless its table
+    /// chooses (the admittance's `output`).
+    fn actuation(&self) -> Actuation {
+        Self::ACTUATION
+    }
+
+    /// The coefficient α ∈ (0, 1] of an exponential smoothing of the force reading that the
+    /// controller applies at each of its samples, F_f,k = α F_k + (1 − α) F_f,k−1 (ros2_control's
+    /// `ft_sensor.filter_coefficient`), applied by the digital loop; `None`, none. It is the
+    /// backward-Euler form of a first-order low-pass of time constant T (1 − α)/α, so it has no
+    /// continuous form: as T → 0 it passes the reading unchanged.
+    fn force_filter(&self) -> Option<f64> {
+        None
+    }
+
     /// The most the commanded torque may change from one sample to the next, N·m per sample
     /// (Franka's `saturateTorqueRate`), applied by the digital loop; `None`, no limit. It has
     /// no continuous form: as T → 0 the rate it allows grows without bound.

@@ -24,7 +24,7 @@ mod registry;
 mod schedule;
 mod simultaneous;
 
-pub use admittance::{Admittance, AdmittanceTable};
+pub use admittance::{Admittance, AdmittanceOutput, AdmittanceTable};
 pub use cartesian_impedance::{CartesianImpedance, CartesianImpedanceTable};
 pub use estimator::{
     estimator_rates, nominal_removal_rate, planned_normal_force, window_estimates, Adaptation,

@@ -68,10 +68,18 @@ macro_rules! controllers {
                 }
             }
 
-            /// How its output reaches the joints ([`Law::ACTUATION`]).
+            /// How its output reaches the joints ([`Law::actuation`]).
             pub fn actuation(&self) -> Actuation {
                 match self {
-                    $(Controller::$variant(_) => <$law>::ACTUATION,)+
+                    $(Controller::$variant(c) => c.actuation(),)+
+                }
+            }
+
+            /// The exponential smoothing of the force reading at each sample, α
+            /// ([`Law::force_filter`]).
+            pub fn force_filter(&self) -> Option<f64> {
+                match self {
+                    $(Controller::$variant(c) => c.force_filter(),)+
                 }
             }
 

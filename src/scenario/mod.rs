@@ -84,6 +84,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../scenarios/admittance5.toml"),
     ),
     (
+        "admittance5-servo",
+        include_str!("../../scenarios/admittance5-servo.toml"),
+    ),
+    (
         "cartesian_impedance5",
         include_str!("../../scenarios/cartesian_impedance5.toml"),
     ),

@@ -4,7 +4,9 @@
 //! integral action), and the digital loop's convergence to the continuous loop as T → 0.
 
 use crate::friction_models::{divergence, stats};
-use deburr::control::{Admittance, Controller, Law, Measurement, Reference, INTEGRATORS};
+use deburr::control::{
+    Admittance, AdmittanceOutput, Controller, Law, Measurement, Reference, INTEGRATORS,
+};
 use deburr::model::grinding::KGF;
 use deburr::model::robot::FrictionModel;
 use deburr::scenario;
@@ -23,6 +25,8 @@ fn ros2_test_law() -> Admittance {
         desired_force: Vector2::new(40.0, 0.0),
         servo_kp: Vector2::new(400.0, 400.0),
         servo_kd: Vector2::new(40.0, 40.0),
+        output: AdmittanceOutput::ComputedTorque,
+        filter_coefficient: 0.05,
     }
 }
 
@@ -146,21 +150,27 @@ fn admittance_holds_the_desired_force_on_simulation_5s_task() {
 }
 
 /// The digital loop tends to the continuous loop as T → 0 for the admittance too, with its own
-/// integrator (semi-implicit Euler): at T = 1e-5 s within 1 µm in mean and max e_n and 0.5 % in
+/// integrator (semi-implicit Euler) and its force filter (α per sample, so a time constant
+/// T (1 − α)/α that vanishes with T), on the computed-torque loop and on the joint servo: at T = 1e-5 s within 1 µm in mean and max e_n and 0.5 % in
 /// mean F_n over 1–2 s, and no further than at T = 1e-4 s (the tolerances of
 /// tests/suite/friction_models.rs).
 #[test]
 fn admittance_digital_loop_converges_to_the_continuous_loop() {
-    let failures = divergence("admittance5", FrictionModel::Thesis);
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    for name in ["admittance5", "admittance5-servo"] {
+        let failures = divergence(name, FrictionModel::Thesis);
+        assert!(failures.is_empty(), "{name}: {}", failures.join("\n"));
+    }
 }
 
-/// The sampled analysis of `admittance5` while plunging (no delay): a pole outside the unit
-/// circle at 1 kHz (z ≈ −1.07, the alternating mode of the virtual mass against the plunge
-/// damping), inside at 10 kHz; and at 10 kHz the digital loop holds F_d (time-average F_n over
-/// 0.1–2 s within 1 %). The 1 kHz digital run is *not* asserted: the unstable mode shows there
-/// as bounded torque chatter, whose bound is not yet explained (docs/controllers.md,
-/// "Admittance").
+/// The sampled analysis of `admittance5` (no delay). Without ros2_control's force filter
+/// (α = 1), while plunging: a pole outside the unit circle at 1 kHz (z ≈ −1.07, the alternating
+/// mode of the virtual mass against the plunge damping), inside at 10 kHz. With ros2_control's
+/// default α = 0.05 at 1 kHz (a 19.5 ms filter) the plunging mode is stable (the filter no
+/// longer passes the 500 Hz alternation) and the retracting mode is not (|z| > 1: the filter's
+/// lag against the lightly damped 21 Hz contact pair, docs/controllers.md, "Admittance"). At
+/// 10 kHz the digital loop with the filter holds F_d (time-average F_n over 0.1–2 s within
+/// 1 %). The 1 kHz digital run is *not* asserted: the unstable mode shows there as bounded
+/// chatter.
 #[test]
 fn admittance_sampled_analysis_and_the_10_khz_loop() {
     use deburr::analysis::sampled::{sampled_parts, sampled_point, ModeAt};
@@ -168,23 +178,42 @@ fn admittance_sampled_analysis_and_the_10_khz_loop() {
     use deburr::model::grinding::Branch;
     use deburr::sim::{simulate, Implementation};
     let sc = scenario::load("admittance5").unwrap();
+    let Controller::Admittance(law) = sc.closed_loop().controller().clone() else {
+        panic!("admittance5 is not an admittance")
+    };
+    assert_eq!(law.filter_coefficient, 0.05, "ros2_control's default α");
     let s0 = sc.closed_loop().physics_map_start();
     let (flat, op) =
         operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
-    let at = ModeAt {
-        gain_mode: 0,
-        branch: Branch::PLUNGING,
-    };
-    let radius = |period: f64| {
+    let radius = |alpha: f64, period: f64, plunging: bool| {
+        let cl = flat
+            .clone()
+            .with_controller(Controller::Admittance(Admittance {
+                filter_coefficient: alpha,
+                ..law
+            }));
+        let at = ModeAt {
+            gain_mode: 0,
+            branch: if plunging {
+                Branch::PLUNGING
+            } else {
+                Branch::RETRACTING
+            },
+        };
         let imp = Implementation::sampled(period).unwrap();
-        let w0 = sampled_point(&flat, &imp, &op, at).unwrap();
-        let parts = sampled_parts(&flat, &imp, &op, &w0, at).unwrap();
+        let w0 = sampled_point(&cl, &imp, &op, at).unwrap();
+        let parts = sampled_parts(&cl, &imp, &op, &w0, at).unwrap();
         deburr::analysis::sampled::radius(&parts, period, 0)
     };
-    let (r_slow, r_fast) = (radius(1e-3), radius(1e-4));
+    let (r_slow, r_fast) = (radius(1.0, 1e-3, true), radius(1.0, 1e-4, true));
     assert!(
         r_slow > 1.05 && r_fast < 1.0,
-        "|z| {r_slow} at 1 ms, {r_fast} at 0.1 ms"
+        "no filter, plunging: |z| {r_slow} at 1 ms, {r_fast} at 0.1 ms"
+    );
+    let (plunging, retracting) = (radius(0.05, 1e-3, true), radius(0.05, 1e-3, false));
+    assert!(
+        plunging < 1.0 && retracting > 1.0,
+        "α = 0.05 at 1 ms: |z| {plunging} plunging, {retracting} retracting"
     );
     let sc = sc
         .with_implementation(Some(Implementation::sampled(1e-4).unwrap()))
@@ -235,4 +264,122 @@ fn damping_ratio_does_nothing_on_an_axis_without_stiffness() {
         let listed = c.gains(0).iter().any(|(g, _)| *g == zeta_n);
         assert_eq!(listed, acts, "K_n = {k}: ζ_n among the gains that act");
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(50))]
+    /// [`AdmittanceOutput::JointServo`]'s commands against the arm's own kinematics on
+    /// `admittance5-servo`'s edge, at random joint states and offsets: q_c = q + J⁻¹ (x_c − x) is
+    /// one Newton step of the inverse kinematics of x_c, so the task position it reaches, x(q_c),
+    /// misses x_c by second order in |x_c − x| (halving an offset of 0.1–1 mm divides the miss by
+    /// 4 ± 0.4; the third-order term gives the spread), and q_c = q exactly at x = x_c; and
+    /// J q̇_c = ẋ_r + w, the commanded task velocity, to round-off (1e-12 m/s).
+    #[test]
+    fn admittance_joint_command_is_a_newton_step_of_the_inverse_kinematics(
+        q1 in -0.6..0.2f64,
+        q2 in 1.0..2.2f64,
+        qd in prop::array::uniform2(-0.1..0.1f64),
+        angle in 0.0..std::f64::consts::TAU,
+        size in 1e-4..1e-3f64,
+        w in prop::array::uniform2(-0.01..0.01f64),
+    ) {
+        use deburr::model::contour::task_state;
+        let sc = scenario::load("admittance5-servo").unwrap();
+        let cl = sc.closed_loop();
+        let Controller::Admittance(law) = cl.controller().clone() else {
+            panic!("admittance5-servo is not an admittance")
+        };
+        prop_assert_eq!(law.output, AdmittanceOutput::JointServo);
+        let (q, qd) = (Vector2::new(q1, q2), Vector2::from(qd));
+        let st = task_state(cl.arm(), cl.control_map(), &q, &qd);
+        let m = Measurement { x: st.x, xd: st.xd, f: Vector2::new(40.0, 28.0), q, j: st.j };
+        let dir = Vector2::new(angle.cos(), angle.sin());
+        let r = Reference { x: st.x, xd: Vector2::new(0.01, 0.0), xdd: Vector2::zeros(), f_d: None };
+        let miss = |offset: f64| {
+            let p = dir * offset;
+            let (q_c, qd_c) = law.joint_commands(&r, &m, &[p[0], p[1], w[0], w[1]]);
+            let reached = task_state(cl.arm(), cl.control_map(), &q_c, &qd).x;
+            let v = (st.j * qd_c - Vector2::new(0.01 + w[0], w[1])).norm();
+            (q_c, v, (reached - (st.x + p)).norm())
+        };
+        let (q_rest, v, _) = miss(0.0);
+        prop_assert_eq!(q_rest, q);
+        prop_assert!(v <= 1e-12, "J q̇_c − ẋ_c = {}", v);
+        let ratio = miss(size).2 / miss(size / 2.0).2;
+        prop_assert!((ratio - 4.0).abs() <= 0.4, "miss ratio {} at {} m", ratio, size);
+    }
+}
+
+/// ros2_control's force filter in both the sampled model and the digital loop
+/// (`filters::exponentialSmoothing`, F_f,k = α F_k + (1 − α) F_f,k−1). In the sampled model of
+/// `admittance5` at 1 kHz the smoothed reading's rows are the rule: ∂F_f'/∂F_f = (1 − α) I and
+/// ∂F_f'/∂n_F = α I exactly (the force noise enters the reading before the filter). In the
+/// digital loop on the plunging branch at 1 kHz without delay, the alternating torque,
+/// |τ_k − 2τ_(k−1) + τ_(k−2)|/4 of τ₁, after the start's transient (samples 100–600): without
+/// the filter (α = 1, the pole at z ≈ −1.07 of `admittance_sampled_analysis_and_the_10_khz_loop`)
+/// the bounded chatter of docs/controllers.md, 0.041 N·m at most; with α = 0.05 what is left is
+/// the burrs' 20 Hz torque's own second difference, 0.0028 N·m at most and falling. Asserted:
+/// below 1/10 of the unfiltered.
+#[test]
+fn admittance_force_filter_is_ros2s_exponential_smoothing() {
+    use deburr::analysis::sampled::{
+        discrete_model, sampled_parts, sampled_point, ModeAt, NOISE, W_F,
+    };
+    use deburr::analysis::stability::operating_point;
+    use deburr::model::grinding::Branch;
+    use deburr::sim::Implementation;
+    let sc = scenario::load("admittance5").unwrap();
+    let Controller::Admittance(law) = sc.closed_loop().controller().clone() else {
+        panic!("admittance5 is not an admittance")
+    };
+    let alpha = law.filter_coefficient;
+    let s0 = sc.closed_loop().physics_map_start();
+    let (flat, op) =
+        operating_point(sc.closed_loop(), sc.options(), sc.x0(), 5.0, (s0, s0 + 0.1)).unwrap();
+    let at = ModeAt {
+        gain_mode: 0,
+        branch: Branch::PLUNGING,
+    };
+    let imp = Implementation::sampled(1e-3).unwrap();
+    let w0 = sampled_point(&flat, &imp, &op, at).unwrap();
+    let parts = sampled_parts(&flat, &imp, &op, &w0, at).unwrap();
+    let (a, b) = discrete_model(&parts, 1e-3, 0);
+    for i in 0..2 {
+        for j in 0..2 {
+            let eye = if i == j { 1.0 } else { 0.0 };
+            assert!((a[(W_F + i, W_F + j)] - (1.0 - alpha) * eye).abs() <= 1e-15);
+            assert!((b[(W_F + i, NOISE - 2 + j)] - alpha * eye).abs() <= 1e-15);
+        }
+    }
+    let alternation = |alpha: f64| {
+        let cl = sc
+            .closed_loop()
+            .clone()
+            .with_controller(Controller::Admittance(Admittance {
+                filter_coefficient: alpha,
+                ..law
+            }))
+            .with_implementation(Some(Implementation::sampled(1e-3).unwrap()))
+            .unwrap();
+        let mut opts = *sc.options();
+        opts.output_interval = 1e-3;
+        opts.t_end = 0.6;
+        let (tr, _) =
+            deburr::sim::simulate_held(&cl, &opts, sc.x0(), Branch::PLUNGING, &mut |_| {}).unwrap();
+        let alt: Vec<f64> = tr
+            .samples
+            .windows(3)
+            .map(|w| ((w[2].tau1 - 2.0 * w[1].tau1 + w[0].tau1) / 4.0).abs())
+            .collect();
+        let env: Vec<f64> = alt
+            .chunks(100)
+            .map(|c| c.iter().cloned().fold(0.0, f64::max))
+            .collect();
+        env[1..].iter().cloned().fold(0.0, f64::max)
+    };
+    let (raw, smoothed) = (alternation(1.0), alternation(alpha));
+    assert!(
+        smoothed <= 0.1 * raw,
+        "alternating τ₁ over samples 100–600: {raw} N·m without the filter, {smoothed} with"
+    );
 }

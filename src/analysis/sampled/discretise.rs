@@ -7,8 +7,8 @@ use nalgebra::{DMatrix, Vector2};
 use num_dual::DualSVec64;
 
 use super::layout::ModeAt;
-use super::layout::{NOISE, PLANT_PART, SAMPLED, W_U, W_Z};
-use super::period::sample_output;
+use super::layout::{NOISE, PLANT_PART, SAMPLED, W_F, W_U, W_Z};
+use super::period::{sample_output, SampleOutput};
 use super::SampledError;
 use crate::analysis::stability::{joint_state, OperatingPoint};
 use crate::control::{Controller, INTEGRATORS};
@@ -27,9 +27,10 @@ pub struct SampledParts {
     pub a_p: DMatrix<f64>,
     /// 12 × 2, per N·m.
     pub b_p: DMatrix<f64>,
-    /// [τ_k; ż_k] = K_w w_k + K_n n_k: the sampled controller, (2 + INTEGRATORS) × SAMPLED.
+    /// [τ_k; ż_k; F_f,k] = K_w w_k + K_n n_k: the sampled controller and its smoothed reading,
+    /// (2 + INTEGRATORS + 2) × SAMPLED.
     pub k_w: DMatrix<f64>,
-    /// (2 + INTEGRATORS) × NOISE.
+    /// (2 + INTEGRATORS + 2) × NOISE.
     pub k_n: DMatrix<f64>,
     /// The controller, for its sample rule z' = G z + L ż at any period ([`step_matrix`]).
     pub controller: Controller,
@@ -137,8 +138,18 @@ pub fn sampled_parts(
     type Q = DualSVec64<K>;
     let w: [Q; SAMPLED] = std::array::from_fn(|i| Q::from_re(w0[i]).derivative(i));
     let n: [Q; NOISE] = std::array::from_fn(|i| Q::from_re(0.0).derivative(SAMPLED + i));
-    let (tau_k, zdot, _, _) = sample_output(cl, imp, op.t, q0, &w, &n, at)?;
-    let out: Vec<Q> = tau_k.iter().copied().chain(zdot).collect();
+    let SampleOutput {
+        tau,
+        zdot,
+        smoothed,
+        ..
+    } = sample_output(cl, imp, op.t, q0, &w, &n, at)?;
+    let out: Vec<Q> = tau
+        .iter()
+        .copied()
+        .chain(zdot)
+        .chain(smoothed.iter().copied())
+        .collect();
     let ke = |i: usize, j: usize| {
         out[i]
             .eps
@@ -147,11 +158,14 @@ pub fn sampled_parts(
     Ok(SampledParts {
         a_p,
         b_p,
-        k_w: DMatrix::from_fn(2 + INTEGRATORS, SAMPLED, ke),
-        k_n: DMatrix::from_fn(2 + INTEGRATORS, NOISE, |i, j| ke(i, SAMPLED + j)),
+        k_w: DMatrix::from_fn(OUTPUTS, SAMPLED, ke),
+        k_n: DMatrix::from_fn(OUTPUTS, NOISE, |i, j| ke(i, SAMPLED + j)),
         controller: cl.controller.clone(),
     })
 }
+
+/// Rows of [`SampledParts::k_w`]: τ (2), ż (INTEGRATORS), F_f (2).
+const OUTPUTS: usize = 2 + INTEGRATORS + 2;
 
 /// The zero-order-hold discretisation of ẋ = A x + B u over T (Van Loan 1978): the block
 /// exponential exp([[A, B], [0, 0]] T) = [[Φ, Γ], [0, I]], Φ = e^(AT), Γ = ∫₀ᵀ e^(As) ds B.
@@ -171,7 +185,7 @@ pub fn van_loan(a: &DMatrix<f64>, b: &DMatrix<f64>, period: f64) -> (DMatrix<f64
 /// (SAMPLED × NOISE) with w_(k+1) = A_d w_k + B_w n_k, from the parts, with a computation
 /// delay of `delay` samples (0 or 1):
 /// x_p' = Φ x_p + Γ τ_applied, z' = G z + L ż (the controller's rule, [`step_matrix`]),
-/// τ_prev' = τ_k, τ_applied = τ_k or τ_prev.
+/// τ_prev' = τ_k, τ_applied = τ_k or τ_prev, F_f' = F_f,k (the controller's smoothed reading).
 pub fn discrete_model(
     parts: &SampledParts,
     period: f64,
@@ -218,9 +232,11 @@ pub fn discrete_model(
     for u in 0..2 {
         for j in 0..SAMPLED {
             a[(W_U + u, j)] = k_tau_w[(u, j)];
+            a[(W_F + u, j)] = parts.k_w[(2 + INTEGRATORS + u, j)];
         }
         for j in 0..NOISE {
             b[(W_U + u, j)] = k_tau_n[(u, j)];
+            b[(W_F + u, j)] = parts.k_n[(2 + INTEGRATORS + u, j)];
         }
     }
     (a, b)

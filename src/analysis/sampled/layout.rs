@@ -19,8 +19,11 @@ pub const W_U: usize = W_S + SENSOR_STATES;
 /// Index of the compliant wrist's states [δ, δ̇] (m, m/s, reference frame; zero and dropped
 /// without a wrist).
 pub const W_D: usize = W_U + 2;
-/// Dimension of w = [X, Ẋ, z, s, τ_prev, δ, δ̇].
-pub const SAMPLED: usize = W_D + WRIST_STATES;
+/// Index of the controller's smoothed force reading [F_f,n, F_f,t] (N) of the last sample
+/// (`control::Law::force_filter`; zero and dropped for a controller without one).
+pub const W_F: usize = W_D + WRIST_STATES;
+/// Dimension of w = [X, Ẋ, z, s, τ_prev, δ, δ̇, F_f].
+pub const SAMPLED: usize = W_F + 2;
 /// Measurement noise inputs: joint angles (2, rad), velocities (2, rad/s), force reading
 /// [F_n, F_t] (2, N).
 pub const NOISE: usize = 6;
@@ -62,6 +65,8 @@ pub const SAMPLED_NAMES: [&str; SAMPLED] = [
     "delta_y",
     "delta_x_dot",
     "delta_y_dot",
+    "f_smoothed_n",
+    "f_smoothed_t",
 ];
 
 /// Names of the states of w for `controller`: [`SAMPLED_NAMES`] with its integrator states

@@ -40,7 +40,8 @@ pub use edge_response::{
     EdgeResponse, HEIGHT_STEP,
 };
 pub use layout::{
-    sampled_names, ModeAt, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_S, W_U, W_X, W_XD, W_Z,
+    sampled_names, ModeAt, NOISE, PLANT_PART, SAMPLED, SAMPLED_NAMES, W_D, W_F, W_S, W_U, W_X,
+    W_XD, W_Z,
 };
 pub use limits::{
     bisect, cutoff_bands, is_stable, kept_discrete, kept_matrix, largest_period,

@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, Vector2};
 use num_dual::DualSVec64;
 
-use super::layout::{ModeAt, NOISE, SAMPLED, W_D, W_S, W_U, W_X, W_XD, W_Z};
+use super::layout::{ModeAt, NOISE, SAMPLED, W_D, W_F, W_S, W_U, W_X, W_XD, W_Z};
 use super::SampledError;
 use crate::analysis::stability::{joint_state, task_point, OperatingPoint};
 use crate::control::INTEGRATORS;
@@ -17,6 +17,7 @@ use crate::model::sensor::{SensorFilter, SENSOR_STATES};
 use crate::sim::digital::controller::sample_command;
 use crate::sim::digital::integrate::{integrate_measured, StepControl, StepStats};
 use crate::sim::digital::plant::{plant_rates, PLANT, PLANT_SCALE, PLANT_SENSOR, PLANT_WRIST};
+use crate::sim::digital::run::smooth;
 use crate::sim::{ClosedLoop, Drive, Implementation};
 
 /// Step control of the period's integration: tight, so that the dual part (the derivative of
@@ -34,7 +35,8 @@ pub fn model_of<'a>(cl: &'a ClosedLoop, imp: &'a Implementation) -> &'a Scara {
 
 /// The sampled state at the operating point in gain mode `mode`: X, Ẋ and z of the operating
 /// point, the sensor at its steady state for the force there, and τ_prev the torque the
-/// controller computes there. With a compliant wrist the wheel takes the operating point's tool
+/// controller computes there; the controller's smoothed reading, where it smooths, at the
+/// reading there (a constant reading is its own smoothing's fixed point). With a compliant wrist the wheel takes the operating point's tool
 /// position, at rest on its holder under the force there (k_w δ = −F), and X, Ẋ are the
 /// flange's, δ behind it.
 pub fn sampled_point(
@@ -70,6 +72,19 @@ pub fn sampled_point(
         (q, qd) =
             joint_state(cl, [q[0], q[1]], &flange, &xd).map_err(|_| SampledError::Singular)?;
     }
+    if cl.controller.force_filter().is_some() {
+        let reading = match (imp.sensor, &imp.wrist) {
+            (Some(_), _) | (None, None) => f,
+            (None, Some(wr)) => cl.wrist_reading(
+                wr,
+                &q,
+                &Vector2::new(w[W_D], w[W_D + 1]),
+                &Vector2::new(w[W_D + 2], w[W_D + 3]),
+            ),
+        };
+        w[W_F] = reading[0];
+        w[W_F + 1] = reading[1];
+    }
     let z: [f64; INTEGRATORS] = std::array::from_fn(|i| op.state[W_Z + i]);
     let cmd = sample_command(cl, model_of(cl, imp), op.t, &q, &qd, &f, &z, at.gain_mode)
         .map_err(|_| SampledError::Singular)?;
@@ -81,7 +96,9 @@ pub fn sampled_point(
 /// The controller at a sample from the sampled state w and the measurement noise n:
 /// [τ (2, N·m, after saturation), ż (INTEGRATORS)] ([`sample_command`] on q + n_q, q̇ + n_q̇ and the
 /// reading + n_F; the reading is the sensor filter's output, or the contact force for an ideal
-/// sensor). The joint state of w is found from the operating point's q0.
+/// sensor), the reading smoothed by the controller's own filter where it has one
+/// (`control::Law::force_filter`, from w's F_f), and that smoothed reading (N; zero without a
+/// filter). The joint state of w is found from the operating point's q0.
 pub fn sample_output<T: Scalar>(
     cl: &ClosedLoop,
     imp: &Implementation,
@@ -90,7 +107,7 @@ pub fn sample_output<T: Scalar>(
     w: &[T; SAMPLED],
     n: &[T; NOISE],
     at: ModeAt,
-) -> Result<(Vector2<T>, [T; INTEGRATORS], Vector2<T>, Vector2<T>), SampledError> {
+) -> Result<SampleOutput<T>, SampledError> {
     let x = Vector2::new(w[W_X], w[W_X + 1]);
     let xd = Vector2::new(w[W_XD], w[W_XD + 1]);
     let (q, qd) = joint_state(cl, q0, &x, &xd).map_err(|_| SampledError::Singular)?;
@@ -110,10 +127,36 @@ pub fn sample_output<T: Scalar>(
     let qm = q + Vector2::new(n[0], n[1]);
     let qdm = qd + Vector2::new(n[2], n[3]);
     let fm = reading + Vector2::new(n[4], n[5]);
+    let (fc, smoothed) = match cl.controller.force_filter() {
+        Some(alpha) => {
+            let s = smooth(alpha, &fm, &Vector2::new(w[W_F], w[W_F + 1]));
+            (s, s)
+        }
+        None => (fm, Vector2::zeros()),
+    };
     let z: [T; INTEGRATORS] = std::array::from_fn(|i| w[W_Z + i]);
-    let cmd = sample_command(cl, model_of(cl, imp), t, &qm, &qdm, &fm, &z, at.gain_mode)
+    let cmd = sample_command(cl, model_of(cl, imp), t, &qm, &qdm, &fc, &z, at.gain_mode)
         .map_err(|_| SampledError::Singular)?;
-    Ok((cmd.tau, cmd.zdot, q, qd))
+    Ok(SampleOutput {
+        tau: cmd.tau,
+        zdot: cmd.zdot,
+        smoothed,
+        q,
+        qd,
+    })
+}
+
+/// What the controller computes at a sample ([`sample_output`]).
+pub struct SampleOutput<T: Scalar> {
+    /// τ_k, N·m, after saturation.
+    pub tau: Vector2<T>,
+    /// ż_k.
+    pub zdot: [T; INTEGRATORS],
+    /// The smoothed reading F_f,k (N), the next sample's F_f; zero without a filter.
+    pub smoothed: Vector2<T>,
+    /// The joint state of w, rad and rad/s.
+    pub q: Vector2<T>,
+    pub qd: Vector2<T>,
 }
 
 /// One period: w_(k+1) from w_k and the noise n_k of the measurement at t_k. The controller
@@ -133,7 +176,13 @@ pub fn period_map<T: Scalar>(
     magnitude: &impl Fn(&T) -> f64,
 ) -> Result<[T; SAMPLED], SampledError> {
     let q0 = [op.state[0], op.state[1]];
-    let (tau_k, zdot, q, qd) = sample_output(cl, imp, op.t, q0, w, n, at)?;
+    let SampleOutput {
+        tau: tau_k,
+        zdot,
+        smoothed,
+        q,
+        qd,
+    } = sample_output(cl, imp, op.t, q0, w, n, at)?;
     let tau = if imp.delay_samples == 1 {
         Vector2::new(w[W_U], w[W_U + 1])
     } else {
@@ -145,7 +194,7 @@ pub fn period_map<T: Scalar>(
     p[2] = qd[0];
     p[3] = qd[1];
     p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&w[W_S..W_U]);
-    p[PLANT_WRIST..].copy_from_slice(&w[W_D..]);
+    p[PLANT_WRIST..].copy_from_slice(&w[W_D..W_F]);
     let period = imp.sample_period;
     let sensor = imp.sensor.as_ref();
     let wrist = imp.wrist.as_ref();
@@ -189,9 +238,11 @@ pub fn period_map<T: Scalar>(
     let z: [T; INTEGRATORS] = std::array::from_fn(|i| w[W_Z + i]);
     next[W_Z..W_Z + INTEGRATORS].copy_from_slice(&cl.controller.step(&z, &zdot, period));
     next[W_S..W_U].copy_from_slice(&p[PLANT_SENSOR..PLANT_WRIST]);
-    next[W_D..].copy_from_slice(&p[PLANT_WRIST..]);
+    next[W_D..W_F].copy_from_slice(&p[PLANT_WRIST..]);
     next[W_U] = tau_k[0];
     next[W_U + 1] = tau_k[1];
+    next[W_F] = smoothed[0];
+    next[W_F + 1] = smoothed[1];
     Ok(next)
 }
 

@@ -99,6 +99,9 @@ pub fn simulate_digital(
         p[PLANT_SENSOR..PLANT_WRIST].copy_from_slice(&SensorFilter::steady(&f0));
     }
     let mut noise = NoiseSource::new(imp);
+    // The controller's exponential smoothing of the reading (control::Law::force_filter), from
+    // zero, as ros2_control resets it.
+    let mut smoothed = Vector2::<f64>::zeros();
     let mut mode = 0usize;
     let mut mode_since = 0.0;
     let mut pending: Option<Drive<f64>> = None;
@@ -198,8 +201,16 @@ pub fn simulate_digital(
             }
         }
 
-        // Command: the outer loop and the inner loop (3.4) with the controller's model.
-        let mut cmd = sample_command_at(&cl_now, &model, tk, &qm, &qdm, &meas, &fm, &z, mode)
+        // Command: the outer loop and the inner loop (3.4) with the controller's model, on the
+        // reading the controller smooths where it does.
+        let fc = match cl_now.controller.force_filter() {
+            Some(alpha) => {
+                smoothed = smooth(alpha, &fm, &smoothed);
+                smoothed
+            }
+            None => fm,
+        };
+        let mut cmd = sample_command_at(&cl_now, &model, tk, &qm, &qdm, &meas, &fc, &z, mode)
             .map_err(|_| SimError::Singular { t: tk })?;
         // A torque-step limit holds the command, without the friction compensation (the
         // joints' own, which acts at every instant under the thesis' friction), within Δτ_max
@@ -282,6 +293,18 @@ pub fn simulate_digital(
         rejected: e.rejected,
     });
     Ok((Trace::new(&cl.controller, samples), stats))
+}
+
+/// One step of the exponential smoothing F_f,k = α F_k + (1 − α) F_f,k−1 (N) of
+/// [`crate::control::Law::force_filter`] (ros2_control's `filters::exponentialSmoothing`).
+pub(crate) fn smooth<T: crate::model::scalar::Scalar>(
+    alpha: f64,
+    reading: &Vector2<T>,
+    last: &Vector2<T>,
+) -> Vector2<T> {
+    let a = crate::model::scalar::c::<T>(alpha);
+    let b = crate::model::scalar::c::<T>(1.0 - alpha);
+    Vector2::new(a * reading[0] + b * last[0], a * reading[1] + b * last[1])
 }
 
 fn sensor_states(p: &[f64; PLANT]) -> [f64; 4] {
