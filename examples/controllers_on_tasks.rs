@@ -19,8 +19,9 @@ use deburr::sim::{simulate, Implementation, Noise};
 
 /// Each controller's built-in scenario and its natural rate (Hz) and delay (samples), from
 /// docs/controllers.md.
-const CONTROLLERS: [(&str, f64, usize); 6] = [
+const CONTROLLERS: [(&str, f64, usize); 7] = [
     ("admittance5", 1000.0, 1),
+    ("admittance5-servo", 1000.0, 1),
     ("cartesian_impedance5", 1000.0, 1),
     ("forward_dynamics5", 500.0, 0),
     ("force_tracking5", 1000.0, 1),

@@ -1,8 +1,9 @@
 //! ros2_controllers' users' question (#1178, #1169; docs/controllers/gain_change.md): what does
-//! an online change of the admittance's parameters do? On `admittance5`'s task with a mass of
-//! 300 kg on both axes (stable at 1 kHz with one sample of delay, docs/controllers.md), each
-//! change at t = 5 s of the digital loop at 1 kHz with one sample of delay, as a step and as a
-//! 1 s ramp:
+//! an online change of the admittance's parameters do? On `admittance5`'s task (ros2_control's
+//! test mass 5.5 kg and damping ratio 2.828427, its default force filter α = 0.05) with a
+//! stiffness of 2141 N/m along n (stable at 1 kHz with one sample of delay, docs/controllers.md,
+//! "What the admittance parameters do"), each change at t = 5 s of the digital loop at 1 kHz
+//! with one sample of delay, as a step and as a 1 s ramp:
 //!
 //! - the certificate across it: a common discrete Lyapunov function of the sampled loops before
 //!   and after (at their own operating points, plunging and retracting), verified exactly
@@ -31,28 +32,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sc = deburr::scenario::load("admittance5")?;
     let base = with(
         sc.closed_loop().controller(),
-        Admittance::MASS,
-        [300.0, 300.0],
+        Admittance::STIFFNESS,
+        [2141.0, 214.1],
     );
     let imp = Implementation::new(1e-3, 1, None, Noise::NONE, None, None)?;
     let s0 = sc.closed_loop().physics_map_start();
-    // Along n, the selected axis (K_n = 0: force control); t is not an admittance axis.
-    let changes: [(&str, Controller); 4] = [
+    // Along n, the selected axis; t is not an admittance axis.
+    let changes: [(&str, Controller); 5] = [
         (
-            "K_n 0 → 2000 N/m",
-            with(&base, Admittance::STIFFNESS, [2000.0, 214.1]),
+            "K_n 2141 → 21410 N/m",
+            with(&base, Admittance::STIFFNESS, [21410.0, 214.1]),
         ),
         (
-            "K_n 0 → 20000 N/m",
-            with(&base, Admittance::STIFFNESS, [20000.0, 214.1]),
+            "K_n 2141 → 214.1 N/m",
+            with(&base, Admittance::STIFFNESS, [214.1, 214.1]),
         ),
         (
-            "M_n 300 → 100 kg",
-            with(&base, Admittance::MASS, [100.0, 300.0]),
+            "K_n 2141 → 0 N/m",
+            with(&base, Admittance::STIFFNESS, [0.0, 214.1]),
         ),
         (
-            "M_n 300 → 1000 kg",
-            with(&base, Admittance::MASS, [1000.0, 300.0]),
+            "M_n 5.5 → 30 kg",
+            with(&base, Admittance::MASS, [30.0, 5.5]),
+        ),
+        (
+            "ζ_n 2.83 → 0.5",
+            with(&base, Admittance::DAMPING_RATIO, [0.5, 2.828427]),
         ),
     ];
     // The runs on the flat edge the operating points come from (h_c plus the burrs' mean

@@ -165,9 +165,9 @@ fn admittance_digital_loop_converges_to_the_continuous_loop() {
 /// The sampled analysis of `admittance5` (no delay). Without ros2_control's force filter
 /// (α = 1), while plunging: a pole outside the unit circle at 1 kHz (z ≈ −1.07, the alternating
 /// mode of the virtual mass against the plunge damping), inside at 10 kHz. With ros2_control's
-/// default α = 0.05 at 1 kHz (a 19.5 ms filter) the plunging mode is stable (the filter no
-/// longer passes the 500 Hz alternation) and the retracting mode is not (|z| > 1: the filter's
-/// lag against the lightly damped 21 Hz contact pair, docs/controllers.md, "Admittance"). At
+/// default α = 0.05 at 1 kHz (a 19 ms filter) the plunging mode is stable (the filter no
+/// longer passes the 500 Hz alternation) and the retracting mode is not (|z| > 1, as without
+/// the filter: the lightly damped 21 Hz contact pair, docs/controllers.md, "Admittance"). At
 /// 10 kHz the digital loop with the filter holds F_d (time-average F_n over 0.1–2 s within
 /// 1 %). The 1 kHz digital run is *not* asserted: the unstable mode shows there as bounded
 /// chatter.
