@@ -50,5 +50,6 @@ mod task_frames;
 mod thesis_claims;
 mod trajectories;
 mod tune_known_answer;
+mod tuned_controllers;
 mod tuning_files;
 mod wrist;
