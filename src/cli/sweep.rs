@@ -192,7 +192,7 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
 }
 
 fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> {
-    let (text, kept) = directory::kept_spec(&dirs[0])?;
+    let (text, kept) = directory::common_spec(dirs)?;
     let sweep = Sweep::from_toml(&text, &kept.display().to_string(), &dirs[0])?;
     let all: Vec<usize> = (0..sweep.points.len()).collect();
     let results = collect(&sweep, &all, dirs).map_err(|e| {
@@ -205,5 +205,15 @@ fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> {
             e.to_string(),
         ))
     })?;
-    write_tables(&sweep, &results, out.unwrap_or(&dirs[0]))
+    let out = out.unwrap_or(&dirs[0]);
+    // Like `run`'s outputs, a missing --out folder is created (docs/recordings.md, "Where
+    // outputs go").
+    std::fs::create_dir_all(out).map_err(|e| {
+        CliError::Argument(Invalid::new(
+            "--out",
+            out.display().to_string(),
+            format!("must be a folder that can be created: {e}"),
+        ))
+    })?;
+    write_tables(&sweep, &results, out)
 }

@@ -38,6 +38,17 @@ pub enum DirectoryError {
     /// The directory holds no sweep's output.
     #[error("invalid DIR = {dir}: must hold a sweep's output ({SPEC_COPY}): {message}")]
     NotASweep { dir: PathBuf, message: String },
+    /// Directories to merge that hold shards of different sweeps.
+    #[error(
+        "invalid DIR = {other}: holds shards of a different sweep than {first} ({other_copy} \
+         differs from {first_copy}): merge the shards of one sweep only"
+    )]
+    Foreign {
+        first: PathBuf,
+        first_copy: PathBuf,
+        other: PathBuf,
+        other_copy: PathBuf,
+    },
     /// A file that cannot be written.
     #[error("cannot write {path}: {message}")]
     Write { path: PathBuf, message: String },
@@ -88,6 +99,28 @@ pub fn kept_spec(dir: &Path) -> Result<(String, PathBuf), DirectoryError> {
             dir: dir.to_path_buf(),
             message: e.to_string(),
         })
+}
+
+/// The sweep file's text that every one of `dirs` keeps, and the first one's copy: the shards
+/// of one sweep, or an error naming the first directory whose sweep file differs.
+pub fn common_spec(dirs: &[PathBuf]) -> Result<(String, PathBuf), DirectoryError> {
+    let first = dirs.first().ok_or_else(|| DirectoryError::NotASweep {
+        dir: PathBuf::new(),
+        message: "no directory given".into(),
+    })?;
+    let (text, copy) = kept_spec(first)?;
+    for dir in &dirs[1..] {
+        let (other, other_copy) = kept_spec(dir)?;
+        if other != text {
+            return Err(DirectoryError::Foreign {
+                first: first.clone(),
+                first_copy: copy,
+                other: dir.clone(),
+                other_copy,
+            });
+        }
+    }
+    Ok((text, copy))
 }
 
 /// The aggregates the tables hold, for the report.

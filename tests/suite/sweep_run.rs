@@ -446,3 +446,43 @@ fn stability_counts_read_the_spectral_abscissae() {
     );
     assert!(stability_counts(&names[..1], &results).is_empty());
 }
+
+/// Shards of two different sweeps (the same axis, over simulation 5 and simulation 6) are not
+/// merged: the merge exits 2 naming both directories' sweep files and writes no table (before,
+/// it gave one results.csv with rows of each). Shards of one sweep merge into an --out folder
+/// that does not exist yet, which the merge creates, as `run` creates its output folders.
+#[test]
+fn shards_of_different_sweeps_are_not_merged() {
+    let root = scratch("foreign");
+    let spec = |base: &str| {
+        format!(
+            "base = \"{base}\"\ndesign = \"grid\"\nmetrics = [\"mean_f_n\"]\n[[axis]]\n\
+             path = \"edge.burrs[0].seed\"\nvalues = [1, 2, 3, 4]\n[[axis]]\npath = \"duration\"\n\
+             values = [2.0]\n"
+        )
+    };
+    let (five, six) = (root.join("five.toml"), root.join("six.toml"));
+    std::fs::write(&five, spec("sim5")).unwrap();
+    std::fs::write(&six, spec("sim6")).unwrap();
+    let (a, b, a2) = (root.join("a"), root.join("b"), root.join("a2"));
+    for (sweep, dir, shard) in [(&five, &a, "0/2"), (&six, &b, "1/2"), (&five, &a2, "1/2")] {
+        let o = deburr(&["sweep", s(sweep), "--out", s(dir), "--shard", shard], &[]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let merged = root.join("merged");
+    let m = deburr(&["sweep", "merge", s(&a), s(&b), "--out", s(&merged)], &[]);
+    let t = text(&m);
+    assert_eq!(m.status.code(), Some(2), "{t}");
+    assert!(
+        t.contains("different sweep")
+            && t.contains(s(&a.join("sweep.toml")))
+            && t.contains(s(&b.join("sweep.toml"))),
+        "{t}"
+    );
+    assert!(!merged.join("results.csv").exists(), "nothing written");
+    let fresh = root.join("new").join("folder");
+    let m = deburr(&["sweep", "merge", s(&a), s(&a2), "--out", s(&fresh)], &[]);
+    assert!(m.status.success(), "{}", text(&m));
+    let rows = std::fs::read_to_string(fresh.join("results.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 5, "{rows}");
+}

@@ -77,6 +77,9 @@ struct Builder<'a> {
     dir: &'a Path,
 }
 
+/// The longest scenario name, characters.
+pub const NAME_MAX: usize = 100;
+
 impl Builder<'_> {
     fn invalid(&self, field: &str, value: impl std::fmt::Display, rule: &str) -> ScenarioError {
         ScenarioError::invalid(
@@ -104,7 +107,36 @@ impl Builder<'_> {
         crate::error::require_positive(field, v).map_err(self.section(""))
     }
 
+    /// A scenario's name names its output files (figures, reports, certificates, recordings):
+    /// it must be 1 to [`NAME_MAX`] characters of ASCII letters, digits and `_ - . @ +`, and not
+    /// start with `.`, so that no name leaves the folder an output is written into.
+    fn name(&self, name: &str) -> Result<(), ScenarioError> {
+        let safe = |c: char| c.is_ascii_alphanumeric() || "_-.@+".contains(c);
+        if !name.is_empty()
+            && name.len() <= NAME_MAX
+            && !name.starts_with('.')
+            && name.chars().all(safe)
+        {
+            return Ok(());
+        }
+        let shown: String = name.chars().take(NAME_MAX).collect();
+        let more = if name.chars().count() > NAME_MAX {
+            "…"
+        } else {
+            ""
+        };
+        Err(self.invalid(
+            "name",
+            format!("{shown:?}{more}"),
+            &format!(
+                "must be 1 to {NAME_MAX} characters of letters, digits and _ - . @ +, not \
+                 starting with '.': it names the output files"
+            ),
+        ))
+    }
+
     fn build(&self, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
+        self.name(&f.name)?;
         let duration = self.positive("duration", f.duration)?;
         let arm = self.robot(&f.robot)?;
         let (control_map, physics_map, n_contour, ellipse) = self.contour(&f)?;
