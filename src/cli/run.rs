@@ -40,6 +40,9 @@ pub struct RunArgs {
     /// adaptive plan its estimate against the plant's Λm.
     #[arg(long)]
     figures: Option<PathBuf>,
+    /// Stop the run after this much wall time, s, and say so (exit status 1, nothing written).
+    #[arg(long, value_name = "SECONDS")]
+    time_budget: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -71,6 +74,14 @@ pub fn run_scenario(sc: &Scenario, quiet: bool) -> Result<(Trace, SolverStats), 
     Ok(r?)
 }
 
+/// The CSV's schema sidecar: `NAME.schema.json` beside the file the CSV is really written to
+/// (through a symbolic link, beside its target, not beside the link's name).
+fn schema_path(csv: &std::path::Path) -> PathBuf {
+    deburr::record::check_target(csv)
+        .unwrap_or_else(|_| csv.to_path_buf())
+        .with_extension("schema.json")
+}
+
 /// `deburr run`.
 pub fn run(args: &RunArgs) -> Result<String, CliError> {
     let mut sc = scenario::load(&args.scenario)?;
@@ -83,7 +94,7 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
         if let Some(path) = path {
             super::Outputs::check(flag, path)?;
             if flag == "--csv" {
-                super::Outputs::check(flag, &path.with_extension("schema.json"))?;
+                super::Outputs::check(flag, &schema_path(path))?;
             }
         }
     }
@@ -100,9 +111,21 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     // The scenario's own rtol is checked again too: `--method` may change the range.
     let r = args.rtol.unwrap_or(sc.options().rtol);
     let rtol = method.check_rtol(r).map_err(|rule| bad_rtol(r, rule))?;
+    let max_wall_time_s = match args.time_budget {
+        Some(b) if !(b.is_finite() && b > 0.0) => {
+            return Err(CliError::Argument(Invalid::new(
+                "--time-budget",
+                b.to_string(),
+                "must be a finite number of seconds > 0",
+            )))
+        }
+        Some(b) => Some(b),
+        None => sc.options().max_wall_time_s,
+    };
     let options = deburr::sim::SolverOptions {
         method,
         rtol,
+        max_wall_time_s,
         ..*sc.options()
     };
     sc = sc.with_solver(options)?;
@@ -137,15 +160,13 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     };
     if let Some(path) = &args.csv {
         outputs.add(path, trace.to_csv().as_bytes())?;
-        outputs.add(
-            &path.with_extension("schema.json"),
-            trace.csv_schema().as_bytes(),
-        )?;
+        let schema = schema_path(path);
+        outputs.add(&schema, trace.csv_schema().as_bytes())?;
         out += &format!(
             "wrote {} ({} rows; units in {})\n",
             path.display(),
             trace.samples.len(),
-            path.with_extension("schema.json").display()
+            schema.display()
         );
     }
     if let Some(dir) = &args.figures {

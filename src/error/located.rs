@@ -23,6 +23,9 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
         None => (None, raw),
     };
     let (message, keys) = split_keys(inner);
+    // An integer beyond 64 bits fails as a type error that names no key and no range.
+    let range = out_of_range(message);
+    let message = range.as_deref().unwrap_or(message);
     // An unknown key is named in the message only.
     let keys = keys.or_else(|| {
         message
@@ -56,7 +59,7 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
             return format!("{message} (a top-level key)");
         }
         // The span is on a key's own line, or is a syntax error.
-        return match key_value(line).filter(|_| !syntax) {
+        return match key_value(line).filter(|_| !syntax || range.is_some()) {
             Some((key, value)) => {
                 let path = enclosing_table(&lines, at_line)
                     .map(|t| format!("{t}.{key}"))
@@ -96,6 +99,20 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
         None if keys.is_empty() => format!("line {}: [{path}]: {message}", start + 1),
         None => format!("line {}: [{path}] {}: {message}", start + 1, keys.join(".")),
     }
+}
+
+/// The message for toml's "invalid type: integer `N` as i128" (an integer that does not fit
+/// TOML's 64-bit signed integers), or `None` for any other message.
+fn out_of_range(message: &str) -> Option<String> {
+    let n = message
+        .strip_prefix("invalid type: integer `")?
+        .split_once("` as i128")?
+        .0;
+    Some(format!(
+        "{n} is outside TOML's integers, {} … {} (64-bit signed)",
+        i64::MIN,
+        i64::MAX
+    ))
 }
 
 /// (message, keys) from toml's `message\nin `a.b`` form.
@@ -145,10 +162,18 @@ fn strip_comment(line: &str) -> &str {
 
 /// The table whose header is the last one at or above `line`.
 fn enclosing_table(lines: &[&str], line: usize) -> Option<String> {
-    (0..=line.min(lines.len().saturating_sub(1)))
+    let last = line.min(lines.len().saturating_sub(1));
+    let (at, (array, table)) = (0..=last)
         .rev()
-        .find_map(|l| header_of(lines[l]))
-        .map(|(_, t)| t)
+        .find_map(|l| header_of(lines[l]).map(|h| (l, h)))?;
+    if !array {
+        return Some(table);
+    }
+    // An entry of an array of tables: its index among the entries before it.
+    let nth = (0..at)
+        .filter(|&l| header_of(lines[l]) == Some((true, table.clone())))
+        .count();
+    Some(format!("{table}[{nth}]"))
 }
 
 /// The line and value of `keys` under the header at `start` (`table`): the last key in the

@@ -48,6 +48,14 @@ pub struct SolverOptions {
 /// for memory it cannot have.
 pub const MAX_OUTPUT_SAMPLES: usize = 1_000_000;
 
+/// Steps per simulated second of the stiffest built-in scenarios (simulations 1 and 3: about
+/// 47 000 steps in 10 s, most of them after contact re-entries).
+pub const STIFF_STEPS_PER_SECOND: usize = 5_000;
+
+/// The longest run a scenario may ask for, s: the default step budget (5 000 000) at
+/// [`STIFF_STEPS_PER_SECOND`]. (The thesis' runs are 10 s.)
+pub const MAX_DURATION: f64 = 1000.0;
+
 impl SolverOptions {
     /// Options with `method` at relative tolerance `rtol` (in the method's range,
     /// [`Method::check_rtol`]) to `t_end` (s, finite and > 0), output every `output_interval`
@@ -65,6 +73,19 @@ impl SolverOptions {
             .map_err(|rule| Invalid::new("rtol", rtol, rule))?;
         if !(t_end.is_finite() && t_end > 0.0) {
             return Err(Invalid::new("duration", t_end, "must be finite and > 0"));
+        }
+        if t_end > MAX_DURATION {
+            return Err(Invalid::new(
+                "duration",
+                crate::number::Num(t_end),
+                format!(
+                    "must be at most {} s: longer runs cannot finish within the solver's {} \
+                     steps at the stiff scenarios' {} steps per simulated second",
+                    crate::number::Num(MAX_DURATION),
+                    SolverOptions::default().max_steps,
+                    STIFF_STEPS_PER_SECOND
+                ),
+            ));
         }
         if !(output_interval.is_finite() && output_interval > 0.0) {
             return Err(Invalid::new(
@@ -86,8 +107,10 @@ impl SolverOptions {
                 "output_interval",
                 output_interval,
                 format!(
-                    "duration / output_interval = {samples:.3e} output samples, at most \
-                     {MAX_OUTPUT_SAMPLES}: raise output_interval or shorten duration"
+                    "duration / output_interval = {} s / {} s = {samples:.3e} output samples, \
+                     at most {MAX_OUTPUT_SAMPLES}: raise output_interval or shorten duration",
+                    crate::number::Num(t_end),
+                    crate::number::Num(output_interval)
                 ),
             ));
         }
@@ -166,9 +189,9 @@ pub enum SimError {
     EventStorm { t: f64, max: usize },
     /// The run spent its wall-time budget ([`SolverOptions::max_wall_time_s`]).
     #[error(
-        "the run spent its wall-time budget of {} s by t = {} s (simulated)",
+        "the run spent its wall-time budget of {} s by t = {:.3} s (simulated): stopped",
         crate::number::Num(*budget_s),
-        crate::number::Num(*t)
+        t
     )]
     Budget { t: f64, budget_s: f64 },
     /// A sampled loop whose tracking error grew past a bound: unstable as implemented.

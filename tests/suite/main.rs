@@ -8,6 +8,7 @@ mod adaptive;
 mod adaptive_stability;
 mod admittance;
 mod anti_windup;
+mod atomic_files;
 mod cartesian_impedance;
 mod claims_over_seeds;
 mod cli_analyze;

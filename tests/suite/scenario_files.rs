@@ -74,12 +74,19 @@ fn invalid_scenarios_are_rejected() {
         ),
         (
             SIM5.replace("duration = 10.0", "duration = 1.0e6"),
-            &["solver.output_interval", "1.000e9 output samples"],
+            &["invalid duration = 1e6", "at most 1000 s"],
         ),
         (
             SIM5.replace("duration = 10.0", "duration = 1e308")
                 .replace("output_interval = 1e-3", "output_interval = 1e-300"),
-            &["solver.output_interval", "output samples"],
+            &["invalid duration = 1e308", "at most 1000 s"],
+        ),
+        (
+            SIM5.replace("output_interval = 1e-3", "output_interval = 1e-9"),
+            &[
+                "solver.output_interval",
+                "10 s / 1e-9 s = 1.000e10 output samples",
+            ],
         ),
     ];
     for (text, wants) in &cases {

@@ -364,7 +364,7 @@ fn a_point_over_its_budget_is_reported_as_such() {
     assert_eq!(r[0].status, "budget", "{:?}", r[0]);
     assert!(
         r[0].message
-            .contains("wall-time budget of 1e-12 s by t = 0 s"),
+            .contains("wall-time budget of 1e-12 s by t = 0.000 s"),
         "{}",
         r[0].message
     );

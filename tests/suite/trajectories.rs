@@ -115,13 +115,22 @@ fn lspb_validity_conditions() {
         .contains("invalid final_time = 0: must be > 0"));
 }
 
-/// An ellipse path that leaves |x − g| < a is rejected.
+/// An ellipse path that leaves |x − g| < a is rejected, naming the scenario's key that makes
+/// it leave: `vx` for a path that starts on the arc and runs off it, `start` for one that starts
+/// off it.
 #[test]
 fn ellipse_path_outside_is_rejected() {
     let e = EllipseConstantVx::new(Ellipse::THESIS, 0.1, 0.05, 10.0)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("x0") && e.contains("outside"), "{e}");
+    assert!(
+        e.contains("invalid vx = 0.05") && e.contains("outside"),
+        "{e}"
+    );
+    let e = EllipseConstantVx::new(Ellipse::THESIS, 5.0, 0.01, 10.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("invalid start = 5"), "{e}");
 }
 
 /// Erratum E21: the thesis explains simulation 10's falling forces by "constant V_x causes the

@@ -27,14 +27,11 @@ pub struct EllipseNormalMap {
 }
 
 impl EllipseNormalMap {
-    /// Coordinates with t = 0 at the point of the upper arc with abscissa `x_start` (m).
+    /// Coordinates with t = 0 at the point of the upper arc with abscissa `x_start` (m). An
+    /// error names the trajectory's key, `start`.
     pub fn new(ellipse: Ellipse, x_start: f64) -> Result<Self, ModelError> {
         let theta_start = ellipse.theta_at_x(x_start).ok_or_else(|| {
-            ModelError::invalid(
-                "x_start",
-                x_start,
-                "must satisfy |x − g| < a on the ellipse",
-            )
+            ModelError::invalid("start", x_start, "must satisfy |x − g| < a on the ellipse")
         })?;
         Ok(EllipseNormalMap {
             ellipse,

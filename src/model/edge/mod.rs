@@ -60,6 +60,18 @@ pub struct Edge {
     pub components: Vec<EdgeComponent>,
 }
 
+impl EdgeComponent {
+    /// The component's highest point above the layer, m.
+    pub fn max_height(&self) -> f64 {
+        match self {
+            EdgeComponent::Random(e) => e.max_height,
+            EdgeComponent::Scallops(e) => e.cusp_height,
+            EdgeComponent::Large(e) => e.height,
+            EdgeComponent::Measured(e) => e.max_height(),
+        }
+    }
+}
+
 impl Edge {
     /// An edge with h_c ≥ 0 (m).
     pub fn new(cut_layer: f64, components: Vec<EdgeComponent>) -> Result<Self, ModelError> {
@@ -72,15 +84,7 @@ impl Edge {
 
     /// An upper bound of burr(s) over the whole edge, m: the sum of the components' highest.
     pub fn max_height(&self) -> f64 {
-        self.components
-            .iter()
-            .map(|comp| match comp {
-                EdgeComponent::Random(e) => e.max_height,
-                EdgeComponent::Scallops(e) => e.cusp_height,
-                EdgeComponent::Large(e) => e.height,
-                EdgeComponent::Measured(e) => e.max_height(),
-            })
-            .sum()
+        self.components.iter().map(EdgeComponent::max_height).sum()
     }
 
     /// A lower bound of burr(s) over the whole edge, m: 0 for the generated kinds (their burrs

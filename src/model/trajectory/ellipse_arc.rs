@@ -20,17 +20,27 @@ pub struct EllipseConstantVx {
 }
 
 impl EllipseConstantVx {
-    /// Checked: the path x_0 … x_0 + V_x·duration stays inside |x − g| < a.
+    /// Checked: the path x_0 … x_0 + V_x·duration stays inside |x − g| < a. An error names the
+    /// scenario's keys: `start` (x_0) where the path starts outside, `vx` where it leaves.
     pub fn new(ellipse: Ellipse, x0: f64, vx: f64, duration: f64) -> Result<Self, ModelError> {
         require_finite("vx", vx)?;
-        for x in [x0, x0 + vx * duration] {
-            if ellipse.theta_at_x(x).is_none() {
-                return Err(ModelError::invalid(
-                    "x0",
-                    x0,
-                    format!("the path reaches x = {x} m outside the ellipse's |x − g| < a"),
-                ));
-            }
+        if ellipse.theta_at_x(x0).is_none() {
+            return Err(ModelError::invalid(
+                "start",
+                x0,
+                "must satisfy |x − g| < a on the ellipse",
+            ));
+        }
+        let end = x0 + vx * duration;
+        if ellipse.theta_at_x(end).is_none() {
+            return Err(ModelError::invalid(
+                "vx",
+                vx,
+                format!(
+                    "the path reaches x = start + vx · duration = {end} m, outside the ellipse's \
+                     |x − g| < a"
+                ),
+            ));
         }
         Ok(EllipseConstantVx { ellipse, x0, vx })
     }

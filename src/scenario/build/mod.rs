@@ -143,6 +143,7 @@ impl Builder<'_> {
         let (path, s0) = self.trajectory(&f.trajectory, ellipse, duration, &physics_map)?;
         let edge = self.edge(&f.edge, s0)?;
         let grinding = self.grinding(&f.grinding)?;
+        self.check_stock(&edge, &grinding)?;
         let process = self.process(&f.grinding)?;
         let controller = self.controller(&f.controller, &grinding, &path, &arm)?;
         let adaptation = self.adaptation(&f.controller, &path, f.implementation.is_some())?;
@@ -172,6 +173,10 @@ impl Builder<'_> {
             adaptation,
             servo,
         };
+        if let Some(i) = &closed_loop.implementation {
+            crate::sim::digital::implementation::check_samples(i, duration)
+                .map_err(|e| self.in_file(e))?;
+        }
         self.check_workspace(&closed_loop, duration)?;
         self.check_friction(&closed_loop)?;
         self.check_inertia_estimation(&closed_loop)?;
@@ -198,6 +203,37 @@ impl Builder<'_> {
             transient,
             force_limit,
         })
+    }
+
+    /// The stock above the desired contour, h_c plus the burrs' highest (m), must be below the
+    /// wheel's radius: the contact arc of (2.17), √(D d), describes a depth of cut small against
+    /// the wheel, and a burr taller than the wheel's radius is not ground by its rim.
+    fn check_stock(&self, edge: &Edge, g: &GrindingParams) -> Result<(), ScenarioError> {
+        let stock = edge.cut_layer + edge.max_height();
+        let radius = g.wheel_diameter / 2.0;
+        if stock < radius {
+            return Ok(());
+        }
+        // Name the burr that contributes most, or the layer if there is none.
+        let highest = (0..edge.components.len())
+            .max_by(|&a, &b| {
+                let h = |i: usize| edge.components[i].max_height();
+                h(a).total_cmp(&h(b))
+            })
+            .map(|i| format!("edge.burrs[{i}]"))
+            .unwrap_or_else(|| "edge.cut_layer".into());
+        Err(self.invalid(
+            &highest,
+            format!(
+                "a stock of cut_layer + the burrs' highest = {} m",
+                crate::number::Num(stock)
+            ),
+            &format!(
+                "the stock must be below the wheel's radius, {} m (grinding.wheel_diameter / 2): \
+                 the force law's contact arc (2.17) holds for cuts small against the wheel",
+                crate::number::Num(radius)
+            ),
+        ))
     }
 
     /// Inertia estimation identifies the model of the computed-torque inner loop (3.4): a law
@@ -272,7 +308,22 @@ impl Builder<'_> {
             ScaraParams::from_toml_str(&text, &path.display().to_string())
                 .map_err(self.section("robot"))?
         };
-        Ok(Scara::new(params))
+        let arm = Scara::new(params);
+        // M(q) of (2.31) is positive definite at every q2 iff p3 > 0 and p2² < p3 (p1 − p3):
+        // otherwise (a massless arm) the dynamics have no q̈ to solve for.
+        let (p1, p2, p3) = arm.p();
+        if !(p3 > 0.0 && p2 * p2 < p3 * (p1 - p3)) {
+            return Err(self.invalid(
+                "robot.parameters",
+                format!(
+                    "{} (p1, p2, p3 = {p1:.6}, {p2:.6}, {p3:.6} kg·m²)",
+                    r.parameters
+                ),
+                "the arm's mass matrix M(q) of (2.31) must be positive definite at every q2 \
+                 (p3 > 0 and p2² < p3 (p1 − p3)): its masses and inertias are too small",
+            ));
+        }
+        Ok(arm)
     }
 
     fn contour(
@@ -590,11 +641,22 @@ impl Builder<'_> {
             .arm
             .inverse_kinematics(&y, ElbowBranch::Positive)
             .ok_or_else(|| {
-                self.invalid(
-                    "initial",
-                    format!("{y:?}"),
-                    "the start point is out of reach",
-                )
+                let at = format!("({:.4}, {:.4}) m", y[0], y[1]);
+                match init.clearance_from_edge {
+                    Some(c) => self.invalid(
+                        "initial.clearance_from_edge",
+                        crate::number::Num(c),
+                        &format!(
+                            "puts the start point at {at}, out of the arm's reach: the clearance \
+                             is m outside the edge along its normal"
+                        ),
+                    ),
+                    None => self.invalid(
+                        "trajectory",
+                        at,
+                        "the path's start point is out of the arm's reach",
+                    ),
+                }
             })?;
         Ok(ClosedLoop::rest_state(q))
     }

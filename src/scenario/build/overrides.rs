@@ -68,6 +68,10 @@ impl Scenario {
         mut self,
         imp: Option<Implementation>,
     ) -> Result<Self, ScenarioError> {
+        if let Some(i) = &imp {
+            crate::sim::digital::implementation::check_samples(i, self.options.t_end)
+                .map_err(|e| self.builder().in_file(e))?;
+        }
         let closed_loop = self.closed_loop.clone().with_implementation(imp);
         self.closed_loop = closed_loop.map_err(|e| self.builder().in_file(e))?;
         Ok(self)
@@ -98,6 +102,10 @@ impl Scenario {
                 format!("{} steps, {} events", options.max_steps, options.max_events),
                 "the step and event budgets must be > 0",
             ));
+        }
+        if let Some(i) = self.closed_loop.implementation() {
+            crate::sim::digital::implementation::check_samples(i, options.t_end)
+                .map_err(|e| self.builder().in_file(e))?;
         }
         self.options = SolverOptions {
             rtol: checked.rtol,

@@ -113,6 +113,29 @@ impl GainChange {
     }
 }
 
+/// The most controller samples a run may ask for (duration / sample period): 10⁸, a few
+/// minutes at today's 1.5–22 µs a sample.
+pub const MAX_CONTROLLER_SAMPLES: f64 = 1e8;
+
+/// Whether a run of `t_end` (s) at the implementation's sample period can finish: at most
+/// [`MAX_CONTROLLER_SAMPLES`] controller samples; an error names `implementation.sample_period`.
+pub fn check_samples(imp: &Implementation, t_end: f64) -> Result<(), crate::error::Invalid> {
+    let samples = t_end / imp.sample_period;
+    if samples <= MAX_CONTROLLER_SAMPLES {
+        return Ok(());
+    }
+    Err(crate::error::Invalid::new(
+        "implementation.sample_period",
+        crate::number::Num(imp.sample_period),
+        format!(
+            "duration / sample_period = {} s / {} s = {samples:.3e} controller samples, at \
+             most {MAX_CONTROLLER_SAMPLES:.0e}: raise the sample period or shorten the duration",
+            crate::number::Num(t_end),
+            crate::number::Num(imp.sample_period)
+        ),
+    ))
+}
+
 /// The shortest sample period a scenario or `--sample-rate` may ask for, s (1 MHz): faster
 /// control is continuous for this plant, and a 10 s run would take more than 10⁷ samples.
 pub const MIN_SAMPLE_PERIOD: f64 = 1e-6;
