@@ -647,8 +647,8 @@ impl Builder<'_> {
                         "initial.clearance_from_edge",
                         crate::number::Num(c),
                         &format!(
-                            "puts the start point at {at}, out of the arm's reach: the clearance \
-                             is m outside the edge along its normal"
+                            "puts the start point at {at}, out of the arm's reach (the clearance \
+                             is the start's distance outside the edge along its normal, m)"
                         ),
                     ),
                     None => self.invalid(
