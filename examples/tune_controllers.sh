@@ -9,9 +9,9 @@
 set -euo pipefail
 deburr=./target/release/deburr
 out=docs/controllers/tuned
-tune() { # NAME SCENARIO RATE DELAY
+tune() { # NAME SCENARIO RATE DELAY [MORE FLAGS]
   rm -rf "$out/$1"
-  "$deburr" tune "$2" --sample-rate "$3" --delay "$4" --out "$out/$1" > /dev/null
+  "$deburr" tune "$2" --sample-rate "$3" --delay "$4" "${@:5}" --out "$out/$1" > /dev/null
   # The certificates and figures are 4–6 MB a tune: `deburr tune … --out` writes them again.
   rm -rf "$out/$1/certificates" "$out/$1"/*.svg
   echo "tuned $1"
@@ -21,5 +21,6 @@ tune admittance5-servo-spring "$out/admittance5-servo-spring.toml" 1000 1
 tune cartesian_impedance5 cartesian_impedance5 1000 1
 tune forward_dynamics5 forward_dynamics5 500 0
 tune force_tracking5 force_tracking5 1000 1
-tune parallel5 parallel5 1000 1
+# Parallel P/F's force integrator is marginal out of contact (z = 1) without the bleed.
+tune parallel5 parallel5 1000 1 --anti-windup 0.1
 tune fuzzy8 fuzzy8 1000 1

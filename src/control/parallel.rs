@@ -16,7 +16,9 @@ use crate::model::scalar::{c, Scalar};
 /// position offset x_F = K_F (F_d − F) + K_I ∫(F_d − F) dt (m). With K_I > 0 on an axis the
 /// force wins there at rest (F = F_d, the position error whatever x_F needs); on an axis with
 /// K_F = K_I = 0 it is a PD position loop. It is (3.21) with k_i = 0, k_f = K_P K_F and
-/// k_fi = K_P K_I. States z = [0, 0, ∫e_fn, ∫e_ft] (N·s), the layout of (3.21)'s.
+/// k_fi = K_P K_I. States z = [0, 0, ∫e_fn, ∫e_ft] (N·s), the layout of (3.21)'s. With
+/// `anti_windup_time` τ (s) the force integrators bleed out of contact, ż_f = −z_f/τ while the
+/// measured F_n ≤ 0, as (3.21)'s do (docs/controllers.md, "Anti-windup"; not in the paper).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parallel {
     /// K_P, 1/s².
@@ -29,6 +31,8 @@ pub struct Parallel {
     pub ki: Vector2<f64>,
     /// F_d, N.
     pub desired_force: Vector2<f64>,
+    /// τ of the anti-windup bleed, s; `None`: none (the paper's law).
+    pub anti_windup_time: Option<f64>,
 }
 
 /// `kind = "parallel"`.
@@ -47,6 +51,8 @@ pub struct ParallelTable {
     pub ki: [f64; 2],
     pub desired_force_kgf: Option<[f64; 2]>,
     pub desired_force: Option<[f64; 2]>,
+    /// τ of the force integrators' anti-windup bleed out of contact, s (default: none).
+    pub anti_windup_time: Option<f64>,
 }
 
 impl Parallel {
@@ -73,10 +79,14 @@ impl Law for Parallel {
             kf: law::pair("kf", t.kf, false)?,
             ki: law::pair("ki", t.ki, false)?,
             desired_force: law::force_pair("desired_force", t.desired_force_kgf, t.desired_force)?,
+            anti_windup_time: t
+                .anti_windup_time
+                .map(|tau| crate::error::require_positive("anti_windup_time", tau))
+                .transpose()?,
         })
     }
 
-    /// v above and ż = [0, 0, F_d − F].
+    /// v above and ż = [0, 0, F_d − F], or [0, 0, −z_f/τ] out of contact with the bleed.
     fn command<T: Scalar>(
         &self,
         _mode: usize,
@@ -92,7 +102,19 @@ impl Law for Parallel {
                 + c::<T>(self.kd[i]) * (r.xd[i] - m.xd[i])
                 + c::<T>(self.kp[i]) * (r.x[i] - m.x[i] + x_f)
         });
-        (v, [T::zero(), T::zero(), e_f[0], e_f[1]])
+        let zf = super::simultaneous::force_integrator_rates(self.anti_windup_time, m, &e_f, z);
+        (v, [T::zero(), T::zero(), zf[0], zf[1]])
+    }
+
+    fn with_anti_windup(&self, tau: f64) -> Option<Self> {
+        Some(Parallel {
+            anti_windup_time: Some(tau),
+            ..*self
+        })
+    }
+
+    fn anti_windup_keys() -> &'static [&'static str] {
+        &["anti_windup_time"]
     }
 
     fn gain_mut(&mut self, _mode: usize, gain: Gain) -> Option<&mut f64> {

@@ -132,13 +132,7 @@ impl SimultaneousPF {
                 + c::<T>(self.kf[i]) * ef[i]
                 + c::<T>(self.kfi[i]) * z[2 + i]
         });
-        let zf = match self.anti_windup_time {
-            Some(tau) if crate::model::scalar::re(m.f[0]) <= 0.0 => {
-                let k = c::<T>(-1.0 / tau);
-                [k * z[2], k * z[3]]
-            }
-            _ => [ef[0], ef[1]],
-        };
+        let zf = force_integrator_rates(self.anti_windup_time, m, &ef, z);
         (v, [ep[0], ep[1], zf[0], zf[1]])
     }
 
@@ -226,5 +220,23 @@ impl Law for SimultaneousPF {
         t.adaptation
             .as_ref()
             .map(|a| (a, t.desired_force_plan.as_ref()))
+    }
+}
+
+/// The force integrators' rates [ż_fn, ż_ft] of a law with force integrators in z[2..4]: e_f in
+/// contact, or with the anti-windup bleed τ (s) −z_f/τ while the measured F_n ≤ 0
+/// (docs/controllers.md, "Anti-windup").
+pub(super) fn force_integrator_rates<T: Scalar>(
+    anti_windup_time: Option<f64>,
+    m: &Measurement<T>,
+    ef: &Vector2<T>,
+    z: &[T; INTEGRATORS],
+) -> [T; 2] {
+    match anti_windup_time {
+        Some(tau) if crate::model::scalar::re(m.f[0]) <= 0.0 => {
+            let k = c::<T>(-1.0 / tau);
+            [k * z[2], k * z[3]]
+        }
+        _ => [ef[0], ef[1]],
     }
 }

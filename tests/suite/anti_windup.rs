@@ -107,3 +107,44 @@ fn anti_windup_makes_the_out_of_contact_mode_stable() {
     assert_eq!(s1, Class::Stable, "sampled with the bleed");
     assert_eq!(cut0, cut1, "cutting unchanged");
 }
+
+/// Parallel P/F's force integrator bleeds by the same rule (it is (3.21) with k_i = 0): out of
+/// contact ż_f = −z_f/τ, in contact e_f = F_d − F, v the same either way; `with_anti_windup`
+/// sets τ, and the law without it keeps winding up.
+#[test]
+fn parallel_force_integrator_bleeds_out_of_contact_only() {
+    use deburr::control::Parallel;
+    let par = |tau| Parallel {
+        kp: Vector2::new(400.0, 400.0),
+        kd: Vector2::new(40.0, 40.0),
+        kf: Vector2::new(1e-5, 0.0),
+        ki: Vector2::new(1e-4, 0.0),
+        desired_force: Vector2::new(49.0, 34.3),
+        anti_windup_time: tau,
+    };
+    let r = Reference::<f64> {
+        x: Vector2::new(0.1, 0.4),
+        xd: Vector2::zeros(),
+        xdd: Vector2::zeros(),
+        f_d: None,
+    };
+    let z = [0.0, 0.0, 2.0, -1.0];
+    let tau = 0.1;
+    assert_eq!(par(None).with_anti_windup(tau), Some(par(Some(tau))));
+    for (f, out) in [
+        (Vector2::new(0.0, 0.0), true),
+        (Vector2::new(30.0, 20.0), false),
+    ] {
+        let m = Measurement::in_task(Vector2::new(0.1001, 0.3999), Vector2::zeros(), f);
+        let (v0, r0) = par(None).command(0, &r, &m, &z);
+        let (v1, r1) = par(Some(tau)).command(0, &r, &m, &z);
+        assert_eq!(v0, v1);
+        if out {
+            assert_eq!(r1[2..], [-z[2] / tau, -z[3] / tau]);
+            assert_eq!(r0[2..], [49.0, 34.3]);
+        } else {
+            assert_eq!(r1[2..], [49.0 - 30.0, 34.3 - 20.0]);
+            assert_eq!(r1, r0);
+        }
+    }
+}

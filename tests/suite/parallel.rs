@@ -31,7 +31,7 @@ proptest! {
         zf in prop::array::uniform2(-10.0..10.0f64),
     ) {
         let fd = Vector2::new(49.0, 0.0);
-        let par = Parallel { kp: kp.into(), kd: kd.into(), kf: kf.into(), ki: ki.into(), desired_force: fd };
+        let par = Parallel { kp: kp.into(), kd: kd.into(), kf: kf.into(), ki: ki.into(), desired_force: fd, anti_windup_time: None };
         let pf = SimultaneousPF {
             kp: kp.into(), kd: kd.into(), ki: Vector2::zeros(),
             kf: Vector2::from_fn(|i, _| kp[i] * kf[i]),

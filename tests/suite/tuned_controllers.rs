@@ -15,6 +15,7 @@ fn committed_tunes_are_still_stable_along_the_path() {
         "admittance5-spring",
         "admittance5-servo-spring",
         "cartesian_impedance5",
+        "parallel5",
     ] {
         let file = dir.join(name).join(format!("{name}-tuned.toml"));
         let sc = scenario::load(file.to_str().unwrap()).unwrap();
