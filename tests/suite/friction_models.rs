@@ -101,3 +101,30 @@ fn stiction_changes_simulation_6_and_not_simulation_5() {
     let stick = stats("sim5", FrictionModel::StickSlip, None);
     assert!((thesis[1] - stick[1]).abs() < 1e-8, "{thesis:?} {stick:?}");
 }
+
+/// A slipping joint whose velocity changes sign inside the rest band |q̇| ≤ STILL is an event
+/// (it reaches rest), not a discontinuity the step size must resolve. Franka's Cartesian
+/// impedance under stick–slip at 1 kHz with one sample of delay and no effective torque-rate
+/// limit (1e6 N·m per sample): its first held torque sets a joint slipping at vanishing speed,
+/// where before the digital integrator gave up after 5 000 000 steps at t = 0.33 ms. The first
+/// 50 ms now run to the end.
+#[test]
+fn a_velocity_sign_change_inside_the_rest_band_is_an_event() {
+    let (text, _, dir) =
+        scenario::source("cartesian_impedance5", std::path::Path::new("")).unwrap();
+    let text = text
+        .replace("torque_step_limit = 1.0", "torque_step_limit = 1e6")
+        .replacen(
+            "[controller]",
+            "[robot]\nfriction = \"stick_slip\"\n\n[controller]",
+            1,
+        )
+        + "\n[implementation]\nsample_period = 1e-3\ndelay_samples = 1\n";
+    let sc = deburr::scenario::Scenario::from_toml(&text, "ci-stick-slip", &dir)
+        .unwrap()
+        .with_duration(0.05)
+        .unwrap();
+    let (trace, _) = simulate(sc.closed_loop(), sc.options(), sc.x0(), &mut |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(trace.samples.last().unwrap().t >= 0.05 - 1e-9);
+}

@@ -397,8 +397,13 @@ fn advance(
             };
             (side(STILL), side(-STILL))
         };
-        let reached_rest =
-            |a: f64, b: f64| a.abs() > STILL && (b.abs() <= STILL || (a > 0.0) != (b > 0.0));
+        // A joint reaches rest when its velocity enters the band |q̇| ≤ STILL or changes sign,
+        // however small both sides (a slipping joint whose q̇ flips sign inside the band, the
+        // friction flipping with it, is otherwise a discontinuity no step can resolve).
+        let reached_rest = |a: f64, b: f64| {
+            (a.abs() > STILL && b.abs() <= STILL)
+                || (a != 0.0 && b != 0.0 && (a > 0.0) != (b > 0.0))
+        };
         let mut crossed = |old: &[f64; PLANT], new: &[f64; PLANT]| {
             let flags: [bool; 2] = if watch {
                 std::array::from_fn(|i| {
