@@ -151,17 +151,12 @@ impl Admittance {
         m: &Measurement<T>,
         z: &[T; INTEGRATORS],
     ) -> (Vector2<T>, Vector2<T>) {
-        let j = &m.j;
-        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
-        let solve = |b: Vector2<T>| {
-            Vector2::new(
-                (j[(1, 1)] * b[0] - j[(0, 1)] * b[1]) / det,
-                (j[(0, 0)] * b[1] - j[(1, 0)] * b[0]) / det,
-            )
-        };
+        // J is regular wherever the path is (the scenario's workspace check keeps it off the
+        // arm's singularity); a singular J commands no offset (q_c = q, q̇_c = 0).
+        let j_inv = m.j.try_inverse().unwrap_or_else(nalgebra::Matrix2::zeros);
         let dx = Vector2::new(r.x[0] + z[0] - m.x[0], r.x[1] + z[1] - m.x[1]);
         let xd_c = Vector2::new(r.xd[0] + z[2], r.xd[1] + z[3]);
-        (m.q + solve(dx), solve(xd_c))
+        (m.q + j_inv * dx, j_inv * xd_c)
     }
 
     /// The admittance's acceleration a (m/s²) from the reference, the measurement and the

@@ -73,7 +73,7 @@ pub fn dynamics_regressor(
 /// Whether p1, p2, p3 (kg·m²) make M(q) of (2.31) positive definite for every q2: p3 > 0 and
 /// p2² < p3 (p1 − p3) (the determinant p3 (p1 − p3) − p2² cos² q2 is least at cos² q2 = 1).
 pub fn inertia_is_physical(p: [f64; 3]) -> bool {
-    p[2] > 0.0 && p[1] * p[1] < p[2] * (p[0] - p[2])
+    crate::model::robot::Scara::mass_matrix_is_positive_definite(p[0], p[1], p[2])
 }
 
 /// The estimator's settings, validated at construction ([`InertiaEstimation::new`]).

@@ -74,7 +74,7 @@ impl Scara {
             base.p2 * (1.0 + rel_p[1]),
             base.p3 * (1.0 + rel_p[2]),
         );
-        if !(p3 > 0.0 && p2 * p2 < p3 * (p1 - p3)) {
+        if !Self::mass_matrix_is_positive_definite(p1, p2, p3) {
             return Err(ModelError::invalid(
                 "p1, p2, p3",
                 format!("{p1:.6}, {p2:.6}, {p3:.6} kg·m²"),
@@ -107,6 +107,12 @@ impl Scara {
     /// The lumped inertia constants (p1, p2, p3) in kg·m².
     pub fn p(&self) -> (f64, f64, f64) {
         (self.p1, self.p2, self.p3)
+    }
+
+    /// Whether M(q) of (2.31) with constants p1, p2, p3 (kg·m²) is positive definite at every
+    /// q2: p3 > 0 and det M = p3 (p1 − p3) − p2² cos² q2 > 0 for all q2, i.e. p2² < p3 (p1 − p3).
+    pub fn mass_matrix_is_positive_definite(p1: f64, p2: f64, p3: f64) -> bool {
+        p3 > 0.0 && p2 * p2 < p3 * (p1 - p3)
     }
 
     /// M(q) of (2.31) for arbitrary constants p1, p2, p3 (kg·m²):

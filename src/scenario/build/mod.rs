@@ -1,5 +1,6 @@
 //! From a parsed scenario file to a validated closed loop, solver options and initial state.
 
+mod checks;
 mod controller;
 mod implementation;
 mod overrides;
@@ -77,9 +78,6 @@ struct Builder<'a> {
     dir: &'a Path,
 }
 
-/// The longest scenario name, characters.
-pub const NAME_MAX: usize = 100;
-
 impl Builder<'_> {
     fn invalid(&self, field: &str, value: impl std::fmt::Display, rule: &str) -> ScenarioError {
         ScenarioError::invalid(
@@ -105,34 +103,6 @@ impl Builder<'_> {
 
     fn positive(&self, field: &str, v: f64) -> Result<f64, ScenarioError> {
         crate::error::require_positive(field, v).map_err(self.section(""))
-    }
-
-    /// A scenario's name names its output files (figures, reports, certificates, recordings):
-    /// it must be 1 to [`NAME_MAX`] characters of ASCII letters, digits and `_ - . @ +`, and not
-    /// start with `.`, so that no name leaves the folder an output is written into.
-    fn name(&self, name: &str) -> Result<(), ScenarioError> {
-        let safe = |c: char| c.is_ascii_alphanumeric() || "_-.@+".contains(c);
-        if !name.is_empty()
-            && name.len() <= NAME_MAX
-            && !name.starts_with('.')
-            && name.chars().all(safe)
-        {
-            return Ok(());
-        }
-        let shown: String = name.chars().take(NAME_MAX).collect();
-        let more = if name.chars().count() > NAME_MAX {
-            "…"
-        } else {
-            ""
-        };
-        Err(self.invalid(
-            "name",
-            format!("{shown:?}{more}"),
-            &format!(
-                "must be 1 to {NAME_MAX} characters of letters, digits and _ - . @ +, not \
-                 starting with '.': it names the output files"
-            ),
-        ))
     }
 
     fn build(&self, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
@@ -205,61 +175,6 @@ impl Builder<'_> {
         })
     }
 
-    /// The stock above the desired contour, h_c plus the burrs' highest (m), must be below the
-    /// wheel's radius: the contact arc of (2.17), √(D d), describes a depth of cut small against
-    /// the wheel, and a burr taller than the wheel's radius is not ground by its rim.
-    fn check_stock(&self, edge: &Edge, g: &GrindingParams) -> Result<(), ScenarioError> {
-        let stock = edge.cut_layer + edge.max_height();
-        let radius = g.wheel_diameter / 2.0;
-        if stock < radius {
-            return Ok(());
-        }
-        // Name the burr that contributes most, or the layer if there is none.
-        let highest = (0..edge.components.len())
-            .max_by(|&a, &b| {
-                let h = |i: usize| edge.components[i].max_height();
-                h(a).total_cmp(&h(b))
-            })
-            .map(|i| format!("edge.burrs[{i}]"))
-            .unwrap_or_else(|| "edge.cut_layer".into());
-        Err(self.invalid(
-            &highest,
-            format!(
-                "a stock of cut_layer + the burrs' highest = {} m",
-                crate::number::Num(stock)
-            ),
-            &format!(
-                "the stock must be below the wheel's radius, {} m (grinding.wheel_diameter / 2): \
-                 the force law's contact arc (2.17) holds for cuts small against the wheel",
-                crate::number::Num(radius)
-            ),
-        ))
-    }
-
-    /// Inertia estimation identifies the model of the computed-torque inner loop (3.4): a law
-    /// that does not use that loop has nothing for it to adapt.
-    fn check_inertia_estimation(&self, cl: &ClosedLoop) -> Result<(), ScenarioError> {
-        let estimates = cl
-            .implementation
-            .as_ref()
-            .is_some_and(|i| i.inertia_estimation.is_some());
-        if estimates && cl.controller.actuation() != crate::control::Actuation::ComputedTorque {
-            return Err(self.invalid(
-                "implementation.inertia_estimation",
-                cl.controller.kind(),
-                "adapts the computed-torque inner loop's arm model (3.4); this controller \
-                 does not use that loop",
-            ));
-        }
-        Ok(())
-    }
-
-    /// A digital loop under `friction = "thesis"` needs the inner loop to cancel the plant's
-    /// own friction ([`crate::sim::digital::THESIS_FRICTION_RULE`]).
-    fn check_friction(&self, cl: &ClosedLoop) -> Result<(), ScenarioError> {
-        crate::sim::friction_rule(cl).map_err(|e| self.in_file(e))
-    }
-
     /// The joint servo of `[robot.servo]`; required by a controller that commands joint
     /// positions, refused for one that does not (it would be ignored).
     fn servo(
@@ -309,10 +224,9 @@ impl Builder<'_> {
                 .map_err(self.section("robot"))?
         };
         let arm = Scara::new(params);
-        // M(q) of (2.31) is positive definite at every q2 iff p3 > 0 and p2² < p3 (p1 − p3):
-        // otherwise (a massless arm) the dynamics have no q̈ to solve for.
+        // Otherwise (a massless arm) the dynamics (2.31) have no q̈ to solve for.
         let (p1, p2, p3) = arm.p();
-        if !(p3 > 0.0 && p2 * p2 < p3 * (p1 - p3)) {
+        if !Scara::mass_matrix_is_positive_definite(p1, p2, p3) {
             return Err(self.invalid(
                 "robot.parameters",
                 format!(
@@ -596,31 +510,6 @@ impl Builder<'_> {
             let section = if e.field == "duration" { "" } else { "solver" };
             self.in_file(e.within(section))
         })
-    }
-
-    /// Every point of the desired path must be reachable on the q2 > 0 branch and away from the
-    /// singularity sin q2 = 0.
-    fn check_workspace(&self, cl: &ClosedLoop, duration: f64) -> Result<(), ScenarioError> {
-        let n = 200;
-        for i in 0..=n {
-            let t = duration * i as f64 / n as f64;
-            let y = cl.path.sample(t).pos;
-            let where_ = format!("t = {t:.3} s, (x, y) = ({:.4}, {:.4}) m", y[0], y[1]);
-            let q = cl
-                .arm
-                .inverse_kinematics(&y, ElbowBranch::Positive)
-                .ok_or_else(|| {
-                    self.invalid("trajectory", &where_, "the path leaves the arm's workspace")
-                })?;
-            if q[1].sin().abs() < MIN_SIN_Q2 {
-                return Err(self.invalid(
-                    "trajectory",
-                    &where_,
-                    &format!("the path passes within |sin q2| < {MIN_SIN_Q2} of a singularity"),
-                ));
-            }
-        }
-        Ok(())
     }
 
     /// At rest at the path's start on the desired contour, or `clearance` outside the edge.
