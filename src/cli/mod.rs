@@ -97,6 +97,8 @@ pub enum CliError {
 
 /// Runs the CLI with the process' arguments.
 pub fn main() -> ExitCode {
+    // OpenBLAS's idle workers would spin for the process' first ~0.1 s beside rayon's threads.
+    deburr::analysis::stability::release_idle_threads();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Model(args) => model::run(&args),

@@ -5,7 +5,7 @@
 //! surfaces, mode switches, edge discontinuities, stick–slip), the output samples, the schedule's
 //! switches.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use num_dual::Dual64;
 
@@ -40,6 +40,33 @@ pub(super) struct Ctx<'a> {
     /// The joints held at rest: by stiction under `stick_slip`, sliding at rest while saturated
     /// under the thesis' friction (the rule of `super::stiction`).
     pub(super) stiction: Stiction,
+    /// The last evaluation of [`Ctx::rhs`] without an adaptive plan, kept where the method
+    /// evaluates its roots where it last evaluated the right-hand side (an explicit Runge–Kutta
+    /// method's last stage is its step's end: `Method::is_implicit` is false). `None` where
+    /// not kept.
+    pub(super) last: Option<RefCell<Option<LastEval>>>,
+}
+
+/// One evaluation of the right-hand side in f64 and what it depended on besides (t, x): the
+/// controller's mode and the joints held. The right-hand side is a function of these alone, so
+/// the same inputs, bit for bit, give the same [`Aux`].
+#[derive(Clone, Copy)]
+pub(super) struct LastEval {
+    t: f64,
+    x: [f64; STATES],
+    mode: usize,
+    stuck: [bool; 2],
+    aux: Aux<f64>,
+}
+
+impl LastEval {
+    fn matches(&self, t: f64, x: &[f64], mode: usize, stuck: [bool; 2]) -> bool {
+        self.t.to_bits() == t.to_bits()
+            && self.mode == mode
+            && self.stuck == stuck
+            && x.len() == STATES
+            && self.x.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
 }
 
 impl Ctx<'_> {
@@ -115,6 +142,37 @@ impl Ctx<'_> {
 
     pub(super) fn rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         self.rhs_evals.set(self.rhs_evals.get() + 1);
+        if self.adaptive.is_none() && x.len() == STATES {
+            // The loop's own rates, read in place: no copy of the auxiliary quantities unless
+            // they are kept for the roots.
+            let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
+            let (mode, stuck) = (self.mode.get(), self.stuck());
+            let at = super::closed_loop::Eval {
+                stuck,
+                ..super::closed_loop::Eval::mode(mode)
+            };
+            match self.cl.rhs_at(t, &s, &at) {
+                Ok((dx, aux)) => {
+                    y.copy_from_slice(&dx);
+                    if let Some(last) = &self.last {
+                        *last.borrow_mut() = Some(LastEval {
+                            t,
+                            x: s,
+                            mode,
+                            stuck,
+                            aux,
+                        });
+                    }
+                }
+                Err(_) => {
+                    if self.singular_at.get().is_none() {
+                        self.singular_at.set(Some(t));
+                    }
+                    y.iter_mut().for_each(|v| *v = f64::NAN);
+                }
+            }
+            return;
+        }
         match self.eval(t, x) {
             Some((dx, _, de)) => {
                 y[..STATES].copy_from_slice(&dx);
@@ -165,7 +223,13 @@ impl Ctx<'_> {
     /// Root functions: d, v_n, v_t, the schedule's switching function, s − s_k at the edge's
     /// discontinuities.
     pub(super) fn roots(&self, t: f64, x: &[f64], g: &mut [f64]) {
-        let Some((_, aux, _)) = self.eval(t, x) else {
+        let kept = self.last.as_ref().and_then(|last| {
+            let last = last.borrow();
+            last.as_ref()
+                .filter(|e| e.matches(t, x, self.mode.get(), self.stuck()))
+                .map(|e| e.aux)
+        });
+        let Some(aux) = kept.or_else(|| self.eval(t, x).map(|(_, aux, _)| aux)) else {
             g.iter_mut().for_each(|v| *v = 1.0);
             return;
         };

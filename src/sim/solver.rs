@@ -1,7 +1,7 @@
 //! Integration of the closed loop with diffsol: Dormand–Prince 5(4) and stiff methods, the force
 //! law's switching surfaces and the controller's mode switches located as events.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
 use diffsol::{
@@ -284,6 +284,7 @@ pub fn simulate(
         singular_at: Cell::new(None),
         breaks: cl.edge.discontinuities(),
         side: Cell::new([false; 3]),
+        last: (!opts.method.is_implicit() && adaptive.is_none()).then(|| RefCell::new(None)),
         adaptive,
         stiction: {
             let th = cl.arm.params().friction;

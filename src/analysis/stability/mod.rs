@@ -28,6 +28,7 @@ pub use common::{
 };
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
+pub use blas::release_idle_threads;
 pub use frozen::{
     common_decay, frozen_estimates, frozen_report, FrozenError, FrozenEstimate, FrozenFamily,
     FrozenReport, REPORT_RATIOS,
