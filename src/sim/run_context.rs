@@ -65,7 +65,11 @@ impl LastEval {
             && self.mode == mode
             && self.stuck == stuck
             && x.len() == STATES
-            && self.x.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
+            && self
+                .x
+                .iter()
+                .zip(x)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
     }
 }
 

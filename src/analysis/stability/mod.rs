@@ -22,13 +22,13 @@ pub use assess::{
     assess, rebalanced, Analysis, Certificates, CommonReport, CriticalGain, ModeReport,
     CONTACT_MODES,
 };
+pub use blas::release_idle_threads;
 pub use common::{
     common_discrete_lyapunov, common_lyapunov, dwell_time, verify_common, verify_common_decay,
     Common,
 };
 pub use critical::{critical_scale, spectral_abscissa, GainScale};
 pub use eigen::{eigen_analysis, Pole};
-pub use blas::release_idle_threads;
 pub use frozen::{
     common_decay, frozen_estimates, frozen_report, FrozenError, FrozenEstimate, FrozenFamily,
     FrozenReport, REPORT_RATIOS,
