@@ -4,9 +4,9 @@
 
 use super::StudyError;
 use crate::analysis::sampled::{
-    along_path, assess_sampled, default_path_start, path_times, reference_implementation,
-    sampling_margin, simulated_noise, DiscreteCertificate, SampledAnalysis, SimulatedNoise,
-    PATH_POINTS,
+    along_path, assess_sampled, assess_sampled_modes, default_path_start, path_times,
+    reference_implementation, sampling_margin, simulated_noise, DiscreteCertificate,
+    SampledAnalysis, SimulatedNoise, PATH_POINTS,
 };
 use crate::analysis::stability::{assess, Analysis, Certificates};
 use crate::analysis::AnalysisError;
@@ -110,7 +110,7 @@ pub fn analyze_scenario(
     let sampled = imp.map(|imp| analyze_sampled(sc, imp, t)).transpose()?;
     analysis.verdict.margins.sampling = match &sampled {
         Some(s) => sampling_margin(&s.analysis, &analysis.verdict),
-        None => assess_sampled(
+        None => assess_sampled_modes(
             sc.name(),
             sc.closed_loop(),
             &reference_implementation(),
@@ -126,5 +126,35 @@ pub fn analyze_scenario(
         certificates,
         map_sweeps,
         sampled,
+    })
+}
+
+/// What the claims' facts read of the scenario `sc` at the operating point `t` s into its run,
+/// the same numbers as [`analyze_scenario`] with no maps and the sampled loop of `imp`: the
+/// continuous loop, its certificates and verdict, and the sampled loop's modes
+/// ([`assess_sampled_modes`]: no robust boxes, no path, no noise simulated). The verdict's
+/// sampling margin is read from those modes, as there.
+pub fn assess_for_facts(
+    sc: &Scenario,
+    t: f64,
+    imp: &Implementation,
+) -> Result<ScenarioAnalysis, StudyError> {
+    let (mut analysis, certificates) =
+        assess(sc.name(), sc.closed_loop(), sc.options(), sc.x0(), t)
+            .map_err(analysis_error(sc))?;
+    let (sampled, sampled_certificates) =
+        assess_sampled_modes(sc.name(), sc.closed_loop(), imp, sc.options(), sc.x0(), t)
+            .map_err(analysis_error(sc))?;
+    analysis.verdict.margins.sampling = sampling_margin(&sampled, &analysis.verdict);
+    Ok(ScenarioAnalysis {
+        analysis,
+        certificates,
+        map_sweeps: Vec::new(),
+        sampled: Some(SampledResult {
+            analysis: sampled,
+            certificates: sampled_certificates,
+            simulated: None,
+            simulation_note: None,
+        }),
     })
 }

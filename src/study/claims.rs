@@ -2,7 +2,7 @@
 //! scenario a claim names analysed once, its modes' abscissae, critical gains, passivity indices
 //! and its sampled loop's limits at [`reference_implementation`].
 
-use super::{analyze_scenario, ScenarioAnalysis, StudyError};
+use super::{assess_for_facts, ScenarioAnalysis, StudyError};
 use crate::analysis::sampled::{reference_implementation, SampledAnalysis};
 use crate::scenario;
 
@@ -23,9 +23,10 @@ pub fn claim_facts_with_law(
 }
 
 /// Each scenario a claim's `fact` check names, with its force law replaced by `law`, assessed
-/// once at t = 5 s, by name. Each includes its sampled loop at [`reference_implementation`]: the
-/// verdict's sampling margin is computed from that loop in any case, so keeping it costs
-/// nothing, and the sampled facts and the sensitivity study read it from here.
+/// once at t = 5 s, by name ([`assess_for_facts`]). Each includes its sampled loop's modes at
+/// [`reference_implementation`]: the verdict's sampling margin is computed from them in any
+/// case, so keeping them costs nothing, and the sampled facts and the sensitivity study read
+/// them from here. What neither reads (robust boxes, the path, simulated noise) is left out.
 pub fn claim_assessments(
     claims: &crate::analysis::ClaimSet,
     law: crate::model::grinding::ForceLaw,
@@ -48,7 +49,7 @@ pub fn claim_assessments(
         .par_iter()
         .map(|name| {
             let sc = scenario::load(name)?.with_law(law);
-            analyze_scenario(&sc, name, 5.0, 0, Some(&reference), &|| {})
+            assess_for_facts(&sc, 5.0, &reference)
         })
         .collect();
     names

@@ -10,7 +10,9 @@ mod reproduce;
 mod run;
 mod sensitivity;
 
-pub use assess::{analyze_sampled, analyze_scenario, SampledResult, ScenarioAnalysis};
+pub use assess::{
+    analyze_sampled, analyze_scenario, assess_for_facts, SampledResult, ScenarioAnalysis,
+};
 pub use claims::{claim_assessments, claim_facts, claim_facts_with_law, own_outcomes};
 pub use convergence::{convergence, Convergence, CONVERGENCE_FACTOR, REFERENCE_FACTOR};
 pub use reproduce::{reproduce_all, reproduce_with_law, Reproduction};

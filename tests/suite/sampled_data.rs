@@ -7,9 +7,9 @@
 use crate::common;
 
 use deburr::analysis::sampled::{
-    assess_sampled, discrete_certificate, discrete_lyapunov, discrete_model, kept_matrix,
-    largest_period, linearise_period, sampled_parts, sampled_point, spectral_radius, van_loan,
-    verify_discrete, z_poles, Limit, ModeAt,
+    assess_sampled, assess_sampled_modes, discrete_certificate, discrete_lyapunov, discrete_model,
+    kept_matrix, largest_period, linearise_period, sampled_parts, sampled_point, spectral_radius,
+    van_loan, verify_discrete, z_poles, Limit, ModeAt,
 };
 use deburr::analysis::stability::{eigen_analysis, linearise, operating_point, OperatingPoint};
 use deburr::model::grinding::Branch;
@@ -528,4 +528,35 @@ fn sampled_assessment_is_the_same_on_one_thread() {
     assert_eq!(parallel.0, one.0);
     assert_eq!(parallel.1, one.1);
     assert!(parallel.0.contains("\"robust\""));
+}
+
+/// The modes alone (`assess_sampled_modes`, what the claims' facts and the sampling margin read)
+/// are the full assessment's modes, to the bit (their JSON), with the same certificates and no
+/// robust boxes, on a loop with two gain modes and a sensor.
+#[test]
+fn sampled_modes_alone_are_the_full_assessment_s_modes() {
+    let sc = scenario::load("sim8").unwrap();
+    let imp = implementation(1e-3, 1, second_order_200());
+    let args = (sc.closed_loop(), &imp, sc.options(), sc.x0());
+    let (full, full_certs) = assess_sampled("sim8", args.0, args.1, args.2, args.3, 5.0).unwrap();
+    let (modes, certs) = assess_sampled_modes("sim8", args.0, args.1, args.2, args.3, 5.0).unwrap();
+    let json = |v: &serde_json::Value| v.to_string();
+    let of = |a: &deburr::analysis::sampled::SampledAnalysis| {
+        let mut v = serde_json::to_value(a).unwrap();
+        v.as_object_mut().unwrap().remove("robust");
+        v
+    };
+    assert_eq!(json(&of(&full)), json(&of(&modes)));
+    let text = |c: &[(String, deburr::analysis::sampled::DiscreteCertificate)]| -> Vec<String> {
+        c.iter()
+            .map(|(name, c)| format!("{name}: {:?} {:?}", c.rho, c.p))
+            .collect()
+    };
+    assert_eq!(text(&full_certs), text(&certs));
+    assert!(
+        full.modes.len() >= 6,
+        "two gain modes, three contact modes each"
+    );
+    assert!(!full.robust.is_empty());
+    assert!(modes.robust.is_empty());
 }

@@ -127,8 +127,8 @@ fn summary(imp: &Implementation) -> ImplementationSummary {
 
 /// Assesses the implementation `imp` of the closed loop `cl` at the operating point of the
 /// continuous loop (its state at `time` s on the flat edge, as [`crate::analysis::stability::assess`]),
-/// per contact mode of (2.17) and gain mode. Returns the analysis and the verified discrete
-/// certificates by mode name.
+/// per contact mode of (2.17) and gain mode, and its robust boxes. Returns the analysis and the
+/// verified discrete certificates by mode name.
 pub fn assess_sampled(
     name: &str,
     cl: &ClosedLoop,
@@ -136,6 +136,33 @@ pub fn assess_sampled(
     opts: &SolverOptions,
     x0: [f64; STATES],
     time: f64,
+) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), AnalysisError> {
+    assess_sampled_scoped(name, cl, imp, opts, x0, time, true)
+}
+
+/// [`assess_sampled`] without the robust boxes (`robust` is empty): each mode's A_d, poles,
+/// certificate, limits and noise gains, the same as there, bit for bit. They are what the
+/// verdict's sampling margin and the claims' facts read; the boxes, each three operating points
+/// and an SDP, are most of the assessment's cost (benches/README.md).
+pub fn assess_sampled_modes(
+    name: &str,
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    time: f64,
+) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), AnalysisError> {
+    assess_sampled_scoped(name, cl, imp, opts, x0, time, false)
+}
+
+fn assess_sampled_scoped(
+    name: &str,
+    cl: &ClosedLoop,
+    imp: &Implementation,
+    opts: &SolverOptions,
+    x0: [f64; STATES],
+    time: f64,
+    with_boxes: bool,
 ) -> Result<(SampledAnalysis, Vec<(String, DiscreteCertificate)>), AnalysisError> {
     let mut continuous = cl.clone();
     continuous.implementation = None;
@@ -151,9 +178,13 @@ pub fn assess_sampled(
         s.gain_mode = gm;
         s
     };
-    let boxes: Vec<(usize, &str, Branch)> = (0..gain_modes.len())
-        .flat_map(|gm| CONTACT_MODES.iter().take(2).map(move |&(c, b)| (gm, c, b)))
-        .collect();
+    let boxes: Vec<(usize, &str, Branch)> = if with_boxes {
+        (0..gain_modes.len())
+            .flat_map(|gm| CONTACT_MODES.iter().take(2).map(move |&(c, b)| (gm, c, b)))
+            .collect()
+    } else {
+        Vec::new()
+    };
     // The modes and the robust boxes side by side, so that both cores stay busy.
     let (analysed, robust) = rayon::join(
         || -> Result<Vec<(SampledModeReport, Option<DiscreteCertificate>)>, AnalysisError> {
@@ -173,6 +204,9 @@ pub fn assess_sampled(
                 .collect()
         },
         || -> Vec<RobustBox> {
+            if boxes.is_empty() {
+                return Vec::new();
+            }
             let ops: Vec<_> = (0..gain_modes.len())
                 .into_par_iter()
                 .map(|gm| box_operating_points(cl, &spec(gm), BOX_LAMBDA_FACTOR))

@@ -28,8 +28,8 @@ pub use crate::analysis::exact::{
     discrete_certificate, verify_discrete, DiscreteCertificate, DiscreteCertificateError,
 };
 pub use assess::{
-    assess_sampled, ImplementationSummary, SampledAnalysis, SampledModeReport, BOX_LAMBDA_FACTOR,
-    BOX_MODEL_ERROR, PATH_POINTS,
+    assess_sampled, assess_sampled_modes, ImplementationSummary, SampledAnalysis,
+    SampledModeReport, BOX_LAMBDA_FACTOR, BOX_MODEL_ERROR, PATH_POINTS,
 };
 pub use common::{common_certificate, verifies, CommonOutcome};
 pub use discretise::{
