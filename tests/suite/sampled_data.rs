@@ -8,8 +8,9 @@ use crate::common;
 
 use deburr::analysis::sampled::{
     assess_sampled, assess_sampled_modes, discrete_certificate, discrete_lyapunov, discrete_model,
-    kept_matrix, largest_period, linearise_period, sampled_parts, sampled_point, spectral_radius,
-    van_loan, verify_discrete, z_poles, Limit, ModeAt,
+    kept_matrix, largest_period, largest_period_of, linearise_period, period_bands,
+    period_bands_of, radius, sampled_parts, sampled_point, spectral_radius, van_loan,
+    verify_discrete, z_poles, Limit, ModeAt, Radii,
 };
 use deburr::analysis::stability::{eigen_analysis, linearise, operating_point, OperatingPoint};
 use deburr::model::grinding::Branch;
@@ -559,4 +560,35 @@ fn sampled_modes_alone_are_the_full_assessment_s_modes() {
     );
     assert!(!full.robust.is_empty());
     assert!(modes.robust.is_empty());
+}
+
+/// The period scans' memo (`Radii`) returns `radius`'s own values, bit for bit, whichever
+/// delay or period comes first, and the scans on it are the scans without it: simulation 5
+/// plunging behind a 200 Hz sensor.
+#[test]
+fn remembered_radii_are_the_radii() {
+    let (_, flat, op) = setup("sim5");
+    let imp = implementation(1e-3, 1, second_order_200());
+    let at = mode_at(Branch::PLUNGING);
+    let w0 = sampled_point(&flat, &imp, &op, at).unwrap();
+    let parts = sampled_parts(&flat, &imp, &op, &w0, at).unwrap();
+    let mut radii = Radii::new(&parts);
+    for (t, d) in [
+        (1e-3, 1),
+        (1e-3, 0),
+        (2.5e-4, 0),
+        (2.5e-4, 1),
+        (1e-3, 1),
+        (0.2, 0),
+    ] {
+        assert_eq!(
+            radii.at(t, d).to_bits(),
+            radius(&parts, t, d).to_bits(),
+            "T = {t}, delay {d}"
+        );
+    }
+    for d in [0, 1] {
+        assert_eq!(largest_period_of(&mut radii, d), largest_period(&parts, d));
+        assert_eq!(period_bands_of(&mut radii, d), period_bands(&parts, d));
+    }
 }

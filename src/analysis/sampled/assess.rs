@@ -9,8 +9,8 @@ use super::discretise::{discrete_model, sampled_parts};
 use super::layout::sampled_names;
 use super::layout::ModeAt;
 use super::limits::{
-    cutoff_bands, is_stable, kept_matrix, largest_period, model_error_margin, period_bands, Band,
-    Limit,
+    cutoff_bands, is_stable, kept_matrix, largest_period_of, model_error_margin, period_bands_of,
+    Band, Limit, Radii,
 };
 use super::noise::{noise_gain, output_rows, NoiseGain};
 use super::period::sampled_point;
@@ -286,6 +286,7 @@ fn analyse_mode(
         None
     };
     let (over, under) = model_error_margin(c, imp, op, at).map_err(singular)?;
+    let mut radii = Radii::new(&parts);
     let report = SampledModeReport {
         name,
         states: {
@@ -297,13 +298,13 @@ fn analyse_mode(
             .collect(),
         spectral_radius: radius,
         stable,
-        radius_no_delay: super::limits::radius(&parts, imp.sample_period, 0),
-        radius_delayed: super::limits::radius(&parts, imp.sample_period, 1),
+        radius_no_delay: radii.at(imp.sample_period, 0),
+        radius_delayed: radii.at(imp.sample_period, 1),
         certified_contraction,
-        largest_period_s: largest_period(&parts, 0),
-        largest_period_delayed_s: largest_period(&parts, 1),
-        period_bands: period_bands(&parts, 0),
-        period_bands_delayed: period_bands(&parts, 1),
+        largest_period_s: largest_period_of(&mut radii, 0),
+        largest_period_delayed_s: largest_period_of(&mut radii, 1),
+        period_bands: period_bands_of(&mut radii, 0),
+        period_bands_delayed: period_bands_of(&mut radii, 1),
         cutoff_bands: cutoff_bands(c, imp, op, at).map_err(singular)?,
         model_error_over: over,
         model_error_under: under,

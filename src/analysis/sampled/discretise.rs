@@ -192,6 +192,18 @@ pub fn discrete_model(
     delay: usize,
 ) -> (DMatrix<f64>, DMatrix<f64>) {
     let (phi, gamma) = van_loan(&parts.a_p, &parts.b_p, period);
+    discrete_model_from(parts, &phi, &gamma, period, delay)
+}
+
+/// [`discrete_model`] from the plant's ZOH (Φ, Γ) = [`van_loan`]`(A_p, B_p, T)` already made:
+/// the same matrices, for scans that need one T at several delays.
+pub fn discrete_model_from(
+    parts: &SampledParts,
+    phi: &DMatrix<f64>,
+    gamma: &DMatrix<f64>,
+    period: f64,
+    delay: usize,
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let k_tau_w = parts.k_w.rows(0, 2);
     let k_tau_n = parts.k_n.rows(0, 2);
     let mut a = DMatrix::zeros(SAMPLED, SAMPLED);

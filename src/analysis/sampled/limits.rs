@@ -5,7 +5,9 @@
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::discretise::{discrete_model, reduce_sampled, sampled_parts, SampledParts};
+use super::discretise::{
+    discrete_model, discrete_model_from, reduce_sampled, sampled_parts, van_loan, SampledParts,
+};
 use super::layout::ModeAt;
 use super::period::sampled_point;
 use super::poles::spectral_radius;
@@ -13,6 +15,7 @@ use super::SampledError;
 use crate::analysis::stability::OperatingPoint;
 use crate::model::sensor::SensorFilter;
 use crate::sim::{ClosedLoop, Implementation};
+use std::collections::HashMap;
 
 /// A stability limit found on a scanned range.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -72,6 +75,45 @@ pub fn radius(parts: &SampledParts, period: f64, delay: usize) -> f64 {
     spectral_radius(&kept_matrix(&discrete_model(parts, period, delay).0).1)
 }
 
+/// [`radius`] of one mode's `parts`, remembered: the period scans of a mode (the largest stable
+/// period and the stable bands, each without and with the delay) visit the same periods, the
+/// same grid and bisection points, and each period's ZOH serves both delays. Every value is
+/// [`radius`]'s own, bit for bit: the memo only skips recomputing it.
+pub struct Radii<'a> {
+    parts: &'a SampledParts,
+    /// The plant's ZOH (Φ, Γ) by the period's bits.
+    zoh: HashMap<u64, (DMatrix<f64>, DMatrix<f64>)>,
+    /// max |z| by the period's bits and the delay.
+    radius: HashMap<(u64, usize), f64>,
+}
+
+impl<'a> Radii<'a> {
+    pub fn new(parts: &'a SampledParts) -> Self {
+        Radii {
+            parts,
+            zoh: HashMap::new(),
+            radius: HashMap::new(),
+        }
+    }
+
+    /// max |z| at period T (s) and delay (samples), as [`radius`].
+    pub fn at(&mut self, period: f64, delay: usize) -> f64 {
+        let key = (period.to_bits(), delay);
+        if let Some(&r) = self.radius.get(&key) {
+            return r;
+        }
+        let parts = self.parts;
+        let (phi, gamma) = self
+            .zoh
+            .entry(key.0)
+            .or_insert_with(|| van_loan(&parts.a_p, &parts.b_p, period));
+        let a = discrete_model_from(parts, phi, gamma, period, delay).0;
+        let r = spectral_radius(&kept_matrix(&a).1);
+        self.radius.insert(key, r);
+        r
+    }
+}
+
 /// Walks a geometric grid from `start` by factor `step` for `n` points while `stable(x)`, then
 /// bisects (geometrically, to a relative 1e-3) between the last stable and the first unstable
 /// point.
@@ -108,7 +150,12 @@ pub fn bisect(stable: &mut dyn FnMut(f64) -> bool, mut good: f64, mut bad: f64, 
 /// The largest stable sample period (s) with `delay` samples of delay, scanned from 10 µs up
 /// by factors of 1.25 to 0.5 s.
 pub fn largest_period(parts: &SampledParts, delay: usize) -> Limit {
-    scan(1e-5, 1.25, 50, &mut |t| is_stable(radius(parts, t, delay)))
+    largest_period_of(&mut Radii::new(parts), delay)
+}
+
+/// [`largest_period`] on a mode's remembered radii.
+pub fn largest_period_of(radii: &mut Radii<'_>, delay: usize) -> Limit {
+    scan(1e-5, 1.25, 50, &mut |t| is_stable(radii.at(t, delay)))
 }
 
 /// A band of a scanned quantity (sample period in s, cut-off in Hz) over which the loop is
@@ -188,9 +235,14 @@ pub const PERIOD_RANGE: (f64, f64) = (1e-5, 0.5);
 /// over 10 µs … 0.5 s (grid factor 1.25). Stability need not be monotone in T: a delay can damp a
 /// mode that the continuous loop leaves unstable.
 pub fn period_bands(parts: &SampledParts, delay: usize) -> Vec<Band> {
+    period_bands_of(&mut Radii::new(parts), delay)
+}
+
+/// [`period_bands`] on a mode's remembered radii.
+pub fn period_bands_of(radii: &mut Radii<'_>, delay: usize) -> Vec<Band> {
     let (lo, hi) = PERIOD_RANGE;
     bands_on_grid::<std::convert::Infallible>(lo, hi, 1.25, &mut |t| {
-        Ok(is_stable(radius(parts, t, delay)))
+        Ok(is_stable(radii.at(t, delay)))
     })
     .unwrap_or_default()
 }

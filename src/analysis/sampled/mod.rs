@@ -33,7 +33,8 @@ pub use assess::{
 };
 pub use common::{common_certificate, verifies, CommonOutcome};
 pub use discretise::{
-    discrete_model, plant_task_rates, reduce_sampled, sampled_parts, van_loan, SampledParts,
+    discrete_model, discrete_model_from, plant_task_rates, reduce_sampled, sampled_parts, van_loan,
+    SampledParts,
 };
 pub use edge_response::{
     burr_response, edge_model, edge_model_mixed, edge_place, edge_response, BranchModel, EdgeModel,
@@ -44,9 +45,9 @@ pub use layout::{
     W_XD, W_Z,
 };
 pub use limits::{
-    bisect, cutoff_bands, is_stable, kept_discrete, kept_matrix, largest_period,
-    model_error_margin, period_bands, radius, radius_saturation_with, radius_with, sampled_class,
-    stable_with, Band, Limit, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
+    bisect, cutoff_bands, is_stable, kept_discrete, kept_matrix, largest_period, largest_period_of,
+    model_error_margin, period_bands, period_bands_of, radius, radius_saturation_with, radius_with,
+    sampled_class, stable_with, Band, Limit, Radii, CUTOFF_RANGE, PERIOD_RANGE, STABLE_MARGIN,
 };
 pub use margin::{reference_implementation, sampling_margin};
 pub use noise::{discrete_lyapunov, noise_at, noise_gain, output_rows, NoiseGain};
