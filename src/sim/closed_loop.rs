@@ -410,6 +410,7 @@ impl ClosedLoop {
     /// joints in `stuck` held by stiction ([`stick_slip`]), the grinding force (2.17) and the
     /// contact force resolved in the controller's frame, which is what a force sensor on the
     /// tool measures.
+    #[inline]
     pub fn plant_response<T: Scalar>(
         &self,
         t: f64,
