@@ -221,6 +221,7 @@ impl ClosedLoop {
 
     /// q̈ of the plant (2.31), M q̈ + C q̇ + F_s = τ − Jᵀ F, for applied torque τ, with the
     /// joints in `stuck` held by stiction ([`stick_slip`]), and the friction torques F_s (N·m).
+    #[inline(always)]
     pub(crate) fn plant<T: Scalar>(
         &self,
         qd: &Vector2<T>,
@@ -410,7 +411,7 @@ impl ClosedLoop {
     /// joints in `stuck` held by stiction ([`stick_slip`]), the grinding force (2.17) and the
     /// contact force resolved in the controller's frame, which is what a force sensor on the
     /// tool measures.
-    #[inline]
+    #[inline(always)]
     pub fn plant_response<T: Scalar>(
         &self,
         t: f64,

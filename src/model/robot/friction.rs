@@ -90,7 +90,7 @@ pub fn solve_mass<T: Scalar>(
 /// (2.31) leaves out (docs/deployment.md, "Stick–slip"). The joint stays stuck while
 /// |F_si| ≤ th_i. `m` is M(q) (kg·m²), `tau_net` τ − C q̇ − Jᵀ F (N·m), `th` the magnitudes.
 /// Returns (q̈ in rad/s², F_s in N·m).
-#[inline]
+#[inline(always)]
 pub fn stick_slip<T: Scalar>(
     m: &nalgebra::Matrix2<T>,
     tau_net: &nalgebra::Vector2<T>,

@@ -87,6 +87,7 @@ pub fn integrate<T: Scalar, const N: usize>(
 /// region, and the derivative of the numerical flow, though exact for that flow, misses the
 /// true flow's derivative in that mode.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn integrate_measured<T: Scalar, const N: usize>(
     f: &mut impl FnMut(f64, &[T; N]) -> [T; N],
     t0: f64,
@@ -107,8 +108,10 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
     // While locating a crossing: the end of the step that crossed. A crossing that the shorter
     // steps do not reproduce by then was the long step's error, and step growth resumes.
     let mut bracket: Option<f64> = None;
-    let mut k1 = f(t, x);
-    stats.rhs_evaluations += 1;
+    // The first stage of the next step: f at the last accepted (t, x) (DOPRI5's FSAL), `None`
+    // until the first step evaluates it. `f` is called at one place, so that the compiler can
+    // inline the right-hand side into the stages.
+    let mut k1: Option<[T; N]> = None;
     let mut steps = 0usize;
     loop {
         let remaining = t1 - t;
@@ -122,8 +125,13 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
         }
         let hs: T = c(step);
         let mut k = [[T::zero(); N]; 7];
-        k[0] = k1;
-        for s in 1..7 {
+        for s in 0..7 {
+            if s == 0 {
+                if let Some(k1) = k1 {
+                    k[0] = k1;
+                    continue;
+                }
+            }
             let mut xs = *x;
             for (j, kj) in k.iter().enumerate().take(s) {
                 let a = A[s][j];
@@ -135,8 +143,9 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
                 }
             }
             k[s] = f(t + C[s] * step, &xs);
+            stats.rhs_evaluations += 1;
         }
-        stats.rhs_evaluations += 6;
+        k1 = Some(k[0]);
         // 5th-order solution (row 7 of A is b: FSAL) and error estimate.
         let mut x_new = *x;
         let mut err = 0.0f64;
@@ -192,7 +201,7 @@ pub fn integrate_measured<T: Scalar, const N: usize>(
         if err <= 1.0 {
             *x = x_new;
             t = if last { t1 } else { t + step };
-            k1 = k[6];
+            k1 = Some(k[6]);
             stats.steps += 1;
             // A last step cut short keeps the full step for the next interval.
             if bracket.is_some_and(|b| t >= b) {

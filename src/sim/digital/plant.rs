@@ -30,7 +30,7 @@ pub const PLANT_SCALE: [f64; PLANT] = [
 /// stiction:
 /// [q̇, q̈ (2.31), F_n, F_t, sensor rates, δ̇, δ̈]. Without a sensor filter the sensor states stay
 /// where they are (zero), and without a wrist the wrist states.
-#[inline]
+#[inline(always)]
 pub fn plant_rates<T: Scalar>(
     cl: &ClosedLoop,
     t: f64,
