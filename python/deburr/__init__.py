@@ -312,26 +312,27 @@ def tune(
     velocity_noise: Optional[float] = None,
     gains: Optional[Iterable[str]] = None,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
-    bound_factor: float = 100.0,
+    bound_factor: Optional[float] = None,
     box: Optional[Mapping[str, Tuple[float, float]]] = None,
     margin: Optional[float] = None,
-    gain_margin: float = 6.0,
-    objective: str = "contour",
-    weight: float = 0.5,
-    seeds: int = 3,
-    saturation: float = 0.01,
-    seed: int = 1,
-    particles: int = 16,
-    iterations: int = 12,
-    path_points: int = 6,
-    certify_points: int = 41,
+    gain_margin: Optional[float] = None,
+    objective: Optional[str] = None,
+    weight: Optional[float] = None,
+    seeds: Optional[int] = None,
+    saturation: Optional[float] = None,
+    seed: Optional[int] = None,
+    particles: Optional[int] = None,
+    iterations: Optional[int] = None,
+    path_points: Optional[int] = None,
+    certify_points: Optional[int] = None,
     time_budget: Optional[float] = None,
     anti_windup: Optional[float] = None,
 ) -> Tuning:
     """Tunes a scenario's gains for its implementation with certification, as ``deburr tune`` does.
 
-    The keywords are the flags of the same names (docs/tuning.md). ``box`` and ``bounds`` map
-    a name to a range ``(lo, hi)``. Returns ``tune.json`` as a :class:`Tuning`. When gains
+    The keywords are the flags of the same names (docs/tuning.md). A keyword left at ``None``
+    takes the flag's default, the one ``deburr tune --help`` shows (both read the library's
+    one set of defaults). ``box`` and ``bounds`` map a name to a range ``(lo, hi)``. Returns ``tune.json`` as a :class:`Tuning`. When gains
     are found, ``.scenario`` is the tuned scenario and ``.tuned_text`` is its file, the one
     ``deburr tune --out`` writes.
     """

@@ -132,10 +132,12 @@ pub fn sweep(
 
 /// `deburr tune`: the certified tune of `scenario` for its implementation with
 /// `implementation`'s overrides. Returns (tune.json's text, the tuned scenario file's text when gains were found).
+/// A setting not given (`None`) is the library's default (`TuneSettings::DEFAULT`), as for the
+/// CLI's flags.
 #[pyfunction]
-#[pyo3(signature = (scenario, implementation, gains=None, bounds=Vec::new(), bound_factor=100.0, uncertainty=Vec::new(),
-    margin=None, gain_margin=6.0, objective="contour", weight=0.5, seeds=3, saturation=0.01,
-    seed=1, particles=16, iterations=12, path_points=6, certify_points=41, time_budget=None,
+#[pyo3(signature = (scenario, implementation, gains=None, bounds=Vec::new(), bound_factor=None, uncertainty=Vec::new(),
+    margin=None, gain_margin=None, objective=None, weight=None, seeds=None, saturation=None,
+    seed=None, particles=None, iterations=None, path_points=None, certify_points=None, time_budget=None,
     anti_windup=None))]
 #[allow(clippy::too_many_arguments)]
 #[pyo3(name = "tune")]
@@ -145,19 +147,19 @@ pub fn tune_scenario(
     implementation: crate::convert::ImplementationKeywords,
     gains: Option<Vec<String>>,
     bounds: Vec<(String, f64, f64)>,
-    bound_factor: f64,
+    bound_factor: Option<f64>,
     uncertainty: Vec<(String, f64, f64)>,
     margin: Option<f64>,
-    gain_margin: f64,
-    objective: &str,
-    weight: f64,
-    seeds: usize,
-    saturation: f64,
-    seed: u64,
-    particles: usize,
-    iterations: usize,
-    path_points: usize,
-    certify_points: usize,
+    gain_margin: Option<f64>,
+    objective: Option<&str>,
+    weight: Option<f64>,
+    seeds: Option<usize>,
+    saturation: Option<f64>,
+    seed: Option<u64>,
+    particles: Option<usize>,
+    iterations: Option<usize>,
+    path_points: Option<usize>,
+    certify_points: Option<usize>,
     time_budget: Option<f64>,
     anti_windup: Option<f64>,
 ) -> PyResult<(String, Option<String>)> {
@@ -166,21 +168,26 @@ pub fn tune_scenario(
         .iter()
         .map(|(n, lo, hi)| format!("{n}={lo}..{hi}"))
         .collect();
+    let d = TuneSettings::DEFAULT;
     let settings = TuneSettings {
         gains,
-        bound_factor,
+        bound_factor: bound_factor.unwrap_or(d.bound_factor),
         bounds,
         uncertainty: UncertaintyBox::parse(&ranges).map_err(bad)?,
         radius_margin: margin,
-        gain_margin_db: gain_margin,
-        objective: Objective::parse(objective, weight).map_err(bad)?,
-        seeds,
-        saturated_fraction: saturation,
-        seed,
-        particles,
-        iterations,
-        search_points: path_points,
-        certify_points,
+        gain_margin_db: gain_margin.unwrap_or(d.gain_margin_db),
+        objective: Objective::parse(
+            objective.unwrap_or(d.objective.name()),
+            weight.unwrap_or(deburr::tune::DEFAULT_WEIGHT),
+        )
+        .map_err(bad)?,
+        seeds: seeds.unwrap_or(d.seeds),
+        saturated_fraction: saturation.unwrap_or(d.saturated_fraction),
+        seed: seed.unwrap_or(d.seed),
+        particles: particles.unwrap_or(d.particles),
+        iterations: iterations.unwrap_or(d.iterations),
+        search_points: path_points.unwrap_or(d.search_points),
+        certify_points: certify_points.unwrap_or(d.certify_points),
         time_budget_s: time_budget,
         anti_windup_time: anti_windup,
     };

@@ -11,6 +11,9 @@ use deburr::tune::{self, Objective, Progress, TuneSettings, UncertaintyBox};
 use super::implementation_flags::ImplementationFlags;
 use super::CliError;
 
+/// The library's defaults ([`TuneSettings::default`]), which the flags' defaults are.
+const DEFAULTS: TuneSettings = TuneSettings::DEFAULT;
+
 /// Arguments of `deburr tune`.
 #[derive(Debug, clap::Args)]
 pub struct TuneArgs {
@@ -32,42 +35,42 @@ pub struct TuneArgs {
     #[arg(long = "bound", value_name = "NAME=LO..HI")]
     bounds: Vec<String>,
     /// The default bounds: ×/÷ this factor around the scenario's value.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = DEFAULTS.bound_factor)]
     bound_factor: f64,
     /// ε: every mode's max |z| ≤ 1 − ε along the path and over the box (default
     /// 1 − e^(−T/(10 t_end)): every mode decays within ten times the run's duration).
     #[arg(long)]
     margin: Option<f64>,
     /// The gain margin each tuned gain keeps on both sides, dB.
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = DEFAULTS.gain_margin_db)]
     gain_margin: f64,
     /// What to make small: contour (RMS e_n), force (RMS F_n − F_d) or weighted.
-    #[arg(long, default_value = "contour")]
+    #[arg(long, default_value = DEFAULTS.objective.name())]
     objective: String,
     /// With --objective weighted: the contour's weight in [0, 1].
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = tune::DEFAULT_WEIGHT)]
     weight: f64,
     /// Burr and noise seeds the final candidates are simulated over.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = DEFAULTS.seeds)]
     seeds: usize,
     /// The largest fraction of the time after the transient a torque may be at its limit in the
     /// simulated runs.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = DEFAULTS.saturated_fraction)]
     saturation: f64,
     /// The search's seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = DEFAULTS.seed)]
     seed: u64,
     /// The particle swarm's size.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = DEFAULTS.particles)]
     particles: usize,
     /// The swarm's generations (Nelder–Mead then takes up to 4× as many steps).
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = DEFAULTS.iterations)]
     iterations: usize,
     /// Instants of the path the search checks.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = DEFAULTS.search_points)]
     path_points: usize,
     /// Instants of the path the result is confirmed and certified at.
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = DEFAULTS.certify_points)]
     certify_points: usize,
     /// A wall-time budget for each search stage, s (the result then depends on the machine).
     #[arg(long)]
@@ -353,4 +356,23 @@ fn summary(t: &tune::Tuning, imp_text: &str) -> String {
     }
     s += &format!("  {} cost evaluations\n", t.evaluations);
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Cli, Command};
+    use super::settings;
+    use clap::Parser;
+    use deburr::tune::TuneSettings;
+
+    /// `deburr tune` without flags tunes with the library's defaults, every one of them: the
+    /// flags' defaults are read from `TuneSettings::DEFAULT`, not restated.
+    #[test]
+    fn tune_flags_default_to_the_library_s_settings() {
+        let cli = Cli::try_parse_from(["deburr", "tune", "sim1"]).unwrap();
+        let Command::Tune(args) = cli.command else {
+            panic!("not the tune command");
+        };
+        assert_eq!(settings(&args).unwrap(), TuneSettings::default());
+    }
 }

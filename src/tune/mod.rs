@@ -28,7 +28,8 @@ pub use predict::{objective_of, seed_edges, Prediction};
 pub use report::{figures, markdown, tuned_file};
 pub use search::{boundary, evaluations_bound, minimise, Cost, Found, SearchSettings};
 pub use settings::{
-    parse_range, Objective, TuneSettings, UncertaintyBox, BOX_PARAMETERS, OBJECTIVES,
+    parse_range, Objective, TuneSettings, UncertaintyBox, BOX_PARAMETERS, DEFAULT_WEIGHT,
+    OBJECTIVES,
 };
 pub use space::{gain_name, sensor_cutoff, Space, Target, Variable};
 

@@ -15,13 +15,17 @@ pub struct UncertaintyBox {
 }
 
 impl Default for UncertaintyBox {
-    /// Λm ×/÷ 2, p̂ ± 10 %.
     fn default() -> Self {
-        UncertaintyBox {
-            removal_parameter: (0.5, 2.0),
-            p: (0.9, 1.1),
-        }
+        Self::DEFAULT
     }
+}
+
+impl UncertaintyBox {
+    /// Λm ×/÷ 2, p̂ ± 10 %.
+    pub const DEFAULT: UncertaintyBox = UncertaintyBox {
+        removal_parameter: (0.5, 2.0),
+        p: (0.9, 1.1),
+    };
 }
 
 /// The parameters a `--box` may name.
@@ -112,6 +116,9 @@ pub enum Objective {
 /// The objectives `--objective` names.
 pub const OBJECTIVES: [&str; 3] = ["contour", "force", "weighted"];
 
+/// The contour's weight of `weighted` where none is given (`--weight`): the two measures alike.
+pub const DEFAULT_WEIGHT: f64 = 0.5;
+
 impl Objective {
     /// `contour`, `force`, or `weighted` with the contour's weight `w` ∈ [0, 1].
     pub fn parse(name: &str, weight: f64) -> Result<Self, Invalid> {
@@ -184,28 +191,32 @@ pub struct TuneSettings {
 
 impl Default for TuneSettings {
     fn default() -> Self {
-        TuneSettings {
-            gains: None,
-            bound_factor: 100.0,
-            bounds: Vec::new(),
-            uncertainty: UncertaintyBox::default(),
-            radius_margin: None,
-            gain_margin_db: 6.0,
-            objective: Objective::Contour,
-            seeds: 3,
-            saturated_fraction: 0.01,
-            seed: 1,
-            particles: 16,
-            iterations: 12,
-            search_points: 6,
-            certify_points: 41,
-            time_budget_s: None,
-            anti_windup_time: None,
-        }
+        Self::DEFAULT
     }
 }
 
 impl TuneSettings {
+    /// The defaults: every flag of `deburr tune` and keyword of the Python `tune()` that is not
+    /// given is this (docs/tuning.md).
+    pub const DEFAULT: TuneSettings = TuneSettings {
+        gains: None,
+        bound_factor: 100.0,
+        bounds: Vec::new(),
+        uncertainty: UncertaintyBox::DEFAULT,
+        radius_margin: None,
+        gain_margin_db: 6.0,
+        objective: Objective::Contour,
+        seeds: 3,
+        saturated_fraction: 0.01,
+        seed: 1,
+        particles: 16,
+        iterations: 12,
+        search_points: 6,
+        certify_points: 41,
+        time_budget_s: None,
+        anti_windup_time: None,
+    };
+
     /// Checks every setting; an error names the flag, the value and the rule.
     pub fn validate(&self) -> Result<(), Invalid> {
         let rule = |ok: bool, field: &str, value: String, rule: &str| {
