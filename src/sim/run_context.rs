@@ -113,14 +113,33 @@ impl Ctx<'_> {
     ) -> Result<Rates<T>, super::closed_loop::RhsError> {
         let s: [T; STATES] = std::array::from_fn(|i| x[i]);
         let Some(a) = &self.adaptive else {
-            let at = super::closed_loop::Eval {
-                stuck,
-                ..super::closed_loop::Eval::mode(self.mode.get())
-            };
-            let (dx, aux) = self.cl.rhs_at(t, &s, &at)?;
+            let (dx, aux) = self.loop_rates(t, &s, self.mode.get(), stuck)?;
             return Ok((dx, aux, [T::zero(); ESTIMATOR_STATES]));
         };
         a.rates(self.cl, t, x, self.mode.get(), stuck)
+    }
+
+    /// The closed loop's own rates and auxiliary quantities at its state `s` in the controller's
+    /// mode `mode`, the joints in `stuck` held (no adaptive plan).
+    fn loop_rates<T: crate::model::Scalar>(
+        &self,
+        t: f64,
+        s: &[T; STATES],
+        mode: usize,
+        stuck: [bool; 2],
+    ) -> Result<([T; STATES], Aux<T>), super::closed_loop::RhsError> {
+        let at = super::closed_loop::Eval {
+            stuck,
+            ..super::closed_loop::Eval::mode(mode)
+        };
+        self.cl.rhs_at(t, s, &at)
+    }
+
+    /// Records `t` as the first time the right-hand side could not be evaluated.
+    fn note_singular(&self, t: f64) {
+        if self.singular_at.get().is_none() {
+            self.singular_at.set(Some(t));
+        }
     }
 
     /// [`Ctx::rhs_held`] with the joints stiction holds now.
@@ -136,9 +155,7 @@ impl Ctx<'_> {
         match self.closed_loop_rhs(t, x) {
             Ok(r) => Some(r),
             Err(_) => {
-                if self.singular_at.get().is_none() {
-                    self.singular_at.set(Some(t));
-                }
+                self.note_singular(t);
                 None
             }
         }
@@ -151,11 +168,7 @@ impl Ctx<'_> {
             // they are kept for the roots.
             let s: [f64; STATES] = std::array::from_fn(|i| x[i]);
             let (mode, stuck) = (self.mode.get(), self.stuck());
-            let at = super::closed_loop::Eval {
-                stuck,
-                ..super::closed_loop::Eval::mode(mode)
-            };
-            match self.cl.rhs_at(t, &s, &at) {
+            match self.loop_rates(t, &s, mode, stuck) {
                 Ok((dx, aux)) => {
                     y.copy_from_slice(&dx);
                     if let Some(last) = &self.last {
@@ -169,9 +182,7 @@ impl Ctx<'_> {
                     }
                 }
                 Err(_) => {
-                    if self.singular_at.get().is_none() {
-                        self.singular_at.set(Some(t));
-                    }
+                    self.note_singular(t);
                     y.iter_mut().for_each(|v| *v = f64::NAN);
                 }
             }

@@ -178,13 +178,9 @@ fn assess_sampled_scoped(
         s.gain_mode = gm;
         s
     };
-    let boxes: Vec<(usize, &str, Branch)> = if with_boxes {
-        (0..gain_modes.len())
-            .flat_map(|gm| CONTACT_MODES.iter().take(2).map(move |&(c, b)| (gm, c, b)))
-            .collect()
-    } else {
-        Vec::new()
-    };
+    let boxes: Vec<(usize, &str, Branch)> = (0..gain_modes.len())
+        .flat_map(|gm| CONTACT_MODES.iter().take(2).map(move |&(c, b)| (gm, c, b)))
+        .collect();
     // The modes and the robust boxes side by side, so that both cores stay busy.
     let (analysed, robust) = rayon::join(
         || -> Result<Vec<(SampledModeReport, Option<DiscreteCertificate>)>, AnalysisError> {
@@ -204,7 +200,7 @@ fn assess_sampled_scoped(
                 .collect()
         },
         || -> Vec<RobustBox> {
-            if boxes.is_empty() {
+            if !with_boxes {
                 return Vec::new();
             }
             let ops: Vec<_> = (0..gain_modes.len())
